@@ -1,0 +1,39 @@
+"""ISA troposphere (ICAO Doc 7488 / U.S. Standard Atmosphere 1976) in English units.
+
+Valid from sea level to the tropopause (36,089 ft), which covers this aircraft's envelope.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+T0_R = 518.67  # sea-level temperature, 288.15 K in Rankine
+P0_PSF = 2116.22  # sea-level pressure, 101,325 Pa in lbf/ft^2
+RHO0_SLUGFT3 = 0.0023769  # sea-level density, 1.225 kg/m^3 in slug/ft^3
+LAPSE_R_PER_FT = 0.00356616  # 6.5 K/km in Rankine per foot
+GAS_CONSTANT_FTLBF_PER_SLUG_R = 1716.49  # 287.053 J/(kg K)
+G0_FPS2 = 32.174  # 9.80665 m/s^2
+TROPOPAUSE_FT = 36089.24  # 11 km
+_EXPONENT = G0_FPS2 / (GAS_CONSTANT_FTLBF_PER_SLUG_R * LAPSE_R_PER_FT)  # 5.2559
+
+
+def temperature_R(h_ft):
+    """ISA temperature (Rankine) at geopotential altitude ``h_ft`` (troposphere)."""
+    return T0_R - LAPSE_R_PER_FT * np.asarray(h_ft, dtype=float)
+
+
+def density_ratio(h_ft):
+    """ISA density ratio sigma = rho / rho_0 (troposphere), theta^(g/(R L) - 1)."""
+    theta = temperature_R(h_ft) / T0_R
+    return theta ** (_EXPONENT - 1.0)
+
+
+def density_slugft3(h_ft):
+    """ISA air density (slug/ft^3) at ``h_ft``; used in eqs 72-75 and 147-149."""
+    return RHO0_SLUGFT3 * density_ratio(h_ft)
+
+
+def pressure_psf(h_ft):
+    """ISA static pressure (lbf/ft^2) at ``h_ft`` (troposphere)."""
+    theta = temperature_R(h_ft) / T0_R
+    return P0_PSF * theta**_EXPONENT

@@ -1,0 +1,13 @@
+"""Typed exceptions of the controller package (they subclass the built-ins they refine)."""
+
+
+class ParameterError(ValueError):
+    """A parameter file is missing, malformed, or holds a value outside its allowed range."""
+
+
+class TrimError(RuntimeError):
+    """No steady flight exists (or the solver failed) at the requested condition."""
+
+
+class DesignError(RuntimeError):
+    """The linear design phase could not produce a valid controller."""

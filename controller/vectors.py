@@ -1,0 +1,79 @@
+"""Ordered field lists of the controller's vectors and the index constants derived from them.
+
+State ``x = [V, gamma, q, theta]``, control ``u = [throttle, elevator]``, output
+``y = [V, gamma]``, scheduling ``a = [V, h]`` (method.md section 1). Every index in the
+package comes from these tuples, never from literal slices.
+"""
+
+from __future__ import annotations
+
+from dataclasses import astuple, dataclass, fields
+
+import numpy as np
+
+STATE_FIELDS = ("V_fps", "gamma_rad", "q_radps", "theta_rad")
+CONTROL_FIELDS = ("throttle_norm", "elevator_rad")
+OUTPUT_FIELDS = ("V_fps", "gamma_rad")
+SCHEDULE_FIELDS = ("V_fps", "h_ft")
+
+IV, IGAMMA, IQ, ITHETA = (STATE_FIELDS.index(n) for n in STATE_FIELDS)
+ITHROTTLE, IELEVATOR = (CONTROL_FIELDS.index(n) for n in CONTROL_FIELDS)
+N_STATE, N_CONTROL, N_OUTPUT = len(STATE_FIELDS), len(CONTROL_FIELDS), len(OUTPUT_FIELDS)
+N_AUGMENTED = N_STATE + N_OUTPUT
+
+#: Rows of the state that are the outputs (H_x of eq 107 is the selection of these rows).
+OUTPUT_STATE_INDEX = tuple(STATE_FIELDS.index(n) for n in OUTPUT_FIELDS)
+
+AUGMENTED_FIELDS = tuple(f"{n}_error" for n in STATE_FIELDS) + tuple(
+    f"{n}_integral" for n in OUTPUT_FIELDS
+)
+
+
+def output_matrix() -> np.ndarray:
+    """Return ``H_x`` (eq 78/107): the (2, 4) selection of the outputs from the state."""
+    hx = np.zeros((N_OUTPUT, N_STATE))
+    for row, col in enumerate(OUTPUT_STATE_INDEX):
+        hx[row, col] = 1.0
+    return hx
+
+
+class _Packed:
+    """Mixin: round-trip a frozen dataclass to and from a numpy array in field order."""
+
+    def to_array(self) -> np.ndarray:
+        return np.array(astuple(self), dtype=float)
+
+    @classmethod
+    def from_array(cls, values):
+        values = np.asarray(values, dtype=float).ravel()
+        names = [f.name for f in fields(cls)]
+        if values.shape != (len(names),):
+            raise ValueError(f"{cls.__name__} needs {len(names)} values ({names}), got {values.shape}")
+        return cls(*map(float, values))
+
+
+@dataclass(frozen=True)
+class State(_Packed):
+    """Longitudinal state in the controller's units (ft/s, rad, rad/s, rad)."""
+
+    V_fps: float
+    gamma_rad: float
+    q_radps: float
+    theta_rad: float
+
+    @property
+    def alpha_rad(self) -> float:
+        """Angle of attack, ``alpha = theta - gamma`` (eq 92)."""
+        return self.theta_rad - self.gamma_rad
+
+
+@dataclass(frozen=True)
+class Control(_Packed):
+    """Controls: throttle 0..1 and elevator in rad, positive trailing edge down."""
+
+    throttle_norm: float
+    elevator_rad: float
+
+
+assert tuple(f.name for f in fields(State)) == STATE_FIELDS
+assert tuple(f.name for f in fields(Control)) == CONTROL_FIELDS
