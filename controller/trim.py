@@ -73,6 +73,39 @@ def _initial_guess(V_fps, h_ft, gamma_rad, p: ModelParams):
     return np.array([alpha, required / max(available, 1e-9), de])
 
 
+def solve_level_trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float = 0.0):
+    """Solve the trim equations without checking the controls against their limits.
+
+    Returns
+    -------
+    z : ndarray
+        ``[alpha_rad, throttle_norm, elevator_rad]`` (throttle may exceed 1).
+    residual : ndarray, shape (4,)
+        ``f(x0, u0)`` at ``z``.
+    nfev : int
+        Function evaluations.
+    message : str
+        The solver's message.
+    """
+
+    def residual(z):
+        x, u = _unpack(z, V_fps, gamma_rad)
+        return derivatives(x, u, p, h_ft)[list(_TRIMMED_ROWS)]
+
+    sol = root(residual, _initial_guess(V_fps, h_ft, gamma_rad, p), method="hybr", options={"xtol": 1e-13})
+    z, nfev = sol.x, sol.nfev
+    steps = np.full(3, 1e-6)
+    for _ in range(4):  # Newton polish with a central-difference Jacobian
+        r = residual(z)
+        if not np.all(np.isfinite(r)) or np.max(np.abs(r)) < RESIDUAL_TOL * 1e-2:
+            break
+        jac = np.column_stack([(residual(z + dz) - residual(z - dz)) / (2 * s) for s, dz in zip(steps, np.diag(steps))])
+        z = z - np.linalg.solve(jac, r)
+        nfev += 7
+    x0, u0 = _unpack(z, V_fps, gamma_rad)
+    return z, derivatives(x0, u0, p, h_ft), int(nfev), str(sol.message)
+
+
 def trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float = 0.0) -> OperatingPoint:
     """Trim the assumed model in steady straight flight.
 
@@ -96,25 +129,9 @@ def trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float = 0.0) -> O
     where = f"trim at V = {V_fps:.2f} ft/s, h = {h_ft:.0f} ft, gamma = {np.degrees(gamma_rad):.2f} deg"
     if not (np.isfinite(V_fps) and np.isfinite(h_ft) and np.isfinite(gamma_rad)) or V_fps <= 0:
         raise TrimError(f"{where}: needs finite values and V > 0")
-
-    def residual(z):
-        x, u = _unpack(z, V_fps, gamma_rad)
-        return derivatives(x, u, p, h_ft)[list(_TRIMMED_ROWS)]
-
-    sol = root(residual, _initial_guess(V_fps, h_ft, gamma_rad, p), method="hybr", options={"xtol": 1e-13})
-    z, nfev = sol.x, sol.nfev
-    for _ in range(4):  # Newton polish with central-difference Jacobian
-        r = residual(z)
-        if np.max(np.abs(r)) < RESIDUAL_TOL * 1e-2:
-            break
-        steps = np.array([1e-6, 1e-6, 1e-6])
-        jac = np.column_stack([(residual(z + dz) - residual(z - dz)) / (2 * s) for s, dz in zip(steps, np.diag(steps))])
-        z = z - np.linalg.solve(jac, r)
-        nfev += 7
-    x0, u0 = _unpack(z, V_fps, gamma_rad)
-    res = derivatives(x0, u0, p, h_ft)
+    z, res, nfev, message = solve_level_trim(V_fps, h_ft, p, gamma_rad)
     if not np.all(np.isfinite(res)) or np.max(np.abs(res)) > RESIDUAL_TOL:
-        raise TrimError(f"{where}: no solution (residual {np.max(np.abs(res)):.2e}, {sol.message})")
+        raise TrimError(f"{where}: no solution (residual {np.max(np.abs(res)):.2e}, {message})")
     alpha, throttle, de = z
     if not 0.0 <= throttle <= 1.0:
         raise TrimError(f"{where}: needs throttle {throttle:.3f}, outside 0..1 (beyond the power available)")
@@ -122,4 +139,5 @@ def trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float = 0.0) -> O
         raise TrimError(f"{where}: needs elevator {np.degrees(de):.1f} deg, beyond its travel")
     if alpha > p.alpha_stall_rad:
         raise TrimError(f"{where}: needs alpha {np.degrees(alpha):.1f} deg, past the stall")
-    return OperatingPoint(V_fps, h_ft, gamma_rad, x0, u0, res, int(nfev))
+    x0, u0 = _unpack(z, V_fps, gamma_rad)
+    return OperatingPoint(V_fps, h_ft, gamma_rad, x0, u0, res, nfev)
