@@ -1,0 +1,365 @@
+<?xml version="1.0"?>
+<!--
+  Beech F33A / V35B Bonanza class (clean, 285 hp, 3,400 lb) for acfc: the "actual plant".
+
+  Every longitudinal number is the SAME as in assumed_model.toml in this folder (named in the
+  comment beside it, "toml lift.CL0" = assumed_model.toml [lift] CL0), so that the JSBSim
+  aircraft and the controller's assumed model describe one aircraft; the differences left are
+  the ones a real aircraft would have: 6-DOF motion, JSBSim's piston engine and a
+  blade-element propeller instead of the assumed thrust law, actuator rate limits.
+  Lateral-directional derivatives, not in the assumed model, are the Cessna 182 (Roskam
+  "Airplane A", cruise, alpha = 0 column of JSBSim's bundled c182.xml; bonanza.md S10), the
+  analogue bonanza.md names for this class.
+
+  Conventions (see fdm_bridge/properties.py):
+    fcs/elevator-cmd-norm  -1..+1 = elevator / 25 deg, positive trailing edge down (nose
+                           down); the actuator clips the deflection to -25..+20 deg.
+    fault/*                failure multipliers, 1 (or 14 deg) for the unfailed aircraft;
+                           they act inside the aerodynamic functions below, every frame.
+  Structural frame: x aft, y right, z up, inches; CG = aerodynamic reference point, at 0.25 c.
+-->
+<fdm_config name="bonanza" version="2.0" release="ALPHA"
+    xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+    xsi:noNamespaceSchemaLocation="http://jsbsim.sourceforge.net/JSBSim.xsd">
+
+  <fileheader>
+    <author> acfc </author>
+    <filecreationdate> 2024-01-01 </filecreationdate>
+    <version> 1 </version>
+    <description> Beech F33A / V35B Bonanza class, clean, for adaptive critic flight control research </description>
+    <reference refID="bonanza.md" author="acfc" title="Beech Bonanza data sheet (shared/reference/bonanza.md)" date="2024"/>
+  </fileheader>
+
+  <metrics>
+    <wingarea unit="FT2"> 181.0 </wingarea>     <!-- toml geometry.wing_area_ft2 -->
+    <wingspan unit="FT">  33.5 </wingspan>      <!-- toml geometry.span_ft -->
+    <chord unit="FT">      5.6 </chord>         <!-- toml geometry.mac_ft -->
+    <htailarea unit="FT2"> 32.0 </htailarea>    <!-- bonanza.md s9 Sh -->
+    <htailarm unit="FT">   15.0 </htailarm>     <!-- bonanza.md s9 lt -->
+    <vtailarea unit="FT2"> 16.0 </vtailarea>    <!-- estimate (C182 class 16.5), not used by the aerodynamics -->
+    <vtailarm unit="FT">   15.0 </vtailarm>     <!-- estimate, not used by the aerodynamics -->
+    <location name="AERORP" unit="IN"> <x> 100.0 </x> <y> 0.0 </y> <z> 40.0 </z> </location>
+    <location name="EYEPOINT" unit="IN"> <x> 95.0 </x> <y> -12.0 </y> <z> 70.0 </z> </location>
+    <location name="VRP" unit="IN"> <x> 100.0 </x> <y> 0.0 </y> <z> 40.0 </z> </location>
+  </metrics>
+
+  <mass_balance>
+    <!-- bonanza.md s2/s9: Ixx/Iyy/Izz 1500/3000/4000 slug ft^2 (Iyy = toml mass.Iyy_slugft2), Ixz ~ 0 -->
+    <ixx unit="SLUG*FT2"> 1500.0 </ixx>
+    <iyy unit="SLUG*FT2"> 3000.0 </iyy>
+    <izz unit="SLUG*FT2"> 4000.0 </izz>
+    <ixz unit="SLUG*FT2">    0.0 </ixz>
+    <!-- 3,400 lb gross (toml mass.weight_lbf) = 3,100 lb empty + 300 lb fuel in a tank at the CG -->
+    <emptywt unit="LBS"> 3100.0 </emptywt>
+    <location name="CG" unit="IN"> <x> 100.0 </x> <y> 0.0 </y> <z> 40.0 </z> </location>
+  </mass_balance>
+
+  <ground_reactions>
+    <!-- Tricycle gear, bonanza.md s1: track 9.6 ft, wheelbase 7 ft; wheels 40 in below the CG -->
+    <contact type="BOGEY" name="NOSE">
+      <location unit="IN"> <x> 40.0 </x> <y> 0.0 </y> <z> 0.0 </z> </location>
+      <static_friction> 0.8 </static_friction>
+      <dynamic_friction> 0.5 </dynamic_friction>
+      <rolling_friction> 0.02 </rolling_friction>
+      <spring_coeff unit="LBS/FT"> 3000.0 </spring_coeff>
+      <damping_coeff unit="LBS/FT/SEC"> 1000.0 </damping_coeff>
+      <max_steer unit="DEG"> 10.0 </max_steer>
+      <brake_group> NONE </brake_group>
+      <retractable> 0 </retractable>
+    </contact>
+    <contact type="BOGEY" name="LEFT_MAIN">
+      <location unit="IN"> <x> 124.0 </x> <y> -57.6 </y> <z> 0.0 </z> </location>
+      <static_friction> 0.8 </static_friction>
+      <dynamic_friction> 0.5 </dynamic_friction>
+      <rolling_friction> 0.02 </rolling_friction>
+      <spring_coeff unit="LBS/FT"> 9000.0 </spring_coeff>
+      <damping_coeff unit="LBS/FT/SEC"> 2500.0 </damping_coeff>
+      <max_steer unit="DEG"> 0.0 </max_steer>
+      <brake_group> LEFT </brake_group>
+      <retractable> 0 </retractable>
+    </contact>
+    <contact type="BOGEY" name="RIGHT_MAIN">
+      <location unit="IN"> <x> 124.0 </x> <y> 57.6 </y> <z> 0.0 </z> </location>
+      <static_friction> 0.8 </static_friction>
+      <dynamic_friction> 0.5 </dynamic_friction>
+      <rolling_friction> 0.02 </rolling_friction>
+      <spring_coeff unit="LBS/FT"> 9000.0 </spring_coeff>
+      <damping_coeff unit="LBS/FT/SEC"> 2500.0 </damping_coeff>
+      <max_steer unit="DEG"> 0.0 </max_steer>
+      <brake_group> RIGHT </brake_group>
+      <retractable> 0 </retractable>
+    </contact>
+  </ground_reactions>
+
+  <propulsion>
+    <engine file="IO520B">
+      <feed> 0 </feed>
+      <thruster file="prop_84in2v">
+        <!-- thrust line through the CG height: no thrust pitching moment, as in the assumed model -->
+        <location unit="IN"> <x> 20.0 </x> <y> 0.0 </y> <z> 40.0 </z> </location>
+        <orient unit="DEG"> <roll> 0.0 </roll> <pitch> 0.0 </pitch> <yaw> 0.0 </yaw> </orient>
+        <sense> 1 </sense>
+      </thruster>
+    </engine>
+    <tank type="FUEL">
+      <location unit="IN"> <x> 100.0 </x> <y> 0.0 </y> <z> 40.0 </z> </location>
+      <capacity unit="LBS"> 444.0 </capacity>   <!-- 74 US gal usable, bonanza.md s2 -->
+      <contents unit="LBS"> 300.0 </contents>
+    </tank>
+  </propulsion>
+
+  <flight_control name="FCS: bonanza">
+    <!-- Failure multipliers and the stall angle (fdm_bridge/faults.py); defaults = unfailed -->
+    <property value="1.0"> fault/elevator-effectiveness </property>
+    <property value="1.0"> fault/thrust-scale </property>
+    <property value="1.0"> fault/cm-alpha-scale </property>
+    <property value="1.0"> fault/cm-q-scale </property>
+    <property value="1.0"> fault/cdk-scale </property>
+    <property value="14.0"> fault/alpha-stall-deg </property>  <!-- toml lift.alpha_stall_deg -->
+    <property value="0.0"> fault/elevator-stuck </property>     <!-- 1: elevator held at fault/elevator-stuck-rad -->
+    <property value="0.0"> fault/elevator-stuck-rad </property>
+    <property value="2500.0"> fcs/governor-rpm-cmd </property>  <!-- cruise rpm, bonanza.md s4/s9 -->
+
+    <channel name="Pitch">
+      <summer name="fcs/pitch-trim-sum">
+        <input> fcs/elevator-cmd-norm </input>
+        <input> fcs/pitch-trim-cmd-norm </input>
+        <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+      </summer>
+      <pure_gain name="fcs/elevator-demand-rad">
+        <input> fcs/pitch-trim-sum </input>
+        <gain> 0.436332313 </gain>  <!-- 25 deg in rad: norm = elevator / 25 deg -->
+      </pure_gain>
+      <actuator name="fcs/elevator-actuator-rad">
+        <input> fcs/elevator-demand-rad </input>
+        <rate_limit> 1.047197551 </rate_limit>  <!-- 60 deg/s, toml controls.elevator_rate_dps -->
+        <clipto>
+          <min> -0.436332313 </min>  <!-- -25 deg TEU, toml controls.elevator_min_deg -->
+          <max>  0.349065850 </max>  <!-- +20 deg TED, toml controls.elevator_max_deg -->
+        </clipto>
+      </actuator>
+      <switch name="fcs/elevator-switch-rad">
+        <default value="fcs/elevator-actuator-rad"/>
+        <test value="fault/elevator-stuck-rad">
+          fault/elevator-stuck GE 0.5
+        </test>
+        <output> fcs/elevator-pos-rad </output>
+      </switch>
+    </channel>
+
+    <channel name="Roll">
+      <summer name="fcs/roll-trim-sum">
+        <input> fcs/aileron-cmd-norm </input>
+        <input> fcs/roll-trim-cmd-norm </input>
+        <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+      </summer>
+      <aerosurface_scale name="fcs/aileron-control">
+        <input> fcs/roll-trim-sum </input>
+        <range> <min> -0.34906585 </min> <max> 0.34906585 </max> </range>  <!-- +-20 deg, bonanza.md s1 -->
+        <output> fcs/left-aileron-pos-rad </output>
+      </aerosurface_scale>
+    </channel>
+
+    <channel name="Yaw">
+      <summer name="fcs/yaw-trim-sum">
+        <input> fcs/rudder-cmd-norm </input>
+        <input> fcs/yaw-trim-cmd-norm </input>
+        <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+      </summer>
+      <aerosurface_scale name="fcs/rudder-control">
+        <input> fcs/yaw-trim-sum </input>
+        <range> <min> -0.43633231 </min> <max> 0.43633231 </max> </range>  <!-- +-25 deg (estimate) -->
+        <output> fcs/rudder-pos-rad </output>
+      </aerosurface_scale>
+    </channel>
+
+    <channel name="Engine">
+      <!-- Automatic mixture: equivalence ratio held near best power at every altitude.
+           JSBSim's piston model sets the equivalence ratio to 1.3 * mixture * p0 / p, so
+           full rich at 10,000 ft is 1.3/0.69 = 1.9, too rich to run. -->
+      <fcs_function name="fcs/auto-mixture-norm">
+        <function>
+          <min>
+            <value> 1.0 </value>
+            <product>
+              <value> 0.87 </value>
+              <quotient> <property> atmosphere/P-psf </property> <value> 2116.22 </value> </quotient>
+            </product>
+          </min>
+        </function>
+        <output> fcs/mixture-pos-norm </output>
+      </fcs_function>
+      <!-- Propeller governor: JSBSim governs to minrpm + (maxrpm - minrpm) * advance -->
+      <fcs_function name="fcs/governor-advance-norm">
+        <function>
+          <quotient>
+            <difference> <property> fcs/governor-rpm-cmd </property> <value> 1500.0 </value> </difference>
+            <value> 1200.0 </value>  <!-- maxrpm - minrpm of prop_84in2v.xml -->
+          </quotient>
+        </function>
+        <clipto> <min> 0.0 </min> <max> 1.0 </max> </clipto>
+        <output> fcs/advance-pos-norm </output>
+      </fcs_function>
+    </channel>
+  </flight_control>
+
+  <aerodynamics>
+    <alphalimits unit="DEG"> <min> -10.0 </min> <max> 14.0 </max> </alphalimits>
+
+    <!-- Pre-functions (evaluated before the axes, every frame) -->
+    <function name="aero/function/alpha-stall-rad">
+      <description> lift peak angle of attack from fault/alpha-stall-deg </description>
+      <product> <property> fault/alpha-stall-deg </property> <value> 0.0174532925 </value> </product>
+    </function>
+    <!-- Stall shape phi(alpha), same as controller/model.py::stall_shape_rad:
+         phi = min(alpha, a_s - w) + (d1 - d1^2/(2w)) - r d2^2/(2w) - r d3 with
+         d1 = clamp(alpha - (a_s - w), 0, w), d2 = clamp(alpha - a_s, 0, w), d3 = max(alpha - a_s - w, 0),
+         w = 2 deg (toml lift.stall_rounding_deg), r = 0.3 (toml lift.post_stall_slope_ratio). -->
+    <function name="aero/function/stall-d1-rad">
+      <max> <value> 0.0 </value>
+        <min> <value> 0.034906585 </value>
+          <difference> <property> aero/alpha-rad </property>
+            <difference> <property> aero/function/alpha-stall-rad </property> <value> 0.034906585 </value> </difference>
+          </difference>
+        </min>
+      </max>
+    </function>
+    <function name="aero/function/stall-d2-rad">
+      <max> <value> 0.0 </value>
+        <min> <value> 0.034906585 </value>
+          <difference> <property> aero/alpha-rad </property> <property> aero/function/alpha-stall-rad </property> </difference>
+        </min>
+      </max>
+    </function>
+    <function name="aero/function/stall-d3-rad">
+      <max> <value> 0.0 </value>
+        <difference>
+          <property> aero/alpha-rad </property>
+          <sum> <property> aero/function/alpha-stall-rad </property> <value> 0.034906585 </value> </sum>
+        </difference>
+      </max>
+    </function>
+    <function name="aero/function/stall-phi-rad">
+      <sum>
+        <min>
+          <property> aero/alpha-rad </property>
+          <difference> <property> aero/function/alpha-stall-rad </property> <value> 0.034906585 </value> </difference>
+        </min>
+        <property> aero/function/stall-d1-rad </property>
+        <product> <value> -14.32394488 </value>  <!-- -1/(2w) -->
+          <property> aero/function/stall-d1-rad </property> <property> aero/function/stall-d1-rad </property>
+        </product>
+        <product> <value> -4.297183463 </value>  <!-- -r/(2w) -->
+          <property> aero/function/stall-d2-rad </property> <property> aero/function/stall-d2-rad </property>
+        </product>
+        <product> <value> -0.3 </value> <property> aero/function/stall-d3-rad </property> </product>  <!-- -r -->
+      </sum>
+    </function>
+    <function name="aero/function/CL">
+      <description> total lift coefficient (used by lift and by the induced drag) </description>
+      <sum>
+        <value> 0.28 </value>  <!-- toml lift.CL0 -->
+        <product> <value> 4.84 </value> <property> aero/function/stall-phi-rad </property> </product>  <!-- toml lift.CL_alpha_per_rad -->
+        <product> <value> 1.5 </value> <property> aero/alphadot-rad_sec </property> <property> aero/ci2vel </property> </product>  <!-- toml lift.CL_alphadot_per_rad -->
+        <product> <value> 3.5 </value> <property> velocities/q-aero-rad_sec </property> <property> aero/ci2vel </property> </product>  <!-- toml lift.CL_q_per_rad -->
+        <product> <value> 0.38 </value> <property> fault/elevator-effectiveness </property> <property> fcs/elevator-pos-rad </property> </product>  <!-- toml lift.CL_de_per_rad -->
+      </sum>
+    </function>
+
+    <axis name="LIFT">
+      <function name="aero/force/lift">
+        <description> lift = qbar S CL </description>
+        <product> <property> aero/qbar-psf </property> <property> metrics/Sw-sqft </property> <property> aero/function/CL </property> </product>
+      </function>
+    </axis>
+
+    <axis name="DRAG">
+      <function name="aero/force/drag">
+        <description> drag = qbar S (CD0 + CDk CL^2) </description>
+        <product> <property> aero/qbar-psf </property> <property> metrics/Sw-sqft </property>
+          <sum>
+            <value> 0.020 </value>  <!-- toml drag.CD0 -->
+            <product> <value> 0.066 </value> <property> fault/cdk-scale </property>  <!-- toml drag.CDk -->
+              <property> aero/function/CL </property> <property> aero/function/CL </property>
+            </product>
+          </sum>
+        </product>
+      </function>
+    </axis>
+
+    <axis name="SIDE">
+      <function name="aero/force/side">
+        <description> side force: C182 CYb -0.393, CYp -0.075, CYr 0.214, CYdr 0.187 (bonanza.md S10) </description>
+        <product> <property> aero/qbar-psf </property> <property> metrics/Sw-sqft </property>
+          <sum>
+            <product> <value> -0.393 </value> <property> aero/beta-rad </property> </product>
+            <product> <value> -0.075 </value> <property> velocities/p-aero-rad_sec </property> <property> aero/bi2vel </property> </product>
+            <product> <value> 0.214 </value> <property> velocities/r-aero-rad_sec </property> <property> aero/bi2vel </property> </product>
+            <product> <value> 0.187 </value> <property> fcs/rudder-pos-rad </property> </product>
+          </sum>
+        </product>
+      </function>
+    </axis>
+
+    <axis name="ROLL">
+      <function name="aero/moment/roll">
+        <description> rolling moment: C182 Clb -0.0923, Clp -0.484, Clr 0.0798, Clda 0.15, Cldr -0.0147 (bonanza.md S10) </description>
+        <product> <property> aero/qbar-psf </property> <property> metrics/Sw-sqft </property> <property> metrics/bw-ft </property>
+          <sum>
+            <product> <value> -0.0923 </value> <property> aero/beta-rad </property> </product>
+            <product> <value> -0.484 </value> <property> velocities/p-aero-rad_sec </property> <property> aero/bi2vel </property> </product>
+            <product> <value> 0.0798 </value> <property> velocities/r-aero-rad_sec </property> <property> aero/bi2vel </property> </product>
+            <product> <value> 0.15 </value> <property> fcs/left-aileron-pos-rad </property> </product>
+            <product> <value> -0.0147 </value> <property> fcs/rudder-pos-rad </property> </product>
+          </sum>
+        </product>
+      </function>
+    </axis>
+
+    <axis name="PITCH">
+      <function name="aero/moment/pitch">
+        <description> pitching moment about the CG = qbar S c Cm </description>
+        <product> <property> aero/qbar-psf </property> <property> metrics/Sw-sqft </property> <property> metrics/cbarw-ft </property>
+          <sum>
+            <value> 0.04 </value>  <!-- toml pitch.Cm0 -->
+            <product> <value> -0.76 </value> <property> fault/cm-alpha-scale </property> <property> aero/alpha-rad </property> </product>  <!-- toml pitch.Cm_alpha_per_rad -->
+            <product> <value> -4.0 </value> <property> aero/alphadot-rad_sec </property> <property> aero/ci2vel </property> </product>  <!-- toml pitch.Cm_alphadot_per_rad -->
+            <product> <value> -10.2 </value> <property> fault/cm-q-scale </property> <property> velocities/q-aero-rad_sec </property> <property> aero/ci2vel </property> </product>  <!-- toml pitch.Cm_q_per_rad -->
+            <product> <value> -1.03 </value> <property> fault/elevator-effectiveness </property> <property> fcs/elevator-pos-rad </property> </product>  <!-- toml pitch.Cm_de_per_rad -->
+          </sum>
+        </product>
+      </function>
+    </axis>
+
+    <axis name="YAW">
+      <function name="aero/moment/yaw">
+        <description> yawing moment: C182 Cnb 0.0587, Cnp -0.0278, Cnr -0.0937, Cnda -0.0216, Cndr -0.0645 (bonanza.md S10) </description>
+        <product> <property> aero/qbar-psf </property> <property> metrics/Sw-sqft </property> <property> metrics/bw-ft </property>
+          <sum>
+            <product> <value> 0.0587 </value> <property> aero/beta-rad </property> </product>
+            <product> <value> -0.0278 </value> <property> velocities/p-aero-rad_sec </property> <property> aero/bi2vel </property> </product>
+            <product> <value> -0.0937 </value> <property> velocities/r-aero-rad_sec </property> <property> aero/bi2vel </property> </product>
+            <product> <value> -0.0216 </value> <property> fcs/left-aileron-pos-rad </property> </product>
+            <product> <value> -0.0645 </value> <property> fcs/rudder-pos-rad </property> </product>
+          </sum>
+        </product>
+      </function>
+    </axis>
+  </aerodynamics>
+
+  <external_reactions>
+    <!-- Thrust failure: adds (fault/thrust-scale - 1) x propeller thrust along the thrust
+         axis at the propeller, so the net thrust is scale x thrust. Evaluated after the
+         propulsion model in the same frame. -->
+    <force name="thrust-fault" frame="BODY">
+      <function>
+        <product>
+          <difference> <property> fault/thrust-scale </property> <value> 1.0 </value> </difference>
+          <property> propulsion/engine/thrust-lbs </property>
+        </product>
+      </function>
+      <location unit="IN"> <x> 20.0 </x> <y> 0.0 </y> <z> 40.0 </z> </location>
+      <direction> <x> 1.0 </x> <y> 0.0 </y> <z> 0.0 </z> </direction>
+    </force>
+  </external_reactions>
+</fdm_config>

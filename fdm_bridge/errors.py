@@ -1,0 +1,26 @@
+"""Typed exceptions of the bridge (they subclass the built-ins they refine)."""
+
+from controller.errors import TrimError
+
+
+class PlantError(RuntimeError):
+    """A plant could not do what was asked (a JSBSim call failed, a bad command or rate)."""
+
+
+class PlantTrimError(PlantError, TrimError):
+    """The plant has no steady flight at the requested condition (or its trim failed)."""
+
+
+class UnknownPropertyError(PlantError, KeyError):
+    """A JSBSim property that the aircraft does not define (JSBSim would silently create it)."""
+
+    def __str__(self) -> str:  # KeyError quotes its message; keep it a readable sentence
+        return str(self.args[0]) if self.args else ""
+
+
+class AircraftNotFoundError(PlantError, FileNotFoundError):
+    """The aircraft folder or its JSBSim definition does not exist."""
+
+
+class FaultError(ValueError):
+    """An unknown fault kind, or a fault value outside its allowed range."""
