@@ -135,7 +135,8 @@ class JSBSimPlant:
         known = jp.CATALOGUE.get(name)
         if known is not None and not known.writable:
             raise UnknownPropertyError(f"JSBSim property '{name}' is read-only for the bridge")
-        self._node(name).set_double_value(float(value))
+        self._node(name)  # existence check
+        self._fdm[name] = float(value)  # through FGFDMExec: C++ exceptions become Python ones
 
     def _set(self, prop: jp.JSBSimProperty, value: float) -> None:
         self.set_property(prop.name, value)
