@@ -50,7 +50,9 @@ T, V, GAMMA, Q, ALPHA, H = range(6)
 
 
 def test_is_a_plant():
-    assert isinstance(JSBSimPlant(), Plant)
+    plant = JSBSimPlant()
+    plant.trim(V0_FPS, H0_FT)
+    assert isinstance(plant, Plant)
 
 
 @pytest.mark.parametrize("V_fps, h_ft", [(181.23, 3000.0), (211.74, 5000.0), (200.0, 10000.0)])
