@@ -176,7 +176,9 @@
     <channel name="Engine">
       <!-- Automatic mixture: equivalence ratio held near best power at every altitude.
            JSBSim's piston model sets the equivalence ratio to 1.3 * mixture * p0 / p, so
-           full rich at 10,000 ft is 1.3/0.69 = 1.9, too rich to run. -->
+           full rich at 10,000 ft is 1.3/0.69 = 1.9, too rich to run. Here
+           mixture = 0.87 p / p0, an equivalence ratio of 1.3 x 0.87 = 1.13 (rich of
+           stoichiometric, a best-power setting; chosen, not optimised). -->
       <fcs_function name="fcs/auto-mixture-norm">
         <function>
           <min>
