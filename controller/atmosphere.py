@@ -1,6 +1,8 @@
 """ISA troposphere (ICAO Doc 7488 / U.S. Standard Atmosphere 1976) in English units.
 
 Valid from sea level to the tropopause (36,089 ft), which covers this aircraft's envelope.
+Altitudes are geometric (as JSBSim's ``position/h-sl-ft``); the standard's formulas are in
+geopotential altitude ``H = r h / (r + h)``, converted here.
 """
 
 from __future__ import annotations
@@ -14,12 +16,19 @@ LAPSE_R_PER_FT = 0.00356616  # 6.5 K/km in Rankine per foot
 GAS_CONSTANT_FTLBF_PER_SLUG_R = 1716.49  # 287.053 J/(kg K)
 G0_FPS2 = 32.174  # 9.80665 m/s^2
 TROPOPAUSE_FT = 36089.24  # 11 km
+EARTH_RADIUS_FT = 20855531.5  # 6,356.766 km, the 1976 standard's radius for geopotential
 _EXPONENT = G0_FPS2 / (GAS_CONSTANT_FTLBF_PER_SLUG_R * LAPSE_R_PER_FT)  # 5.2559
 
 
+def geopotential_ft(h_ft):
+    """Geopotential altitude (ft) of the geometric altitude ``h_ft``."""
+    h = np.asarray(h_ft, dtype=float)
+    return EARTH_RADIUS_FT * h / (EARTH_RADIUS_FT + h)
+
+
 def temperature_R(h_ft):
-    """ISA temperature (Rankine) at geopotential altitude ``h_ft`` (troposphere)."""
-    return T0_R - LAPSE_R_PER_FT * np.asarray(h_ft, dtype=float)
+    """ISA temperature (Rankine) at geometric altitude ``h_ft`` (troposphere)."""
+    return T0_R - LAPSE_R_PER_FT * geopotential_ft(h_ft)
 
 
 def density_ratio(h_ft):

@@ -14,7 +14,7 @@ from scipy.optimize import root
 
 from .atmosphere import density_slugft3
 from .errors import TrimError
-from .model import derivatives, power_available_ftlbfps
+from .model import cl_max, derivatives, power_available_ftlbfps
 from .params import ModelParams
 from .vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 
@@ -100,7 +100,10 @@ def solve_level_trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float
         if not np.all(np.isfinite(r)) or np.max(np.abs(r)) < RESIDUAL_TOL * 1e-2:
             break
         jac = np.column_stack([(residual(z + dz) - residual(z - dz)) / (2 * s) for s, dz in zip(steps, np.diag(steps))])
-        z = z - np.linalg.solve(jac, r)
+        try:
+            z = z - np.linalg.solve(jac, r)
+        except np.linalg.LinAlgError:  # flat lift curve at the stall: no Newton step exists
+            break
         nfev += 7
     x0, u0 = _unpack(z, V_fps, gamma_rad)
     return z, derivatives(x0, u0, p, h_ft), int(nfev), str(sol.message)
@@ -131,7 +134,9 @@ def trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float = 0.0) -> O
         raise TrimError(f"{where}: needs finite values and V > 0")
     z, res, nfev, message = solve_level_trim(V_fps, h_ft, p, gamma_rad)
     if not np.all(np.isfinite(res)) or np.max(np.abs(res)) > RESIDUAL_TOL:
-        raise TrimError(f"{where}: no solution (residual {np.max(np.abs(res)):.2e}, {message})")
+        cl_needed = p.W_lbf * np.cos(gamma_rad) / (0.5 * density_slugft3(h_ft) * V_fps**2 * p.S_ft2)
+        hint = f"; lift coefficient {cl_needed:.2f} needed, CLmax {cl_max(p):.2f}: below the stall speed" if cl_needed > cl_max(p) else ""
+        raise TrimError(f"{where}: no solution (residual {np.max(np.abs(res)):.2e}, {message}){hint}")
     alpha, throttle, de = z
     if not 0.0 <= throttle <= 1.0:
         raise TrimError(f"{where}: needs throttle {throttle:.3f}, outside 0..1 (beyond the power available)")

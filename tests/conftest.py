@@ -1,0 +1,24 @@
+"""Shared fixtures: the shipped aircraft's parameters and its design (built once)."""
+
+from __future__ import annotations
+
+import pytest
+
+from controller.config import load_design_config
+from controller.design import run_design
+from controller.params import load_params
+
+
+@pytest.fixture(scope="session")
+def params():
+    return load_params()
+
+
+@pytest.fixture(scope="session")
+def design_config():
+    return load_design_config()
+
+
+@pytest.fixture(scope="session")
+def design(params, design_config):
+    return run_design(params, design_config)
