@@ -226,3 +226,12 @@ def run_design(p: ModelParams, cfg: DesignConfig) -> Design:
     Fm = ideal_model(models, p.g_fps2, cfg.ideal_model.zeta_phugoid, cfg.ideal_model.zeta_short_period)
     points = [design_point(lm, Fm, cfg, "OP") for lm in models]
     return Design(points=points, Fm=Fm, regions=regions, config=cfg, params=p)
+
+
+def design_at(design: Design, V_fps: float, h_ft: float) -> PointDesign:
+    """PI-LQR designed at an arbitrary condition with the schedule's ideal model and weights.
+
+    Raises TrimError when the assumed model has no level trim there.
+    """
+    lm = linearize(trim(V_fps, h_ft, design.params), design.params)
+    return design_point(lm, design.Fm, design.config, design.regions.classify(V_fps, h_ft))
