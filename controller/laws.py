@@ -2,11 +2,11 @@
 
 Every law is a PI law on the augmented state ``xa = [x - xc, xi]`` (eqs 81-83, 108):
 
-    u = uc + f_B(x - xc, a) + f_I(xi, a),      xi(k+1) = xi(k) + dt (y - yc)
+    u = uc + f(x - xc, xi, a),      xi(k+1) = xi(k) + dt (y - yc)
 
 with ``(xc, uc)`` from a command state generator (``controller.setpoint``), ``a = [V, h]``
-the scheduling variables, and ``f_B, f_I`` the feedback and integral maps: ``-CB x~`` and
-``-CI xi`` for the LQR laws, the initialised networks for the PINN. Throttle is saturated to
+the scheduling variables, and ``f`` the action map: ``-CB x~ - CI xi`` for the LQR laws,
+the initialised action network (feedback plus integral networks) for the PINN. Throttle is saturated to
 0..1 and the elevator to its travel; the integral states are frozen (conditional
 integration) while a saturated control would be driven further into its limit by them,
 so they do not wind up.
@@ -19,6 +19,7 @@ from typing import Callable, Protocol
 import numpy as np
 
 from .design import Design, PointDesign, design_at
+from .pinn import PinnNetworks, initialise_networks
 from .schedule import GainSchedule
 from .setpoint import LinearSetPoint, TrimSetPoint
 from .vectors import IELEVATOR, ITHROTTLE, IV, N_CONTROL, N_OUTPUT, OUTPUT_STATE_INDEX
@@ -41,7 +42,7 @@ class ControlLaw(Protocol):
 
 
 class PILaw:
-    """PI law with pluggable feedback and integral maps (see module docstring).
+    """PI law with a pluggable action map (see module docstring).
 
     Parameters
     ----------
@@ -49,18 +50,18 @@ class PILaw:
         Law name for logs.
     set_point : callable
         ``(yc, h_ft) -> (xc, uc)``.
-    feedback, integral : callable
-        ``(x_tilde, a) -> u_fb`` and ``(xi, a) -> u_int``.
+    action : callable
+        ``(x_tilde, xi, a) -> u_tilde``, the control deviation from ``uc``.
     u_min, u_max : array_like
         Control limits ``[throttle, elevator_rad]``.
     dt_s : float
         Control step.
     """
 
-    def __init__(self, name: str, set_point, feedback: Callable, integral: Callable, u_min, u_max, dt_s: float):
+    def __init__(self, name: str, set_point, action: Callable, u_min, u_max, dt_s: float):
         self.name = name
         self.set_point = set_point
-        self.feedback, self.integral = feedback, integral
+        self.action = action
         self.u_min, self.u_max = np.asarray(u_min, float), np.asarray(u_max, float)
         self.dt_s = dt_s
         self.xi = np.zeros(N_OUTPUT)
@@ -76,13 +77,13 @@ class PILaw:
         xc, uc = self.set_point(yc, h_ft)
         a = np.array([x[IV], h_ft])
         x_tilde = x - xc
-        u_int = self.integral(self.xi, a)
-        u_raw = uc + self.feedback(x_tilde, a) + u_int
+        u_tilde = self.action(x_tilde, self.xi, a)
+        u_raw = uc + u_tilde
         u = np.clip(u_raw, self.u_min, self.u_max)
         xi_next = self.xi + self.dt_s * (x[list(OUTPUT_STATE_INDEX)] - yc)
-        push = self.integral(xi_next, a) - u_int
+        push = self.action(x_tilde, xi_next, a) - u_tilde
         winding = ((u_raw > self.u_max) & (push > 0)) | ((u_raw < self.u_min) & (push < 0))
-        self.last = {"xc": xc, "uc": uc, "xi": self.xi.copy(), "u_raw": u_raw, "a": a}
+        self.last = {"xc": xc, "uc": uc, "x_tilde": x_tilde, "xi": self.xi.copy(), "u_raw": u_raw, "a": a}
         if not winding.any():
             self.xi = xi_next
         return u
@@ -96,14 +97,24 @@ def _limits(design: Design):
     return u_min, u_max
 
 
-def lqr_law(design: Design, V_fps: float, h_ft: float, dt_s: float) -> tuple[PILaw, PointDesign]:
-    """Fixed-gain PI-LQR designed at the initial condition (Fig. 10)."""
+def lqr_law(
+    design: Design, V_fps: float, h_ft: float, dt_s: float, set_point: str = "trim"
+) -> tuple[PILaw, PointDesign]:
+    """Fixed-gain PI-LQR designed at the initial condition.
+
+    ``set_point="linear"`` is Fig. 10 exactly (``u = u0 + CF dyc - CB dx - CI xi``, the set
+    point of the linear model, eq 86); ``"trim"`` (default) takes the set point from the
+    assumed model's trim at the command, as the scheduled and network laws do, so that the
+    laws differ only in their gains.
+    """
     point = design_at(design, V_fps, h_ft)
+    generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimSetPoint(design.params)}
+    if set_point not in generators:
+        raise ValueError(f"unknown set point '{set_point}'; allowed: {', '.join(generators)}")
     law = PILaw(
         "lqr",
-        LinearSetPoint(point.linear),
-        lambda xt, a: -point.CB @ xt,
-        lambda xi, a: -point.CI @ xi,
+        generators[set_point](),
+        lambda xt, xi, a: -point.CB @ xt - point.CI @ xi,
         *_limits(design),
         dt_s,
     )
@@ -114,13 +125,17 @@ def scheduled_law(design: Design, dt_s: float) -> PILaw:
     """Gain-scheduled PI-LQR: gains interpolated in (V, h) (``controller.schedule``)."""
     schedule = GainSchedule(design)
 
-    def feedback(xt, a):
-        return -schedule(*a)[0] @ xt
+    def action(xt, xi, a):
+        cb, ci = schedule(*a)
+        return -cb @ xt - ci @ xi
 
-    def integral(xi, a):
-        return -schedule(*a)[1] @ xi
+    return PILaw("scheduled", TrimSetPoint(design.params), action, *_limits(design), dt_s)
 
-    return PILaw("scheduled", TrimSetPoint(design.params), feedback, integral, *_limits(design), dt_s)
+
+def pinn_law(design: Design, dt_s: float, networks: PinnNetworks | None = None) -> PILaw:
+    """PINN (Fig. 11): command state generator, feedback and integral networks, no adaptation."""
+    nets = networks if networks is not None else initialise_networks(design)
+    return PILaw("pinn", TrimSetPoint(design.params), nets.action_parts, *_limits(design), dt_s)
 
 
 def build_law(name: str, design: Design, V_fps: float, h_ft: float, dt_s: float) -> ControlLaw:
@@ -129,4 +144,6 @@ def build_law(name: str, design: Design, V_fps: float, h_ft: float, dt_s: float)
         return lqr_law(design, V_fps, h_ft, dt_s)[0]
     if name == "scheduled":
         return scheduled_law(design, dt_s)
+    if name == "pinn":
+        return pinn_law(design, dt_s)
     raise ValueError(f"unknown law '{name}'; allowed: {', '.join(LAW_NAMES)}")

@@ -1,0 +1,133 @@
+"""Sigmoidal networks of the controller, mirrored and combinable (thesis eqs 50-71, 121-137).
+
+A network maps deviation inputs ``p`` (state deviations, integral states or the augmented
+state, divided by their typical amplitudes) and scheduling inputs ``a`` (normalised V and h)
+to outputs through one hidden layer:
+
+    z(p, a) = V [ s(Wp p + Wa a + d) - s(Wa a + d) ],      s(n) = (e^n - 1)/(e^n + 1) = tanh(n/2)
+
+The subtraction is the mirror image of Figs 12-13: the output is exactly zero at zero
+deviation for every flight condition, not only at the design points, and the output bias
+cancels. Several scalar networks with their own hidden nodes combine into one vector-output
+network by stacking their hidden layers (block rows of the input weights, block columns of
+the output weights, eqs 122-137): no output changes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Typical flown amplitudes of the deviation inputs (method.md section 8), used to normalise
+#: them: [V ft/s, gamma rad, q rad/s, theta rad] and the integrals [V ft s, gamma rad s].
+STATE_SCALE = np.array([10.0, 0.05, 0.05, 0.05])
+INTEGRAL_SCALE = np.array([20.0, 0.2])
+AUGMENTED_SCALE = np.concatenate([STATE_SCALE, INTEGRAL_SCALE])
+
+
+def sigmoid(n):
+    """``s(n) = (e^n - 1)/(e^n + 1) = tanh(n/2)`` (thesis eq 50), bounded in (-1, 1)."""
+    return np.tanh(0.5 * n)
+
+
+def sigmoid_slope(n):
+    """``s'(n) = (1 - s(n)^2) / 2``."""
+    return 0.5 * (1.0 - np.tanh(0.5 * n) ** 2)
+
+
+@dataclass(frozen=True)
+class ScheduleNormaliser:
+    """Maps ``a = [V_fps, h_ft]`` to centred, unit-scale scheduling inputs."""
+
+    offset: np.ndarray
+    scale: np.ndarray
+
+    @classmethod
+    def from_points(cls, points_fps_ft: np.ndarray) -> "ScheduleNormaliser":
+        """Centre on the design points' mid-range, scale by their half-range."""
+        lo, hi = points_fps_ft.min(axis=0), points_fps_ft.max(axis=0)
+        return cls(offset=0.5 * (lo + hi), scale=0.5 * (hi - lo))
+
+    def __call__(self, a) -> np.ndarray:
+        return (np.asarray(a, float) - self.offset) / self.scale
+
+
+@dataclass
+class MirroredNetwork:
+    """Mirrored sigmoidal network ``z(p, a)`` with physical-unit deviation inputs.
+
+    Attributes
+    ----------
+    Wp : ndarray, shape (H, e)
+        Input-to-node weights of the (normalised) deviation inputs.
+    Wa : ndarray, shape (H, 2)
+        Input-to-node weights of the normalised scheduling inputs.
+    d : ndarray, shape (H,)
+        Node biases.
+    V : ndarray, shape (m, H)
+        Output weights.
+    p_scale : ndarray, shape (e,)
+        Typical amplitude of each deviation input (physical units per unit input).
+    schedule : ScheduleNormaliser
+        Normalisation of ``a``.
+    """
+
+    Wp: np.ndarray
+    Wa: np.ndarray
+    d: np.ndarray
+    V: np.ndarray
+    p_scale: np.ndarray
+    schedule: ScheduleNormaliser
+
+    def node_inputs(self, p, a):
+        """``(n, n0)``: node inputs at the deviation and at zero deviation."""
+        n0 = self.Wa @ self.schedule(a) + self.d
+        return n0 + self.Wp @ (np.asarray(p, float) / self.p_scale), n0
+
+    def __call__(self, p, a) -> np.ndarray:
+        """Outputs ``z(p, a)`` (exactly zero at ``p = 0``)."""
+        n, n0 = self.node_inputs(p, a)
+        return self.V @ (sigmoid(n) - sigmoid(n0))
+
+    def jacobian(self, p, a) -> np.ndarray:
+        """``dz/dp`` in physical units, shape (m, e)."""
+        n, _ = self.node_inputs(p, a)
+        return (self.V * sigmoid_slope(n)) @ self.Wp / self.p_scale
+
+    @property
+    def n_nodes(self) -> int:
+        return self.Wp.shape[0]
+
+
+def combine(parts, n_inputs: int, n_outputs: int, p_scale: np.ndarray) -> MirroredNetwork:
+    """Stack networks into one vector-output network (eqs 122-137, Figs 18-19).
+
+    Parameters
+    ----------
+    parts : sequence of (MirroredNetwork, input_index, output_index)
+        Each part reads the combined deviation inputs ``input_index`` and adds its outputs
+        to the combined outputs ``output_index``. All parts share one schedule normaliser.
+    n_inputs, n_outputs : int
+        Size of the combined deviation input and output.
+    p_scale : ndarray, shape (n_inputs,)
+        Typical amplitudes of the combined inputs; each part's must agree with it.
+    """
+    Wp_rows, Wa_rows, d_parts, V_cols = [], [], [], []
+    schedule = parts[0][0].schedule
+    for net, in_idx, out_idx in parts:
+        in_idx, out_idx = list(in_idx), list(out_idx)
+        if not np.allclose(p_scale[in_idx], net.p_scale) or net.schedule is not schedule:
+            raise ValueError("parts must share input scaling and schedule normalisation")
+        wp = np.zeros((net.n_nodes, n_inputs))
+        wp[:, in_idx] = net.Wp
+        v = np.zeros((n_outputs, net.n_nodes))
+        v[out_idx, :] = net.V
+        Wp_rows.append(wp)
+        Wa_rows.append(net.Wa)
+        d_parts.append(net.d)
+        V_cols.append(v)
+    return MirroredNetwork(
+        Wp=np.vstack(Wp_rows), Wa=np.vstack(Wa_rows), d=np.concatenate(d_parts), V=np.hstack(V_cols),
+        p_scale=np.asarray(p_scale, float), schedule=schedule,
+    )
