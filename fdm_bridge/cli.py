@@ -1,4 +1,4 @@
-"""The ``acfc`` command line (interfaces.md): ``acfc design`` and the commands built on it.
+"""The ``acfc`` command line (interfaces.md): ``acfc design``, ``run``, ``compare`` and the commands built on it.
 
 Exit codes: 0 success, 2 bad input (one line on stderr naming the file, the key and what is
 allowed), 1 internal error.
@@ -47,6 +47,67 @@ def _cmd_design(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+#: Columns of the table printed by ``acfc run`` and ``acfc compare``.
+_TABLE_COLUMNS = (
+    "law", "completed", "end_time_s", "cost_total", "V_overshoot_pct", "gamma_overshoot_pct",
+    "V_settling_s", "gamma_settling_s", "V_sse_fps", "gamma_sse_deg", "min_V_fps", "max_alpha_deg", "stalled",
+)
+
+
+def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
+    """Check the options and the scenario (before any output), then build the design."""
+    from controller.config import load_design_config
+    from controller.design import run_design
+    from controller.laws import LAW_NAMES
+    from controller.params import load_params
+
+    from .flights import check_choice
+    from .scenario import PLANT_KINDS, load_scenario
+
+    for law in laws:
+        check_choice("--law", law, LAW_NAMES)
+    if args.plant is not None:
+        check_choice("--plant", args.plant, PLANT_KINDS)
+    params = load_params()
+    scenario = load_scenario(args.scenario, params)
+    return scenario, args.plant or scenario.plant.kind, run_design(params, load_design_config())
+
+
+def _print_table(table, folder: Path) -> None:
+    import pandas as pd
+
+    shown = pd.DataFrame(table)[list(_TABLE_COLUMNS)].astype(object).fillna(float("nan"))
+    print(shown.to_string(index=False, na_rep="-", float_format=lambda v: f"{v:.3f}"))
+    for _, row in pd.DataFrame(table).iterrows():
+        if row["reason"]:
+            print(f"{row['law']}: stopped: {row['reason']}")
+    print(f"wrote {folder}")
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from controller.laws import LAW_NAMES
+
+    from .flights import run_one
+
+    scenario, plant, design = _load_flight_inputs(args, [args.law] if args.law else [])
+    law = args.law or (scenario.law.kind if scenario.law is not None else LAW_NAMES[0])
+    summary = run_one(scenario, law, plant, design, Path(args.out))
+    _print_table([summary], Path(args.out) / scenario.name)
+    return EXIT_OK
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from controller.laws import LAW_NAMES
+
+    from .flights import compare
+
+    laws = [s.strip() for s in args.laws.split(",")] if args.laws else list(LAW_NAMES)
+    scenario, plant, design = _load_flight_inputs(args, laws)
+    table = compare(scenario, laws, plant, design, Path(args.out))
+    _print_table(table.to_dict("records"), Path(args.out) / scenario.name)
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Argument parser of ``acfc``."""
     parser = argparse.ArgumentParser(prog="acfc", description="Adaptive critic flight control of a Bonanza")
@@ -55,6 +116,18 @@ def build_parser() -> argparse.ArgumentParser:
     design.add_argument("--aircraft", default="bonanza", help="folder under aircraft/ (default bonanza)")
     design.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
     design.set_defaults(func=_cmd_design)
+    run = sub.add_parser("run", help="fly a scenario file with one law")
+    run.add_argument("scenario", help="scenario file (TOML)")
+    run.add_argument("--law", help="control law (default: the file's [law] kind, else lqr)")
+    run.add_argument("--plant", help="jsbsim or model (default: the file's [plant] kind, else jsbsim)")
+    run.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
+    run.set_defaults(func=_cmd_run)
+    comp = sub.add_parser("compare", help="fly a scenario file with several laws and compare them")
+    comp.add_argument("scenario", help="scenario file (TOML)")
+    comp.add_argument("--laws", help="comma-separated laws (default: every law)")
+    comp.add_argument("--plant", help="jsbsim or model (default: the file's [plant] kind, else jsbsim)")
+    comp.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
+    comp.set_defaults(func=_cmd_compare)
     return parser
 
 

@@ -1,0 +1,57 @@
+"""Flight logs, run summaries and comparison tables on disk, each written atomically.
+
+A file is written to a temporary name in its destination folder and renamed into place
+(``os.replace``, atomic on POSIX and Windows), so a crash never leaves a half-written log or
+a summary that does not match its log.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+from .metrics import SUMMARY_KEYS
+
+
+def atomic_write_text(path: Path, text: str) -> Path:
+    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def run_stem(law: str, plant: str) -> str:
+    """``<law>-<plant>``: the file stem of a run's log and summary (interfaces.md)."""
+    return f"{law}-{plant}"
+
+
+def write_log(log: pd.DataFrame, path: Path) -> Path:
+    """Write a flight log as CSV (full float precision, one row per control step)."""
+    return atomic_write_text(path, log.to_csv(index=False, float_format="%.9g", lineterminator="\n"))
+
+
+def write_summary(summary: dict, path: Path) -> Path:
+    """Write a run summary as JSON (the required keys first, in the contract's order)."""
+    ordered = {k: summary[k] for k in SUMMARY_KEYS} | {k: v for k, v in summary.items() if k not in SUMMARY_KEYS}
+    return atomic_write_text(path, json.dumps(ordered, indent=2, allow_nan=False) + "\n")
+
+
+def write_comparison(summaries: list[dict], path: Path) -> pd.DataFrame:
+    """Write ``comparison.csv``: one row per law, the summary keys as columns."""
+    table = pd.DataFrame(summaries)
+    keys = [*SUMMARY_KEYS, *(c for c in table.columns if c not in SUMMARY_KEYS)]
+    table = table[keys]
+    atomic_write_text(path, table.to_csv(index=False, float_format="%.9g", lineterminator="\n"))
+    return table
