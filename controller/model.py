@@ -40,16 +40,19 @@ def stall_shape_rad(alpha_rad, p: ModelParams):
     ``-r`` beyond (``r`` the post-stall slope ratio). The curve is continuously
     differentiable, so trim and linearisation near the stall stay well posed.
     """
-    a = np.asarray(alpha_rad, dtype=float)
+    a = np.asarray(alpha_rad)
+    branch = np.real(a)  # branches chosen on the real part, so complex-step derivatives are exact
     w, r = p.stall_rounding_rad, p.post_stall_slope_ratio
     a1, a_s = p.alpha_stall_rad - w, p.alpha_stall_rad
+    if np.all(branch <= a1):  # the linear range: most calls, so return early
+        return a
     peak = a_s - 0.5 * w
     d1 = a - a1
     pre = a1 + d1 - d1**2 / (2.0 * w)
     d2 = a - a_s
     rounding = peak - r * d2**2 / (2.0 * w)
     post = peak - r * w / 2.0 - r * (d2 - w)
-    return np.where(a <= a1, a, np.where(a <= a_s, pre, np.where(d2 <= w, rounding, post)))
+    return np.where(branch <= a1, a, np.where(branch <= a_s, pre, np.where(np.real(d2) <= w, rounding, post)))
 
 
 def lift_static(alpha_rad, p: ModelParams):
@@ -75,13 +78,14 @@ def power_available_ftlbfps(h_ft, throttle_norm, p: ModelParams):
 def thrust_lbf(V_fps, h_ft, throttle_norm, p: ModelParams):
     """Propeller thrust (lbf) from engine power, efficiency and a static-thrust cap.
 
-    ``T = eta P / sqrt(V^2 + V_s^2)`` with ``V_s = eta P / T_static``: this is ``eta P / V``
-    (constant-speed propeller at constant efficiency) at flight speeds and the static thrust
-    at ``V = 0``, joined smoothly (bonanza.md s9). Multiplied by ``thrust_scale`` (fault).
+    ``T = eta P / (V^4 + V0^4)^(1/4)`` with ``V0 = eta P_SL / T_static``: ``eta P / V``
+    (a constant-speed propeller at constant efficiency) at flight speeds, within 2 % above
+    1.6 V0 = 180 ft/s, and the static thrust at ``V = 0`` and full sea-level power
+    (bonanza.md s9). Linear in throttle. Multiplied by ``thrust_scale`` (fault).
     """
     eta_p = p.prop_efficiency * power_available_ftlbfps(h_ft, throttle_norm, p)
-    v_s = eta_p / p.static_thrust_lbf
-    return p.thrust_scale * eta_p / np.sqrt(V_fps**2 + v_s**2)
+    v0 = p.prop_efficiency * p.power_sl_ftlbfps / p.static_thrust_lbf
+    return p.thrust_scale * eta_p / (V_fps**4 + v0**4) ** 0.25
 
 
 def derivatives(x, u, p: ModelParams, h_ft: float) -> np.ndarray:
@@ -102,6 +106,11 @@ def derivatives(x, u, p: ModelParams, h_ft: float) -> np.ndarray:
     -------
     ndarray, shape (4,)
         ``[dV/dt (ft/s^2), dgamma/dt (rad/s), dq/dt (rad/s^2), dtheta/dt (rad/s)]``.
+
+    Notes
+    -----
+    Also evaluates columns of inputs at once (``x`` of shape (4, n), ``u`` of (2, n) ->
+    (4, n)) and complex inputs (complex-step differentiation).
     """
     V, gamma, q, theta = x[IV], x[IGAMMA], x[IQ], x[ITHETA]
     throttle, de = u[ITHROTTLE], u[IELEVATOR]
@@ -128,9 +137,9 @@ def derivatives(x, u, p: ModelParams, h_ft: float) -> np.ndarray:
         + p.elevator_effectiveness * p.Cm_de * de
     )
     q_dot = qbar_S * p.c_ft * cm / p.Iyy_slugft2
-    xdot = np.empty(N_STATE)
-    xdot[IV], xdot[IGAMMA], xdot[IQ], xdot[ITHETA] = V_dot, gamma_dot, q_dot, q
-    return xdot
+    rows = [None] * N_STATE
+    rows[IV], rows[IGAMMA], rows[IQ], rows[ITHETA] = V_dot, gamma_dot, q_dot, q + 0.0 * V_dot
+    return np.array(rows)
 
 
 def altitude_rate_fps(x) -> float:

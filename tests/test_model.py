@@ -36,11 +36,12 @@ def test_elevator_moment_sign_and_size(params):
 
 
 def test_thrust_worked_by_hand(params):
-    # Full throttle at sea level: eta P = 0.8 * 285 * 550 = 125,400 ft lbf/s, V_s = 125400/1100 = 114 ft/s
-    # T(200) = 125400 / sqrt(200^2 + 114^2) = 544.72 lbf
-    assert thrust_lbf(200.0, 0.0, 1.0, params) == pytest.approx(544.72, rel=1e-4)
-    # static thrust is the cap
+    # Full throttle at sea level: eta P = 0.8 * 285 * 550 = 125,400 ft lbf/s, V0 = 125400/1100 = 114 ft/s
+    # T(200) = 125400 / (200^4 + 114^4)^(1/4) = 125400 / 205.08 = 611.47 lbf
+    assert thrust_lbf(200.0, 0.0, 1.0, params) == pytest.approx(611.47, rel=1e-4)
+    # static thrust is the cap, and thrust is linear in throttle
     assert thrust_lbf(0.0, 0.0, 1.0, params) == pytest.approx(1100.0)
+    assert thrust_lbf(150.0, 2000.0, 0.3, params) == pytest.approx(0.3 * thrust_lbf(150.0, 2000.0, 1.0, params))
     # Gagg-Ferrar lapse at 3,000 ft: sigma = 0.91512, (sigma - 0.117)/0.883 = 0.90388
     ratio = thrust_lbf(300.0, 3000.0, 1.0, params) / thrust_lbf(300.0, 0.0, 0.90388, params)
     assert ratio == pytest.approx(1.0, rel=1e-4)
