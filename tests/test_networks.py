@@ -50,14 +50,16 @@ def test_outputs_are_exactly_zero_at_zero_deviation_across_the_envelope(design, 
 
 
 def test_networks_stay_near_linear_over_flown_deviations(design, nets):
+    # Each output is compared with its linear value relative to sum_k |K_jk x_k|, the size of
+    # its terms: a sum such as CB x~ can cancel to ~0 for one deviation, where a relative
+    # error says nothing about linearity (at 284 ft/s, 0 ft the elevator row cancels to 1e-4).
     xa = np.concatenate([DEVIATION, INTEGRALS])
     for pt in design.points:
         a = (pt.linear.op.V_fps, pt.linear.op.h_ft)
         fb = nets.action_parts(DEVIATION, np.zeros(2), a)
-        assert np.all(np.abs(fb - (-pt.CB @ DEVIATION)) <= 0.02 * np.abs(pt.CB @ DEVIATION))
+        assert np.all(np.abs(fb - (-pt.CB @ DEVIATION)) <= 0.02 * (np.abs(pt.CB) @ DEVIATION))
         it = nets.action_parts(np.zeros(4), INTEGRALS, a)
-        assert np.all(np.abs(it - (-pt.CI @ INTEGRALS)) <= 0.02 * np.abs(pt.CI @ INTEGRALS))
-        # critic: component j relative to sum_k |Pa_jk xa_k|; Pa xa itself can cancel to ~0
+        assert np.all(np.abs(it - (-pt.CI @ INTEGRALS)) <= 0.02 * (np.abs(pt.CI) @ INTEGRALS))
         lam = nets.critic(xa, a)
         assert np.all(np.abs(lam - pt.Pa @ xa) <= 0.02 * (np.abs(pt.Pa) @ np.abs(xa)))
 
