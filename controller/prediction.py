@@ -28,6 +28,7 @@ class AssumedModelPrediction:
         n, m = N_AUGMENTED, N_CONTROL
         # perturbation directions of [x, xi, u] for the complex step: identity, plus a nominal column
         self._dirs = np.hstack([np.eye(n + m), np.zeros((n + m, 1))])
+        self._control_dirs = self._dirs[:, n:]  # the two control directions and the nominal
 
     def _rates(self, z, u, yc, h_ft):
         x = z[:N_STATE]
@@ -62,6 +63,15 @@ class AssumedModelPrediction:
         return nominal[:N_STATE], nominal[N_STATE:], jac[:, :n], jac[:, n:]
 
 
+    def step_with_control_jacobian(self, x, xi, u, yc, h_ft: float):
+        """Prediction and ``Gam`` only (3 columns instead of 9: the Newton iterates' need)."""
+        n = N_AUGMENTED
+        cols = np.concatenate([x, xi, u])[:, None] + 1j * _COMPLEX_STEP * self._control_dirs
+        z_next = self._rk4(cols[:n], cols[n:], np.asarray(yc, float), h_ft)
+        nominal = z_next[:, -1].real
+        return nominal[:N_STATE], nominal[N_STATE:], z_next[:, :-1].imag / _COMPLEX_STEP
+
+
 class LinearPrediction:
     """``xa(k+1) = Phi xa + Gam u~`` of a discrete design (for the fixed-point test and as a
     reference); ``x`` and ``u`` are then deviations from the set point."""
@@ -76,5 +86,9 @@ class LinearPrediction:
     def step_with_jacobians(self, x, xi, u, yc, h_ft: float):
         xn, xin = self.step(x, xi, u, yc, h_ft)
         return xn, xin, self.Phi, self.Gam
+
+    def step_with_control_jacobian(self, x, xi, u, yc, h_ft: float):
+        xn, xin = self.step(x, xi, u, yc, h_ft)
+        return xn, xin, self.Gam
 
 

@@ -1,0 +1,91 @@
+"""DHP online step: fixed point on the linear model, Newton target, bounded weights."""
+
+import numpy as np
+import pytest
+from scipy.optimize import fsolve
+
+from controller.dhp import DHPAdapter, DHPConfig
+from controller.pinn import initialise_networks
+from controller.prediction import AssumedModelPrediction, LinearPrediction
+from controller.schedule import MatrixSchedule
+
+
+def _adapter(design, prediction, config=DHPConfig()):
+    nets = initialise_networks(design)
+    return nets, DHPAdapter(
+        nets, prediction, MatrixSchedule(design, ("Qa", "Ma", "Ra")), 1.0,
+        MatrixSchedule(design, ("CB", "CI", "Pa")), config,
+    )
+
+
+@pytest.mark.parametrize("index", [0, 17, 36])
+def test_fixed_point_on_the_linear_model(design, index):
+    pt = design.points[index]
+    a = (pt.linear.op.V_fps, pt.linear.op.h_ft)
+    nets, dhp = _adapter(design, LinearPrediction(pt.Aa, pt.Ba))
+    before = (nets.action.V.copy(), nets.action.Wp.copy(), nets.critic.V.copy(), nets.critic.Wp.copy())
+    xa = 1e-4 * np.array([3.0, 0.035, 0.05, 0.05, 6.0, 0.05])  # small: the networks are linear there
+    u0 = nets.action(xa, a)
+    uD, xa_next, Phi, Gam, g0, g = dhp.action_target(
+        xa, u0, xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a, pt.Ma, pt.Ra
+    )
+    assert np.linalg.norm(uD - u0) <= 1e-6 * np.linalg.norm(u0)
+    assert np.allclose(uD, -pt.gains @ xa, rtol=1e-6)
+    dhp.step(xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a, saturated=False)
+    assert dhp.diagnostics["critic_target_gap"] <= 1e-6 * np.linalg.norm(pt.Pa @ xa)
+    assert not dhp.diagnostics["action_updated"] and not dhp.diagnostics["critic_updated"]
+    after = (nets.action.V, nets.action.Wp, nets.critic.V, nets.critic.Wp)
+    assert all(np.array_equal(b, c) for b, c in zip(before, after))
+
+
+def test_newton_target_matches_fsolve_reference(design, params):
+    pt = design.points[36]  # 211.74 ft/s, 5,000 ft
+    op = pt.linear.op
+    a = (op.V_fps, op.h_ft)
+    nets, dhp = _adapter(design, AssumedModelPrediction(params, 0.05))
+    x = op.x0 + np.array([4.0, 0.03, 0.04, 0.06])
+    xi = np.array([5.0, 0.04])
+    xa = np.concatenate([x - op.x0, xi])
+    u0 = nets.action(xa, a)
+    yc = op.x0[:2]
+    uD, *_ = dhp.action_target(xa, u0, x, xi, op.x0, op.u0, yc, op.h_ft, a, pt.Ma, pt.Ra)
+
+    def g(u):
+        xn, xin = dhp.prediction.step(x, xi, op.u0 + u, yc, op.h_ft)
+        _, _, _, Gam = dhp.prediction.step_with_jacobians(x, xi, op.u0 + u, yc, op.h_ft)
+        return pt.Ma.T @ xa + pt.Ra @ u + Gam.T @ nets.critic(np.concatenate([xn - op.x0, xin]), a)
+
+    reference = fsolve(g, u0, xtol=1e-13)
+    # Newton drops d(Gam)/du~ in its step but checks the full g: it lands on fsolve's root
+    assert np.allclose(uD, reference, rtol=1e-4, atol=1e-9)
+    assert np.linalg.norm(g(uD)) < 1e-3 * np.linalg.norm(g(u0))
+
+
+def test_weights_stay_within_their_bound(design, params):
+    pt = design.points[36]
+    op = pt.linear.op
+    a = (op.V_fps, op.h_ft)
+    cfg = DHPConfig(action_step_init=1e-2, action_step_max=1e-1, critic_step_init=1e-2, critic_step_max=1e-1, bound=0.01)
+    nets, dhp = _adapter(design, AssumedModelPrediction(params, 0.05), cfg)
+    rng = np.random.default_rng(0)
+    with np.errstate(all="raise"):
+        for _ in range(200):
+            x = op.x0 + rng.normal(size=4) * np.array([5.0, 0.03, 0.05, 0.05])
+            dhp.step(x, rng.normal(size=2) * np.array([5.0, 0.05]), op.x0, op.u0, op.x0[:2], op.h_ft, a, False)
+    assert dhp.diagnostics["action_weight_change"] <= 1.0 + 1e-12
+    assert dhp.diagnostics["critic_weight_change"] <= 1.0 + 1e-12
+    assert dhp.diagnostics["action_weight_change"] > 0.5  # it did move, up to the bound
+    for net in (nets.action, nets.critic):
+        assert np.all(np.isfinite(net.V)) and np.all(np.isfinite(net.Wp))
+
+
+def test_adaptation_keeps_the_network_structure(design, params):
+    pt = design.points[10]
+    op = pt.linear.op
+    a = (op.V_fps, op.h_ft)
+    nets, dhp = _adapter(design, AssumedModelPrediction(params, 0.05))
+    zero_V, zero_Wp = nets.action.V == 0, nets.action.Wp == 0
+    for k in range(20):
+        x = op.x0 + np.array([3.0, 0.02, 0.01, 0.03]) * np.cos(0.3 * k)
+        dhp.step(x, np.array([2.0, 0.01]), op.x0, op.u0, op.x0[:2], op.h_ft, a, False)
+    assert np.all(nets.action.V[zero_V] == 0) and np.all(nets.action.Wp[zero_Wp] == 0)
