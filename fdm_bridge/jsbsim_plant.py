@@ -5,8 +5,12 @@ Conventions (set by ``bonanza.xml``; see ``properties.py``):
 * elevator command ``fcs/elevator-cmd-norm = elevator_rad / |elevator_min|`` (25 deg full
   trailing edge up), positive trailing edge down; the FCS actuator rate-limits (60 deg/s)
   and clips the deflection to the travel (-25..+20 deg);
-* throttle ``fcs/throttle-cmd-norm`` 0..1; mixture scheduled by the FCS; the propeller is
-  governed to ``fcs/governor-rpm-cmd`` (2,500 rpm);
+* throttle ``fcs/throttle-cmd-norm`` 0..1, the fraction of the full-throttle shaft power at
+  the current altitude and governed rpm (the assumed model's meaning); the FCS maps it to
+  JSBSim's lever through a table measured by ``tools/throttle_table.py``; mixture scheduled
+  by the FCS; the propeller is governed to ``fcs/governor-rpm-cmd`` (2,700 rpm, rated);
+* the terrain is 1,000 ft below sea level, so that sea-level design points are in free air
+  (the atmosphere depends on the altitude above sea level only);
 * fuel burn frozen, so the weight stays 3,400 lb.
 
 Trim is JSBSim's full trim (a longitudinal-only trim leaves the propeller torque unbalanced
@@ -36,6 +40,7 @@ from .plant import CONTROL_DT_S, TrimInfo, frames_per_step
 
 FRAME_DT_S = 1.0 / 120.0  # JSBSim's default integration step
 RPM_TOLERANCE = 0.5  # rpm: trimmed engine speed vs governor set speed
+TERRAIN_FT = -1000.0  # terrain elevation (ft above sea level): the gear is clear at h = 0
 _MAX_PITCH_ITERATIONS = 10
 
 
@@ -157,18 +162,27 @@ class JSBSimPlant:
         where = f"JSBSim trim at V = {V_fps:.2f} ft/s, h = {h_ft:.0f} ft, gamma = {math.degrees(gamma_rad):.2f} deg"
         if not all(map(math.isfinite, (V_fps, h_ft, gamma_rad))) or V_fps <= 0:
             raise PlantTrimError(f"{where}: needs finite values and V > 0")
-        self._load()
-        self._set(jp.IC_ALTITUDE, h_ft)
-        self._set(jp.IC_AIRSPEED, V_fps)
-        self._set(jp.IC_GAMMA, gamma_rad)
-        if not self._fdm.run_ic():
-            raise PlantError(f"{where}: JSBSim run_ic failed")
-        self._set(jp.FUEL_FREEZE, 1.0)
-        self._set(jp.ALPHA_MAX, math.radians(self._get(jp.FAULT_ALPHA_STALL)))
-        self._set(jp.CONSTANT_SPEED, 0.0)
-        self._set(jp.BLADE_ANGLE, self._pitch_limits_deg[0] + 2.0)
-        self._set(jp.SET_RUNNING, -1.0)
-        self._trim_blade_angle(where)
+        lo, hi = self._pitch_limits_deg
+        for attempt, blade_deg in enumerate((lo + 2.0, 0.5 * (lo + hi), hi - 2.0)):
+            # a fine starting pitch at high speed windmills the engine past any trim: coarser next
+            self._load()
+            self._set(jp.IC_TERRAIN, TERRAIN_FT)
+            self._set(jp.IC_ALTITUDE, h_ft)
+            self._set(jp.IC_AIRSPEED, V_fps)
+            self._set(jp.IC_GAMMA, gamma_rad)
+            if not self._fdm.run_ic():
+                raise PlantError(f"{where}: JSBSim run_ic failed")
+            self._set(jp.FUEL_FREEZE, 1.0)
+            self._set(jp.ALPHA_MAX, math.radians(self._get(jp.FAULT_ALPHA_STALL)))
+            self._set(jp.CONSTANT_SPEED, 0.0)
+            self._set(jp.BLADE_ANGLE, blade_deg)
+            self._set(jp.SET_RUNNING, -1.0)
+            try:
+                self._trim_blade_angle(where)
+                break
+            except PlantTrimError:
+                if attempt == 2:
+                    raise
         # hand the trim's pitch-trim over to the elevator command (same FCS sum)
         elevator_rad = self._get(jp.ELEVATOR_POS)
         self._set(jp.PITCH_TRIM_CMD, 0.0)

@@ -31,7 +31,12 @@ ALTITUDE = JSBSimProperty("position/h-sl-ft", "ft", "altitude above sea level h"
 SIM_TIME = JSBSimProperty("simulation/sim-time-sec", "s", "simulation time")
 
 # --- controls ---------------------------------------------------------------------------------
-THROTTLE_CMD = JSBSimProperty("fcs/throttle-cmd-norm", "1", "throttle lever 0 (idle) .. 1 (full)", True)
+THROTTLE_CMD = JSBSimProperty(
+    "fcs/throttle-cmd-norm", "1",
+    "throttle 0..1 = fraction of the full-throttle shaft power at this altitude and governed rpm (bonanza.xml throttle map)",
+    True,
+)
+THROTTLE_LEVER = JSBSimProperty("fcs/throttle-pos-norm", "1", "JSBSim's throttle lever (manifold pressure), set by the throttle map")
 ELEVATOR_CMD = JSBSimProperty(
     "fcs/elevator-cmd-norm", "1",
     "elevator command -1..1 = elevator / 25 deg, positive trailing edge down (bonanza.xml FCS)", True,
@@ -57,6 +62,7 @@ GOVERNOR_RPM = JSBSimProperty("fcs/governor-rpm-cmd", "rpm", "propeller governor
 IC_ALTITUDE = JSBSimProperty("ic/h-sl-ft", "ft", "initial altitude", True)
 IC_AIRSPEED = JSBSimProperty("ic/vt-fps", "ft/s", "initial true airspeed", True)
 IC_GAMMA = JSBSimProperty("ic/gamma-rad", "rad", "initial flight-path angle", True)
+IC_TERRAIN = JSBSimProperty("ic/terrain-elevation-ft", "ft", "terrain elevation above sea level", True)
 ALPHA_MAX = JSBSimProperty("aero/alpha-max-rad", "rad", "upper angle-of-attack limit of JSBSim's trim", True)
 DO_TRIM = JSBSimProperty("simulation/do_simple_trim", "1", "writing 1 runs JSBSim's full trim", True)
 

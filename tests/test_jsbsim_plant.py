@@ -67,7 +67,7 @@ def test_trim_matches_assumed_model(V_fps, h_ft):
     assert abs(info.alpha_rad - op.alpha_rad) < math.radians(1.0)
     assert abs(info.elevator_rad - op.u0[1]) < math.radians(0.5)
     assert 0.0 < info.throttle_norm < 1.0
-    assert plant.get_property("propulsion/engine/engine-rpm") == pytest.approx(2500.0, abs=1.0)
+    assert plant.get_property("propulsion/engine/engine-rpm") == pytest.approx(2700.0, abs=1.0)  # governed, rated
 
 
 def test_left_alone_after_trim_flies_60_s_bounded():

@@ -118,7 +118,11 @@
     <property value="14.0"> fault/alpha-stall-deg </property>  <!-- toml lift.alpha_stall_deg -->
     <property value="0.0"> fault/elevator-stuck </property>     <!-- 1: elevator held at fault/elevator-stuck-rad -->
     <property value="0.0"> fault/elevator-stuck-rad </property>
-    <property value="2500.0"> fcs/governor-rpm-cmd </property>  <!-- cruise rpm, bonanza.md s4/s9 -->
+    <!-- Governed at the rated 2,700 rpm (bonanza.md s4), where the assumed model's power
+         (toml propulsion.power_sl_hp, rated_rpm) is defined: full throttle then means the
+         same shaft power on both plants. (At the 2,500 rpm cruise setting JSBSim's engine
+         gives 7 % less, and the model's fastest design points were out of reach.) -->
+    <property value="2700.0"> fcs/governor-rpm-cmd </property>
 
     <channel name="Pitch">
       <summer name="fcs/pitch-trim-sum">
@@ -174,17 +178,69 @@
     </channel>
 
     <channel name="Engine">
-      <!-- Automatic mixture: equivalence ratio held near best power at every altitude.
-           JSBSim's piston model sets the equivalence ratio to 1.3 * mixture * p0 / p, so
-           full rich at 10,000 ft is 1.3/0.69 = 1.9, too rich to run. Here
-           mixture = 0.87 p / p0, an equivalence ratio of 1.3 x 0.87 = 1.13 (rich of
-           stoichiometric, a best-power setting; chosen, not optimised). -->
+      <!-- Throttle map: fcs/throttle-cmd-norm is the fraction of the full-throttle shaft power
+           available at the current altitude and the governed rpm (the meaning of the assumed
+           model's throttle, controller/model.py::power_available_ftlbfps); JSBSim's lever
+           fcs/throttle-pos-norm sets the manifold pressure. Table: lever against command
+           (rows) and altitude in ft (columns), MEASURED on this aircraft's own JSBSim engine
+           and propeller by tools/throttle_table.py (wind-tunnel method: aircraft held in a
+           210 ft/s head wind, governor on, lever swept, steady shaft power read). Command 0
+           is zero shaft power, not the closed-throttle stop (below it the windmilling
+           propeller drives the engine). Speed matters little where the aircraft flies: from
+           160 to 260 ft/s the power fraction stays within 0.005-0.020 of the command for
+           commands >= 0.35 (all design-point trims), but up to 0.09 near zero power, where
+           the propeller reaches its fine-pitch stop and the rpm falls below the governor's.
+           Full-throttle power measured: 293 / 263 / 236 / 210 / 186 / 164 / 143 hp at the
+           altitudes of the columns, 0.98-1.03 of the assumed model's Gagg-Ferrar lapse.
+           Regenerate after changing the engine, propeller, mixture or governor. -->
+      <fcs_function name="fcs/throttle-map-norm">
+        <function>
+          <table>
+            <independentVar lookup="row"> fcs/throttle-cmd-norm </independentVar>
+            <independentVar lookup="column"> position/h-sl-ft </independentVar>
+            <tableData>
+                           0    3000    6000    9000   12000   15000   18000
+               0.00   0.4318  0.4475  0.4643  0.4821  0.5010  0.5210  0.5420
+               0.05   0.4910  0.5034  0.5169  0.5312  0.5466  0.5631  0.5806
+               0.10   0.5397  0.5497  0.5610  0.5728  0.5856  0.5998  0.6144
+               0.15   0.5782  0.5870  0.5966  0.6068  0.6189  0.6303  0.6434
+               0.20   0.6085  0.6162  0.6245  0.6336  0.6436  0.6546  0.6665
+               0.25   0.6361  0.6426  0.6498  0.6578  0.6664  0.6762  0.6866
+               0.30   0.6615  0.6670  0.6733  0.6803  0.6878  0.6964  0.7056
+               0.35   0.6849  0.6898  0.6953  0.7014  0.7080  0.7156  0.7238
+               0.40   0.7070  0.7113  0.7161  0.7214  0.7273  0.7340  0.7413
+               0.45   0.7280  0.7317  0.7359  0.7406  0.7458  0.7518  0.7582
+               0.50   0.7480  0.7513  0.7550  0.7591  0.7637  0.7690  0.7746
+               0.55   0.7674  0.7703  0.7735  0.7771  0.7812  0.7859  0.7908
+               0.60   0.7864  0.7889  0.7917  0.7948  0.7984  0.8026  0.8069
+               0.65   0.8051  0.8072  0.8097  0.8124  0.8155  0.8192  0.8230
+               0.70   0.8237  0.8256  0.8278  0.8301  0.8328  0.8361  0.8392
+               0.75   0.8427  0.8443  0.8462  0.8482  0.8505  0.8534  0.8560
+               0.80   0.8623  0.8637  0.8653  0.8670  0.8689  0.8714  0.8735
+               0.85   0.8833  0.8844  0.8857  0.8871  0.8887  0.8908  0.8924
+               0.90   0.9068  0.9076  0.9087  0.9097  0.9109  0.9127  0.9137
+               0.95   0.9355  0.9360  0.9367  0.9373  0.9379  0.9393  0.9395
+               1.00   1.0000  1.0000  1.0000  1.0000  1.0000  1.0000  1.0000
+            </tableData>
+          </table>
+        </function>
+        <clipto> <min> 0.0 </min> <max> 1.0 </max> </clipto>
+        <output> fcs/throttle-pos-norm </output>
+      </fcs_function>
+      <!-- Automatic mixture: equivalence ratio held at the sea-level full-rich value at every
+           altitude. JSBSim's piston model sets the equivalence ratio to
+           1.3 * mixture * p0 / p, so full rich at 10,000 ft is 1.3/0.69 = 1.9, too rich to
+           run. Here mixture = p / p0 (clipped to 1), an equivalence ratio of 1.3: the
+           richest the sea-level engine can be set, and where JSBSim's mixture-efficiency
+           correlation gives the most power (measured at 2,700 rpm, full throttle: 0.87
+           p/p0 gave 243 hp at sea level, 1.0 p/p0 gives 292 hp with ram air; the rated
+           285 hp needs the best-power mixture). -->
       <fcs_function name="fcs/auto-mixture-norm">
         <function>
           <min>
             <value> 1.0 </value>
             <product>
-              <value> 0.87 </value>
+              <value> 1.0 </value>
               <quotient> <property> atmosphere/P-psf </property> <value> 2116.22 </value> </quotient>
             </product>
           </min>
