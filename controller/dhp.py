@@ -38,6 +38,9 @@ from .rprop import ModifiedRprop
 from .schedule import MatrixSchedule
 
 
+NEWTON_TOLERANCE = 1e-9  # |g| relative to the size of its terms at which Newton stops
+
+
 @dataclass(frozen=True)
 class DHPConfig:
     """Learning rates and bounds of the online phase (all steps and bounds are fractions of
@@ -156,7 +159,10 @@ class DHPAdapter:
         g = g_of(u, xa_next, Gam0)
         g0 = float(np.linalg.norm(g))
         H = Ra + Gam0.T @ self.nets.critic.jacobian(xa_next, a) @ Gam0
+        converged = NEWTON_TOLERANCE * (np.linalg.norm(Ra @ u0) + np.linalg.norm(dL_du_fixed) + g0)
         for _ in range(self.config.newton_iterations):
+            if np.linalg.norm(g) <= converged:
+                break
             step = -np.linalg.solve(H, g)
             u_try = u + step
             xn, xin, gam_try = self.prediction.step_with_control_jacobian(x, xi, uc + u_try, yc, h_ft)

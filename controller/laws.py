@@ -19,12 +19,14 @@ from typing import Callable, Protocol
 import numpy as np
 
 from .design import Design, PointDesign, design_at
+from .dhp import DHPAdapter, DHPConfig
 from .pinn import PinnNetworks, initialise_networks
-from .schedule import GainSchedule
+from .prediction import AssumedModelPrediction
+from .schedule import GainSchedule, MatrixSchedule
 from .setpoint import LinearSetPoint, TrimSetPoint
 from .vectors import IELEVATOR, ITHROTTLE, IV, N_CONTROL, N_OUTPUT, OUTPUT_STATE_INDEX
 
-LAW_NAMES = ("lqr", "scheduled", "pinn")
+LAW_NAMES = ("lqr", "scheduled", "pinn", "adaptive")
 
 
 class ControlLaw(Protocol):
@@ -138,12 +140,57 @@ def pinn_law(design: Design, dt_s: float, networks: PinnNetworks | None = None) 
     return PILaw("pinn", TrimSetPoint(design.params), nets.action_parts, *_limits(design), dt_s)
 
 
-def build_law(name: str, design: Design, V_fps: float, h_ft: float, dt_s: float) -> ControlLaw:
-    """The law called ``name`` (one of ``LAW_NAMES``) for a flight starting at (V, h)."""
+class AdaptiveLaw(PILaw):
+    """The adaptive critic: the PINN with its networks adapted online by DHP every step
+    (thesis ch. 5; ``controller.dhp``). The integral states stay in the law, so it is type 1
+    whatever the adaptation does.
+
+    Parameters
+    ----------
+    design : Design
+    dt_s : float
+    config : DHPConfig
+        Learning rates and bounds.
+    """
+
+    def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig()):
+        self.networks = initialise_networks(design)
+        super().__init__("adaptive", TrimSetPoint(design.params), self.networks.action_parts, *_limits(design), dt_s)
+        self.adapter = DHPAdapter(
+            self.networks,
+            AssumedModelPrediction(design.params, dt_s),
+            MatrixSchedule(design, ("Qa", "Ma", "Ra")),
+            1.0 if design.config.lqr.time == "discrete" else dt_s,
+            MatrixSchedule(design, ("CB", "CI", "Pa")),
+            config,
+        )
+
+    def step(self, x, h_ft: float, yc) -> np.ndarray:
+        x = np.asarray(x, float)
+        yc = np.asarray(yc, float)
+        xc, uc = self.set_point(yc, h_ft)
+        a = np.array([x[IV], h_ft])
+        u_raw = uc + self.action(x - xc, self.xi, a)
+        saturated = bool(np.any(u_raw > self.u_max) or np.any(u_raw < self.u_min))
+        self.adapter.step(x, self.xi, xc, uc, yc, h_ft, a, saturated)
+        u = super().step(x, h_ft, yc)
+        self.last.update(self.adapter.diagnostics)
+        return u
+
+
+def build_law(
+    name: str, design: Design, V_fps: float, h_ft: float, dt_s: float, dhp: DHPConfig | None = None
+) -> ControlLaw:
+    """The law called ``name`` (one of ``LAW_NAMES``) for a flight starting at (V, h).
+
+    ``dhp`` configures the adaptive law's online phase (default ``DHPConfig()``).
+    """
     if name == "lqr":
         return lqr_law(design, V_fps, h_ft, dt_s)[0]
     if name == "scheduled":
         return scheduled_law(design, dt_s)
     if name == "pinn":
         return pinn_law(design, dt_s)
+    if name == "adaptive":
+        return AdaptiveLaw(design, dt_s, dhp if dhp is not None else DHPConfig())
     raise ValueError(f"unknown law '{name}'; allowed: {', '.join(LAW_NAMES)}")

@@ -83,9 +83,24 @@ def thrust_lbf(V_fps, h_ft, throttle_norm, p: ModelParams):
     1.6 V0 = 180 ft/s, and the static thrust at ``V = 0`` and full sea-level power
     (bonanza.md s9). Linear in throttle. Multiplied by ``thrust_scale`` (fault).
     """
-    eta_p = p.prop_efficiency * power_available_ftlbfps(h_ft, throttle_norm, p)
+    return thrust_from_power(V_fps, p.prop_efficiency * power_available_ftlbfps(h_ft, throttle_norm, p), p)
+
+
+def thrust_from_power(V_fps, eta_p_ftlbfps, p: ModelParams):
+    """:func:`thrust_lbf` for a given thrust power ``eta P`` (ft lbf/s)."""
     v0 = p.prop_efficiency * p.power_sl_ftlbfps / p.static_thrust_lbf
-    return p.thrust_scale * eta_p / (V_fps**4 + v0**4) ** 0.25
+    return p.thrust_scale * eta_p_ftlbfps / (V_fps**4 + v0**4) ** 0.25
+
+
+def flight_factors(h_ft: float, p: ModelParams) -> tuple[float, float]:
+    """Altitude-dependent factors of :func:`derivatives_at`: ``(rho S / 2, eta P_full)``.
+
+    ``rho S / 2`` in slug/ft and the full-throttle thrust power ``eta P(h)`` in ft lbf/s.
+    """
+    return (
+        0.5 * float(density_slugft3(h_ft)) * p.S_ft2,
+        p.prop_efficiency * float(power_available_ftlbfps(h_ft, 1.0, p)),
+    )
 
 
 def derivatives(x, u, p: ModelParams, h_ft: float) -> np.ndarray:
@@ -112,13 +127,23 @@ def derivatives(x, u, p: ModelParams, h_ft: float) -> np.ndarray:
     Also evaluates columns of inputs at once (``x`` of shape (4, n), ``u`` of (2, n) ->
     (4, n)) and complex inputs (complex-step differentiation).
     """
+    return derivatives_at(x, u, p, flight_factors(h_ft, p))
+
+
+def derivatives_at(x, u, p: ModelParams, factors: tuple[float, float]) -> np.ndarray:
+    """:func:`derivatives` with the altitude's :func:`flight_factors` precomputed.
+
+    The same equations; for callers that evaluate many states at one altitude (the online
+    phase's predictions).
+    """
+    half_rho_S, eta_p_full = factors
     V, gamma, q, theta = x[IV], x[IGAMMA], x[IQ], x[ITHETA]
     throttle, de = u[ITHROTTLE], u[IELEVATOR]
     alpha = theta - gamma
     m = p.mass_slug
-    qbar_S = 0.5 * density_slugft3(h_ft) * V**2 * p.S_ft2
+    qbar_S = half_rho_S * V**2
     c_2v = p.c_ft / (2.0 * V)
-    thrust = thrust_lbf(V, h_ft, throttle, p)
+    thrust = thrust_from_power(V, throttle * eta_p_full, p)
 
     cl_no_alphadot = lift_static(alpha, p) + p.CL_q * q * c_2v + p.elevator_effectiveness * p.CL_de * de
     k_alphadot = qbar_S * p.CL_alphadot * c_2v  # lift per unit alphadot (lbf s / rad)

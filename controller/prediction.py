@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import derivatives
+from .model import derivatives_at, flight_factors
 from .params import ModelParams
 from .vectors import N_AUGMENTED, N_CONTROL, N_STATE, OUTPUT_STATE_INDEX
 
@@ -30,18 +30,19 @@ class AssumedModelPrediction:
         self._dirs = np.hstack([np.eye(n + m), np.zeros((n + m, 1))])
         self._control_dirs = self._dirs[:, n:]  # the two control directions and the nominal
 
-    def _rates(self, z, u, yc, h_ft):
+    def _rates(self, z, u, yc, factors):
         x = z[:N_STATE]
-        xdot = derivatives(x, u, self.params, h_ft)
+        xdot = derivatives_at(x, u, self.params, factors)
         xi_dot = x[list(OUTPUT_STATE_INDEX)] - (yc[:, None] if z.ndim == 2 else yc)
         return np.concatenate([xdot, xi_dot], axis=0)
 
     def _rk4(self, z, u, yc, h_ft):
         dt = self.dt_s
-        k1 = self._rates(z, u, yc, h_ft)
-        k2 = self._rates(z + 0.5 * dt * k1, u, yc, h_ft)
-        k3 = self._rates(z + 0.5 * dt * k2, u, yc, h_ft)
-        k4 = self._rates(z + dt * k3, u, yc, h_ft)
+        f = flight_factors(h_ft, self.params)
+        k1 = self._rates(z, u, yc, f)
+        k2 = self._rates(z + 0.5 * dt * k1, u, yc, f)
+        k3 = self._rates(z + 0.5 * dt * k2, u, yc, f)
+        k4 = self._rates(z + dt * k3, u, yc, f)
         return z + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
 
     def step(self, x, xi, u, yc, h_ft: float):

@@ -8,7 +8,7 @@ matrices of the nearest design point in the same normalised coordinates, held co
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator
+from scipy.spatial import Delaunay
 
 from .design import Design
 
@@ -30,19 +30,23 @@ class MatrixSchedule:
         pts = design.schedule_fps_ft / self.scale
         first = design.points[0]
         self.shapes = [getattr(first, n).shape for n in names]
-        table = np.array([np.concatenate([getattr(p, n).ravel() for n in names]) for p in design.points])
-        self._linear = LinearNDInterpolator(pts, table)
-        self._nearest = NearestNDInterpolator(pts, table)
+        self._table = np.array([np.concatenate([getattr(p, n).ravel() for n in names]) for p in design.points])
+        self._points = pts
+        self._tri = Delaunay(pts)
         self._cache = (None, None)
 
     def __call__(self, V_fps: float, h_ft: float) -> tuple:
         """The scheduled matrices at the flight condition, in the order of ``names``."""
         if self._cache[0] == (V_fps, h_ft):
             return self._cache[1]
-        a = np.array([[V_fps, h_ft]]) / self.scale
-        row = self._linear(a)[0]
-        if not np.all(np.isfinite(row)):
-            row = self._nearest(a)[0]
+        a = np.array([V_fps, h_ft]) / self.scale
+        simplex = int(self._tri.find_simplex(a))
+        if simplex >= 0:  # barycentric weights in the triangle holding a
+            T = self._tri.transform[simplex]
+            b = T[:2] @ (a - T[2])
+            row = np.append(b, 1.0 - b.sum()) @ self._table[self._tri.simplices[simplex]]
+        else:
+            row = self._table[int(np.argmin(np.sum((self._points - a) ** 2, axis=1)))]
         out, start = [], 0
         for shape in self.shapes:
             size = int(np.prod(shape))

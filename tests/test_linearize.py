@@ -22,7 +22,8 @@ def analytic_jacobians(p, h_ft, x0, u0):
     qS = rho * V**2 / 2 * p.S_ft2
     c2v = p.c_ft / (2 * V)
     etaP = p.prop_efficiency * dT * p.power_sl_ftlbfps * lapse
-    T = etaP / sp.sqrt(V**2 + (etaP / p.static_thrust_lbf) ** 2)
+    v0 = p.prop_efficiency * p.power_sl_ftlbfps / p.static_thrust_lbf
+    T = etaP / (V**4 + v0**4) ** sp.Rational(1, 4)
     a_deg = float(np.degrees(x0[3] - x0[1]))
     if a_deg <= np.degrees(p.alpha_stall_rad - p.stall_rounding_rad):
         phi = alpha
