@@ -108,6 +108,27 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_plant_vs_model(args: argparse.Namespace) -> int:
+    from controller.params import aircraft_dir
+
+    from .jsbsim_linearize import METHOD
+    from .plant_vs_model import summary, write_outputs
+
+    aircraft_dir(args.aircraft)  # unknown aircraft: ParameterError, exit 2
+    out = Path(args.out)
+    start = time.perf_counter()
+    df = write_outputs(out, args.aircraft)
+    elapsed = time.perf_counter() - start
+    print(summary(df).to_string(index=False, float_format=lambda v: f"{v:.4f}"))
+    failed = df[df["jsbsim_trim_error"] != ""]
+    for _, row in failed.iterrows():
+        print(f"JSBSim did not trim at V = {row['V_fps']:.2f} ft/s, h = {row['h_ft']:.0f} ft: {row['jsbsim_trim_error']}")
+    print(f"\n{len(df)} design points ({len(df) - len(failed)} trimmed on both plants) in {elapsed:.1f} s; "
+          f"JSBSim linearisation: {METHOD}\nwrote {out / 'plant_vs_model.csv'}, {out / 'plant_vs_model.json'} "
+          f"and response_*.png")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Argument parser of ``acfc``."""
     parser = argparse.ArgumentParser(prog="acfc", description="Adaptive critic flight control of a Bonanza")
@@ -128,6 +149,10 @@ def build_parser() -> argparse.ArgumentParser:
     comp.add_argument("--plant", help="jsbsim or model (default: the file's [plant] kind, else jsbsim)")
     comp.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
     comp.set_defaults(func=_cmd_compare)
+    pvm = sub.add_parser("plant-vs-model", help="trim, linear models, modes and responses of both plants compared")
+    pvm.add_argument("--aircraft", default="bonanza", help="folder under aircraft/ (default bonanza)")
+    pvm.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
+    pvm.set_defaults(func=_cmd_plant_vs_model)
     return parser
 
 

@@ -222,6 +222,19 @@ class JSBSimPlant:
             b1 = min(max(b1 - (r1 - target) / (slope if slope < 0 else -100.0), lo), hi)
         raise PlantTrimError(f"{where}: engine speed {r1:.0f} rpm did not reach the governor's {target:.0f} rpm")
 
+    def reinitialize(self) -> None:
+        """Re-initialise JSBSim from its ``ic/`` properties (one frame at dt = 0, which sets the
+        state derivatives ``accelerations/*`` without advancing time; engine and actuator
+        states are kept). Used for linearisation by central differences.
+
+        Raises
+        ------
+        PlantError
+            When JSBSim's ``run_ic`` fails.
+        """
+        if not self._fdm.run_ic():
+            raise PlantError("JSBSim run_ic failed")
+
     # --- stepping -------------------------------------------------------------------------
     @property
     def _elevator_norm_rad(self) -> float:
