@@ -192,15 +192,15 @@ class DHPAdapter:
         K_ref = -np.hstack([CB, CI])
         lam_ref = Pa @ xa
         self.diagnostics = {
-            "action_target_residual": g / g0 if g0 > 0 else 0.0,
-            "action_updated": action_moved,
-            "critic_updated": critic_moved,
-            "action_target_gap": float(np.linalg.norm(u0 - uD)),
-            "critic_target_gap": float(np.linalg.norm(lam - lamD)),
-            "action_weight_change": self.action.distance(),
-            "critic_weight_change": self.critic.distance(),
-            "action_jacobian_error": float(np.linalg.norm(K_a - K_ref) / np.linalg.norm(K_ref)),
-            "critic_lambda_error": float(np.linalg.norm(lam - lam_ref) / max(np.linalg.norm(lam_ref), 1e-300)),
+            "action_target_residual_rel": g / g0 if g0 > 0 else 0.0,
+            "action_target_gap_norm": float(np.linalg.norm(u0 - uD)),
+            "critic_target_gap_norm": float(np.linalg.norm(lam - lamD)),
+            "action_updated": float(action_moved),
+            "critic_updated": float(critic_moved),
+            "action_weight_change_frac": self.action.distance(),
+            "critic_weight_change_frac": self.critic.distance(),
+            "action_jacobian_error_rel": float(np.linalg.norm(K_a - K_ref) / np.linalg.norm(K_ref)),
+            "critic_lambda_error_rel": float(np.linalg.norm(lam - lam_ref) / max(np.linalg.norm(lam_ref), 1e-300)),
         }
 
 

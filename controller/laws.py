@@ -42,6 +42,10 @@ class ControlLaw(Protocol):
         """Controls ``[throttle, elevator_rad]`` (saturated) for measured ``x`` and command ``yc``."""
         ...
 
+    def diagnostics(self) -> dict[str, float]:
+        """Learning diagnostics of the last step (empty for a law that does not learn)."""
+        ...
+
 
 class PILaw:
     """PI law with a pluggable action map (see module docstring).
@@ -72,6 +76,9 @@ class PILaw:
     def reset(self) -> None:
         self.xi = np.zeros(N_OUTPUT)
         self.last = {}
+
+    def diagnostics(self) -> dict[str, float]:
+        return {}
 
     def step(self, x, h_ft: float, yc) -> np.ndarray:
         x = np.asarray(x, float)
@@ -173,9 +180,11 @@ class AdaptiveLaw(PILaw):
         u_raw = uc + self.action(x - xc, self.xi, a)
         saturated = bool(np.any(u_raw > self.u_max) or np.any(u_raw < self.u_min))
         self.adapter.step(x, self.xi, xc, uc, yc, h_ft, a, saturated)
-        u = super().step(x, h_ft, yc)
-        self.last.update(self.adapter.diagnostics)
-        return u
+        return super().step(x, h_ft, yc)
+
+    def diagnostics(self) -> dict[str, float]:
+        """The DHP step's learning diagnostics (``controller.dhp.DHPAdapter.diagnostics``)."""
+        return dict(self.adapter.diagnostics)
 
 
 def build_law(

@@ -179,6 +179,7 @@ def fly(scenario: Scenario, law: ControlLaw, plant: LoggedPlant, meter: CostMete
     V_over = limits.OVERSPEED_FACTOR * max_level_speed_fps(scenario.initial.h_ft, params)
     law.reset()
     rows, reason = [], None
+    diag_columns: list[str] = []
     n = scenario.n_steps(dt_s)
     with np.errstate(all="raise"):
         for k in range(n + 1):
@@ -197,12 +198,16 @@ def fly(scenario: Scenario, law: ControlLaw, plant: LoggedPlant, meter: CostMete
                     break
                 J = meter.step(x, h, yc, u)
                 xi = meter.xi
+                diag = law.diagnostics()
+                if k == 0:
+                    diag_columns = list(diag)
                 rows.append([
                     t, x[IV], math.degrees(x[IGAMMA]), math.degrees(x[IQ]), math.degrees(x[ITHETA]),
                     math.degrees(alpha), h, u[ITHROTTLE], math.degrees(u[IELEVATOR]), yc[0],
                     math.degrees(yc[1]), J, math.degrees(plant.elevator_rad),
                     xi[OUTPUT_STATE_INDEX.index(IV)], math.degrees(xi[OUTPUT_STATE_INDEX.index(IGAMMA)]),
                     math.degrees(faults.alpha_stall_rad), *(faults.in_force[c] for c in fault_columns),
+                    *(diag.get(c, math.nan) for c in diag_columns),
                 ])
                 reason = _stop_reason(x, h, alpha, t, faults, alpha_watch, speed_watch, V_over)
                 if reason is not None:
@@ -215,7 +220,7 @@ def fly(scenario: Scenario, law: ControlLaw, plant: LoggedPlant, meter: CostMete
             except PlantError as exc:
                 reason = f"plant failed at t = {t:.2f} s: {exc}"
                 break
-    log = pd.DataFrame(rows, columns=[*LOG_COLUMNS, *EXTRA_COLUMNS, *fault_columns])
+    log = pd.DataFrame(rows, columns=[*LOG_COLUMNS, *EXTRA_COLUMNS, *fault_columns, *diag_columns])
     end = float(log["time_s"].iloc[-1]) if len(log) else 0.0
     return Flight(log, reason is None, reason, end, alpha_watch.ever)
 
@@ -242,6 +247,7 @@ def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Des
     init = scenario.initial
     plant = make_plant(plant_kind)
     plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
-    law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s)
+    dhp = scenario.law.dhp.config() if scenario.law is not None and scenario.law.dhp is not None else None
+    law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp)
     meter = CostMeter(design_at(design, init.V_fps, init.h_ft), TrimSetPoint(design.params), plant.dt_s)
     return fly(scenario, law, plant, meter, design.params, plant.dt_s)

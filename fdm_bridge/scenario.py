@@ -27,10 +27,11 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from controller.envelope import max_level_speed_fps, stall_speed_fps
 from controller.errors import ParameterError
+from controller.dhp import DHPConfig
 from controller.laws import LAW_NAMES
 from controller.params import ModelParams, load_params
 
@@ -78,10 +79,35 @@ class PlantSection(_Strict):
         return v
 
 
+class DHPSettings(_Strict):
+    """Optional settings of the adaptive law's online phase (``controller.dhp.DHPConfig``);
+    any key left out keeps its documented default."""
+
+    action_step_init: float | None = Field(default=None, gt=0)
+    action_step_min: float | None = Field(default=None, gt=0)
+    action_step_max: float | None = Field(default=None, gt=0)
+    critic_step_init: float | None = Field(default=None, gt=0)
+    critic_step_min: float | None = Field(default=None, gt=0)
+    critic_step_max: float | None = Field(default=None, gt=0)
+    bound: float | None = Field(default=None, gt=0)
+    newton_iterations: int | None = Field(default=None, ge=0, le=50)
+    target_tolerance: float | None = Field(default=None, ge=0)
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        self.config()  # raises ValueError (min <= init <= max) for an inconsistent set
+        return self
+
+    def config(self) -> DHPConfig:
+        """The DHPConfig with these settings over the defaults."""
+        return DHPConfig(**{k: v for k, v in self.model_dump().items() if v is not None})
+
+
 class LawSection(_Strict):
-    """Which law flies the scenario (``--law`` overrides)."""
+    """Which law flies the scenario (``--law`` overrides), and the adaptive law's settings."""
 
     kind: str
+    dhp: DHPSettings | None = None
 
     @field_validator("kind")
     @classmethod
@@ -153,6 +179,7 @@ _SECTIONS: dict[tuple, type[BaseModel]] = {
     ("initial",): Initial,
     ("plant",): PlantSection,
     ("law",): LawSection,
+    ("law", "dhp"): DHPSettings,
     ("command", "#"): Command,
     ("fault", "#"): Fault,
 }

@@ -32,7 +32,7 @@ def test_fixed_point_on_the_linear_model(design, index):
     assert np.linalg.norm(uD - u0) <= 1e-6 * np.linalg.norm(u0)
     assert np.allclose(uD, -pt.gains @ xa, rtol=1e-6)
     dhp.step(xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a, saturated=False)
-    assert dhp.diagnostics["critic_target_gap"] <= 1e-6 * np.linalg.norm(pt.Pa @ xa)
+    assert dhp.diagnostics["critic_target_gap_norm"] <= 1e-6 * np.linalg.norm(pt.Pa @ xa)
     assert not dhp.diagnostics["action_updated"] and not dhp.diagnostics["critic_updated"]
     after = (nets.action.V, nets.action.Wp, nets.critic.V, nets.critic.Wp)
     assert all(np.array_equal(b, c) for b, c in zip(before, after))
@@ -72,9 +72,9 @@ def test_weights_stay_within_their_bound(design, params):
         for _ in range(200):
             x = op.x0 + rng.normal(size=4) * np.array([5.0, 0.03, 0.05, 0.05])
             dhp.step(x, rng.normal(size=2) * np.array([5.0, 0.05]), op.x0, op.u0, op.x0[:2], op.h_ft, a, False)
-    assert dhp.diagnostics["action_weight_change"] <= 1.0 + 1e-12
-    assert dhp.diagnostics["critic_weight_change"] <= 1.0 + 1e-12
-    assert dhp.diagnostics["action_weight_change"] > 0.5  # it did move, up to the bound
+    assert dhp.diagnostics["action_weight_change_frac"] <= 1.0 + 1e-12
+    assert dhp.diagnostics["critic_weight_change_frac"] <= 1.0 + 1e-12
+    assert dhp.diagnostics["action_weight_change_frac"] > 0.5  # it did move, up to the bound
     for net in (nets.action, nets.critic):
         assert np.all(np.isfinite(net.V)) and np.all(np.isfinite(net.Wp))
 

@@ -82,6 +82,9 @@ class FakeLaw:
         self.k += 1
         return self._u_at(self.k * 0.05)
 
+    def diagnostics(self):
+        return {}
+
 
 @pytest.fixture(scope="module")
 def meter_factory(design):
