@@ -151,3 +151,24 @@ def test_cli_bad_file_from_the_shell(tmp_path):
     assert run.stderr.count("\n") == 1 and str(path) in run.stderr and "command[1].t_s" in run.stderr
     assert "Traceback" not in run.stderr
     assert not out.exists() and run.stdout == ""
+
+
+def test_adaptive_settings_reach_the_law_config(tmp_path):
+    text = BASE.replace('[law]\nkind = "lqr"', '[law]\nkind = "adaptive"\n\n[law.dhp]\nbound = 0.02\nnewton_iterations = 2')
+    s = load_scenario(_write(tmp_path, text))
+    cfg = s.law.dhp.config()
+    assert cfg.bound == 0.02 and cfg.newton_iterations == 2 and cfg.action_step_max == 1e-3  # default kept
+
+
+@pytest.mark.parametrize(
+    "settings, key",
+    [("bond = 0.02", "law.dhp.bond"), ("bound = -1.0", "law.dhp.bound"),
+     ("action_step_init = 1.0", "law.dhp"), ("newton_iterations = 1.5", "law.dhp.newton_iterations")],
+)
+def test_bad_adaptive_settings_are_one_line_errors(tmp_path, settings, key):
+    text = BASE.replace('[law]\nkind = "lqr"', f'[law]\nkind = "adaptive"\n\n[law.dhp]\n{settings}')
+    path = _write(tmp_path, text)
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(path)
+    message = str(err.value)
+    assert str(path) in message and f"'{key}" in message and "\n" not in message
