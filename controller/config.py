@@ -53,13 +53,21 @@ class LqrConfig(_Strict):
     dt_s: float = Field(gt=0.0)
 
 
+class CommandConfig(_Strict):
+    """Rate limits of the command shaper (``controller.shaping``)."""
+
+    V_rate_fps2: float = Field(gt=0.0)
+    gamma_rate_dps: float = Field(gt=0.0)
+
+
 class DesignConfig(_Strict):
-    """All designer's choices of the linear design phase."""
+    """All designer's choices of the linear design phase and of the laws built on it."""
 
     grid: GridConfig
     ideal_model: IdealModelConfig
     weights: WeightsConfig
     lqr: LqrConfig
+    command: CommandConfig
 
 
 def load_design_config(path: str | Path | None = None, aircraft: str = "bonanza") -> DesignConfig:

@@ -24,6 +24,7 @@ from .pinn import PinnNetworks, initialise_networks
 from .prediction import AssumedModelPrediction
 from .schedule import GainSchedule, MatrixSchedule
 from .setpoint import LinearSetPoint, TrimSetPoint
+from .shaping import CommandShaper
 from .vectors import IELEVATOR, ITHROTTLE, IV, N_CONTROL, N_OUTPUT, OUTPUT_STATE_INDEX
 
 LAW_NAMES = ("lqr", "scheduled", "pinn", "adaptive")
@@ -62,29 +63,34 @@ class PILaw:
         Control limits ``[throttle, elevator_rad]``.
     dt_s : float
         Control step.
+    shaper : CommandShaper
+        Rate limits between the pilot's command and the law (``controller.shaping``).
     """
 
-    def __init__(self, name: str, set_point, action: Callable, u_min, u_max, dt_s: float):
+    def __init__(self, name: str, set_point, action: Callable, u_min, u_max, dt_s: float, shaper: CommandShaper):
         self.name = name
         self.set_point = set_point
         self.action = action
         self.u_min, self.u_max = np.asarray(u_min, float), np.asarray(u_max, float)
         self.dt_s = dt_s
+        self.shaper = shaper
         self.xi = np.zeros(N_OUTPUT)
-        self.last = {}
 
     def reset(self) -> None:
         self.xi = np.zeros(N_OUTPUT)
-        self.last = {}
+        self.shaper.reset()
 
     def diagnostics(self) -> dict[str, float]:
         return {}
 
     def step(self, x, h_ft: float, yc) -> np.ndarray:
         x = np.asarray(x, float)
-        yc = np.asarray(yc, float)
+        yc = self.shaper(yc, x[list(OUTPUT_STATE_INDEX)])
         xc, uc = self.set_point(yc, h_ft)
-        a = np.array([x[IV], h_ft])
+        return self._control(x, h_ft, yc, xc, uc, np.array([x[IV], h_ft]))
+
+    def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
+        """Saturated ``uc + f(x~, xi, a)`` and the anti-windup integration (module docstring)."""
         x_tilde = x - xc
         u_tilde = self.action(x_tilde, self.xi, a)
         u_raw = uc + u_tilde
@@ -92,18 +98,19 @@ class PILaw:
         xi_next = self.xi + self.dt_s * (x[list(OUTPUT_STATE_INDEX)] - yc)
         push = self.action(x_tilde, xi_next, a) - u_tilde
         winding = ((u_raw > self.u_max) & (push > 0)) | ((u_raw < self.u_min) & (push < 0))
-        self.last = {"xc": xc, "uc": uc, "x_tilde": x_tilde, "xi": self.xi.copy(), "u_raw": u_raw, "a": a}
         if not winding.any():
             self.xi = xi_next
         return u
 
 
-def _limits(design: Design):
+def _limits(design: Design, dt_s: float):
+    """Control limits and the command shaper shared by every law: ``(u_min, u_max, dt, shaper)``."""
     p = design.params
     u_min, u_max = np.zeros(N_CONTROL), np.zeros(N_CONTROL)
     u_min[ITHROTTLE], u_max[ITHROTTLE] = 0.0, 1.0
     u_min[IELEVATOR], u_max[IELEVATOR] = p.elevator_min_rad, p.elevator_max_rad
-    return u_min, u_max
+    c = design.config.command
+    return u_min, u_max, dt_s, CommandShaper(c.V_rate_fps2, np.radians(c.gamma_rate_dps), dt_s)
 
 
 def lqr_law(
@@ -124,8 +131,7 @@ def lqr_law(
         "lqr",
         generators[set_point](),
         lambda xt, xi, a: -point.CB @ xt - point.CI @ xi,
-        *_limits(design),
-        dt_s,
+        *_limits(design, dt_s),
     )
     return law, point
 
@@ -138,13 +144,13 @@ def scheduled_law(design: Design, dt_s: float) -> PILaw:
         cb, ci = schedule(*a)
         return -cb @ xt - ci @ xi
 
-    return PILaw("scheduled", TrimSetPoint(design.params), action, *_limits(design), dt_s)
+    return PILaw("scheduled", TrimSetPoint(design.params), action, *_limits(design, dt_s))
 
 
 def pinn_law(design: Design, dt_s: float, networks: PinnNetworks | None = None) -> PILaw:
     """PINN (Fig. 11): command state generator, feedback and integral networks, no adaptation."""
     nets = networks if networks is not None else initialise_networks(design)
-    return PILaw("pinn", TrimSetPoint(design.params), nets.action_parts, *_limits(design), dt_s)
+    return PILaw("pinn", TrimSetPoint(design.params), nets.action_parts, *_limits(design, dt_s))
 
 
 class AdaptiveLaw(PILaw):
@@ -162,7 +168,7 @@ class AdaptiveLaw(PILaw):
 
     def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig()):
         self.networks = initialise_networks(design)
-        super().__init__("adaptive", TrimSetPoint(design.params), self.networks.action_parts, *_limits(design), dt_s)
+        super().__init__("adaptive", TrimSetPoint(design.params), self.networks.action_parts, *_limits(design, dt_s))
         self.adapter = DHPAdapter(
             self.networks,
             AssumedModelPrediction(design.params, dt_s),
@@ -172,15 +178,12 @@ class AdaptiveLaw(PILaw):
             config,
         )
 
-    def step(self, x, h_ft: float, yc) -> np.ndarray:
-        x = np.asarray(x, float)
-        yc = np.asarray(yc, float)
-        xc, uc = self.set_point(yc, h_ft)
-        a = np.array([x[IV], h_ft])
+    def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
+        """Adapt the networks on the flown state (one DHP step), then apply the PI law."""
         u_raw = uc + self.action(x - xc, self.xi, a)
         saturated = bool(np.any(u_raw > self.u_max) or np.any(u_raw < self.u_min))
         self.adapter.step(x, self.xi, xc, uc, yc, h_ft, a, saturated)
-        return super().step(x, h_ft, yc)
+        return super()._control(x, h_ft, yc, xc, uc, a)
 
     def diagnostics(self) -> dict[str, float]:
         """The DHP step's learning diagnostics (``controller.dhp.DHPAdapter.diagnostics``)."""
