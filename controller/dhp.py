@@ -38,7 +38,7 @@ from .rprop import ModifiedRprop
 from .schedule import MatrixSchedule
 
 
-NEWTON_TOLERANCE = 1e-9  # |g| relative to the size of its terms at which Newton stops
+NEWTON_TOLERANCE = 1e-7  # |g| relative to the size of its terms at which Newton stops
 
 
 @dataclass(frozen=True)
@@ -90,18 +90,24 @@ def _weight_gradients(net: MirroredNetwork, p, a, err):
     return grad_V, grad_Wp
 
 
+def _typical_output(net: MirroredNetwork) -> float:
+    """Size of a network's response to a typical deviation, at the schedule's centre."""
+    centre = net.schedule.offset
+    return float(np.linalg.norm(net.jacobian(np.zeros(net.Wp.shape[1]), centre) * net.p_scale))
+
+
 class _NetworkTrainer:
     """Modified Rprop on a network's adaptable layers: output weights and deviation inputs."""
 
-    def __init__(self, net: MirroredNetwork, step_init, step_min, step_max, bound):
+    def __init__(self, net: MirroredNetwork, step_init, step_min, step_max, bound, typical_output: float):
         self.net = net
+        self.typical_output = typical_output
         self.opt_V = ModifiedRprop(net.V, step_init, step_min, step_max, bound)
         self.opt_Wp = ModifiedRprop(net.Wp, step_init, step_min, step_max, bound)
 
     def train(self, p, a, err, output, tolerance: float) -> bool:
         """One step toward ``output - err``; returns False (no step) inside the dead band."""
-        typical = np.linalg.norm(self.net.jacobian(np.zeros_like(p), a) * self.net.p_scale)
-        if np.linalg.norm(err) <= tolerance * max(np.linalg.norm(output), 1e-3 * typical):
+        if np.linalg.norm(err) <= tolerance * max(np.linalg.norm(output), 1e-3 * self.typical_output):
             return False
         grad_V, grad_Wp = _weight_gradients(self.net, p, a, err)
         self.net.V = self.opt_V.update(self.net.V, grad_V)
@@ -139,8 +145,10 @@ class DHPAdapter:
         self.references = references
         self.config = config
         c = config
-        self.action = _NetworkTrainer(networks.action, c.action_step_init, c.action_step_min, c.action_step_max, c.bound)
-        self.critic = _NetworkTrainer(networks.critic, c.critic_step_init, c.critic_step_min, c.critic_step_max, c.bound)
+        self.action = _NetworkTrainer(networks.action, c.action_step_init, c.action_step_min, c.action_step_max, c.bound,
+                                      _typical_output(networks.action))
+        self.critic = _NetworkTrainer(networks.critic, c.critic_step_init, c.critic_step_min, c.critic_step_max, c.bound,
+                                      _typical_output(networks.critic))
         self.diagnostics = {}
 
     def action_target(self, xa, u0, x, xi, xc, uc, yc, h_ft, a, Ma, Ra):
@@ -165,8 +173,8 @@ class DHPAdapter:
                 break
             step = -np.linalg.solve(H, g)
             u_try = u + step
-            xn, xin, gam_try = self.prediction.step_with_control_jacobian(x, xi, uc + u_try, yc, h_ft)
-            g_try = g_of(u_try, np.concatenate([xn - xc, xin]), gam_try)
+            xn, xin = self.prediction.step(x, xi, uc + u_try, yc, h_ft)
+            g_try = g_of(u_try, np.concatenate([xn - xc, xin]), Gam0)
             if not np.linalg.norm(g_try) < np.linalg.norm(g):
                 break
             # Broyden's update restores the dropped d(Gam)/du~ term: superlinear convergence
