@@ -51,8 +51,11 @@ STATE_STEPS = np.array([1.0, 1e-3, 1e-3, 1e-3])
 ELEVATOR_STEP_RAD = 1e-3
 THROTTLE_STEP = 0.02
 WIND_SPEED_STEP_FPS = 2.0
-SETTLE_S = 7.0  # manifold lag 0.25 s; the governor oscillates (about 1 s period) and settles in 6 s
-SETTLE_CHECK_S, SETTLED_LBF = 0.5, 0.05  # thrust change allowed over a further 0.5 s
+# manifold lag 0.25 s; the governor then creeps the blade angle with a ~2 s time constant
+# (rotating inertia 3.6 slug ft^2, prop_84in2v.xml): at least SETTLE_S, then more
+# SETTLE_CHECK_S chunks until the thrust moves less than SETTLED_LBF over one, up to SETTLE_MAX_S
+SETTLE_S, SETTLE_MAX_S = 6.0, 20.0
+SETTLE_CHECK_S, SETTLED_LBF = 0.5, 0.05
 _ALPHADOT_PASSES = 3
 
 
@@ -115,9 +118,14 @@ def _wind_tunnel_thrust(plant: JSBSimPlant, air: _Airframe, V_fps: float, thrott
     plant.set_property(jp.WIND_NORTH.name, -V_fps * math.cos(air.psi_rad))
     for _ in range(int(round(SETTLE_S / plant.dt_s))):
         plant.step(throttle_norm, air.elevator_rad)
-    settled = air.thrust_lbf()
-    for _ in range(int(round(SETTLE_CHECK_S / plant.dt_s))):
-        plant.step(throttle_norm, air.elevator_rad)
+    settled, elapsed_s = air.thrust_lbf(), SETTLE_S
+    while True:
+        for _ in range(int(round(SETTLE_CHECK_S / plant.dt_s))):
+            plant.step(throttle_norm, air.elevator_rad)
+        elapsed_s += SETTLE_CHECK_S
+        if abs(air.thrust_lbf() - settled) <= SETTLED_LBF or elapsed_s >= SETTLE_MAX_S:
+            break
+        settled = air.thrust_lbf()
     if abs(air.thrust_lbf() - settled) > SETTLED_LBF:
         raise PlantError(
             f"wind tunnel at {V_fps:.1f} ft/s, throttle {throttle_norm:.3f}: thrust still changing "

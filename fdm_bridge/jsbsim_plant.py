@@ -19,6 +19,15 @@ inside its own trim (the engine steady-state search marches with 0.5 s steps, at
 governor loop is unstable and stalls the engine), so the blade angle is held during the
 trim and adjusted by an outer secant iteration until the trimmed engine turns at the
 governor's set speed; the governor is switched on afterwards, at equilibrium.
+
+That search (``FGPropulsion::GetSteadyState``, called at every throttle change of the trim)
+integrates the rotor speed by explicit Euler with a fixed 0.5 s step, which is stable only
+while ``0.5 s * dQ/domega / Ixx < 2`` (``Q`` the propeller's absorbed torque). With the
+propeller-only inertia of 1.8 slug ft^2 that bound was crossed above ~240 ft/s at and below
+6,000 ft and the trim failed there; the rotating inertia in ``prop_84in2v.xml`` is sized so
+the search converges over the whole envelope (measured: every point from the minimum-thrust
+speed to the maximum level speed at 0-15,000 ft, and 20 ft/s beyond it in a 3 deg descent,
+trims at the first start in 0.01-0.04 s).
 """
 
 from __future__ import annotations
@@ -96,6 +105,7 @@ class JSBSimPlant:
     # --- loading and property access ------------------------------------------------------
     def _load(self) -> None:
         """Load a fresh FGFDMExec (a failed JSBSim trim leaves the old one unusable)."""
+        jsbsim.FGJSBBase().debug_lvl = 0  # JSBSim's global level: no startup banner on stdout
         fdm = jsbsim.FGFDMExec(root_dir=str(self._folder.parent))
         fdm.set_debug_level(0)
         fdm.set_aircraft_path(".")
@@ -164,7 +174,7 @@ class JSBSimPlant:
             raise PlantTrimError(f"{where}: needs finite values and V > 0")
         lo, hi = self._pitch_limits_deg
         for attempt, blade_deg in enumerate((lo + 2.0, 0.5 * (lo + hi), hi - 2.0)):
-            # a fine starting pitch at high speed windmills the engine past any trim: coarser next
+            # fallbacks only: with the propeller's ixx (see its file) the first start trims the envelope
             self._load()
             self._set(jp.IC_TERRAIN, TERRAIN_FT)
             self._set(jp.IC_ALTITUDE, h_ft)

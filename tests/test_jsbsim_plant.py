@@ -7,11 +7,13 @@ the same manoeuvre; each failure must move the response in the direction physics
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
 
 from controller.errors import TrimError
+from controller.envelope import max_level_speed_fps, min_thrust_speed_fps
 from controller.params import load_params
 from controller.trim import trim as trim_model
 from fdm_bridge.errors import AircraftNotFoundError, FaultError, PlantError, PlantTrimError, UnknownPropertyError
@@ -184,6 +186,35 @@ def test_unknown_fault_kind_raises():
 def test_missing_aircraft_raises():
     with pytest.raises(AircraftNotFoundError):
         JSBSimPlant("no-such-aircraft")
+
+
+def _envelope_points(altitudes_ft=(0.0, 4500.0, 9000.0, 15000.0), n=5):
+    p = load_params()
+    return [(float(V), h) for h in altitudes_ft
+            for V in np.linspace(float(min_thrust_speed_fps(h, p)), max_level_speed_fps(h, p), n)]
+
+
+def test_trims_across_the_envelope_quickly():
+    """From the minimum-thrust speed to the maximum level speed (both ends included), 0-15,000 ft.
+
+    The fast low-altitude corner is where JSBSim's engine steady-state search used to diverge
+    (see prop_84in2v.xml, ixx). Each trim is an equilibrium: the engine governed at 2,700 rpm
+    or on the fine-pitch stop, and the speed held over 1 s of free flight.
+    """
+    plant = JSBSimPlant()
+    for V_fps, h_ft in _envelope_points():
+        start = time.perf_counter()
+        info = plant.trim(V_fps, h_ft)
+        elapsed_s = time.perf_counter() - start
+        assert elapsed_s < 0.5, (V_fps, h_ft, elapsed_s)
+        assert info.V_fps == pytest.approx(V_fps, abs=0.01)
+        assert 0.0 < info.throttle_norm < 1.0
+        rpm = plant.get_property("propulsion/engine/engine-rpm")
+        blade_deg = plant.get_property("propulsion/engine/blade-angle")
+        assert rpm == pytest.approx(2700.0, abs=1.0) or (rpm < 2700.0 and blade_deg <= 13.3 + 1e-6), (V_fps, h_ft)
+        for _ in range(int(round(1.0 / plant.dt_s))):
+            plant.step(info.throttle_norm, info.elevator_rad)
+        assert plant.V_fps == pytest.approx(V_fps, abs=0.5), (V_fps, h_ft)
 
 
 def test_trim_outside_envelope_raises_and_plant_stays_usable():

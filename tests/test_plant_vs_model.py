@@ -20,7 +20,7 @@ from fdm_bridge import properties as jp
 from fdm_bridge.cli import main
 from fdm_bridge.jsbsim_linearize import linearize_jsbsim
 from fdm_bridge.jsbsim_plant import JSBSimPlant
-from fdm_bridge.plant_vs_model import COLUMNS, RESPONSE_POINTS, design_points
+from fdm_bridge.plant_vs_model import COLUMNS, QUANTITIES, RESPONSE_POINTS, design_points
 
 pytestmark = pytest.mark.jsbsim
 
@@ -100,12 +100,9 @@ def test_plants_agree_at_every_design_point_jsbsim_trims(cli_run):
     assert rel("wn_p_radps").max() < 0.20
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known: JSBSim's full trim does not converge at the fastest design points at and below 6,000 ft "
-    "(the engine's steady-state search stalls or overspeeds the fixed-pitch propeller); see the report"
-))
 def test_jsbsim_trims_at_every_design_point(cli_run):
     df = cli_run[2]
     failed = df[df["jsbsim_trim_error"].notna()]
-    assert failed.empty, failed[["V_fps", "h_ft"]].to_string()
+    assert failed.empty, failed[["V_fps", "h_ft", "jsbsim_trim_error"]].to_string()
+    assert df[[f"{q}_jsbsim" for q in QUANTITIES]].notna().all().all()
 

@@ -2,8 +2,21 @@
 <!--
   McCauley 2A36C23 / 84B-0 class two-blade constant-speed propeller of the F33A / V35B
   Bonanza (acfc, aircraft/bonanza): diameter 84 in, blade angle 13.3 deg (low) to 29.2 deg
-  (high), bonanza.md sections 1 and 4 (TCDS 3A15 as quoted by S1). Polar inertia 1.8 slug ft^2
-  (bonanza.md s2, the JSBSim propC10v class value).
+  (high), bonanza.md sections 1 and 4 (TCDS 3A15 as quoted by S1).
+
+  Rotating inertia ixx 3.6 slug ft^2: NOT the propeller alone. bonanza.md s2 gives about 1.8
+  for propeller and spinner (the JSBSim propC10v class value, medium confidence); the
+  engine's crankshaft, starter ring gear and accessories add a little to it, and the rest is
+  a numerical choice. JSBSim's engine steady-state search (FGPropulsion::GetSteadyState,
+  run at every throttle change of its trim) integrates the rotor speed by explicit Euler
+  with a fixed 0.5 s step: stable only while 0.5 s * dQ/domega / ixx < 2, where dQ/domega
+  of the propeller (from C_POWER below, 2,700 rpm, sea level) is about 7 ft lbf s at
+  243 ft/s and 10 at 297 ft/s (maximum level speed). With 1.8 the trim failed above
+  ~240 ft/s at and below 6,000 ft (measured); 2.4 still failed at 283-297 ft/s at sea
+  level; 3.6 keeps the step factor below ~1.6 to 320 ft/s at sea level. ixx sets only the
+  rpm transient (time constant ixx / dQ/domega, 0.4-1 s, under the governor) and the
+  gyroscopic moment; no steady state, and not the 3-DOF comparison of acfc plant-vs-model
+  (propeller quasi-steady there).
 
   Constant speed: JSBSim governs the blade angle so that the propeller turns at
   minrpm + (maxrpm - minrpm) * fcs/advance-pos-norm; the FCS of bonanza.xml sets the advance
@@ -18,7 +31,7 @@
   (assumed_model.toml propulsion.static_thrust_lbf).
 -->
 <propeller name="Bonanza 84 in two-blade constant speed">
-  <ixx unit="SLUG*FT2">  1.8 </ixx>
+  <ixx unit="SLUG*FT2">  3.6 </ixx>
   <diameter unit="IN">  84.0 </diameter>
   <numblades>            2   </numblades>
   <minpitch>            13.3 </minpitch>
