@@ -152,11 +152,6 @@ class PointDesign:
         """Closed loop inside MIL-F-8785C Class I terminal bounds (Table 1)."""
         return meets_table1(self.short_closed, self.phugoid_closed)
 
-    def closed_loop_continuous_poles(self) -> np.ndarray:
-        """Poles of the closed augmented loop in continuous time (rad/s)."""
-        acl = self.Aa - self.Ba @ self.gains
-        lam = np.linalg.eigvals(acl)
-        return lam if self.dt_s is None else np.log(lam.astype(complex)) / self.dt_s
 
 
 def solve_pi_lqr(Aa, Ba, Qa, Ma, Ra, dt_s):
@@ -186,12 +181,22 @@ def design_point(lm: LinearModel, Fm, cfg: DesignConfig, region: str) -> PointDe
     B12, B22 = set_point_matrices(lm.F, lm.G)
     CF = B22 + CB @ B12  # eq 84
     short_o, phug_o = longitudinal_modes(lm.F, MODE_SCALE[:N_STATE], _SHORT_ROWS, _PHUGOID_ROWS)
-    if dt is None:
-        acl = Aa_c - Ba_c @ K
-    else:
-        acl = np.real(_continuous_equivalent(Aa - Ba @ K, dt))
-    short_c, phug_c = longitudinal_modes(acl, MODE_SCALE, _SHORT_ROWS, _PHUGOID_ROWS)
+    short_c, phug_c = closed_loop_modes(Aa, Ba, K, dt)
     return PointDesign(lm, region, dt, Aa, Ba, Qa, Ma, Ra, Pa, CB, CI, CF, short_o, phug_o, short_c, phug_c)
+
+
+def closed_loop_modes(Aa, Ba, gains, dt_s) -> tuple[Mode, Mode]:
+    """Short-period and phugoid modes of the augmented loop closed by ``u~ = -gains xa``.
+
+    ``Aa, Ba`` continuous when ``dt_s`` is None, else the sampled system at ``dt_s`` (its
+    poles mapped to continuous time). Used for the design and for an adapted law, whose
+    gains are the action network's Jacobian.
+    """
+    if dt_s is None:
+        acl = Aa - Ba @ gains
+    else:
+        acl = np.real(_continuous_equivalent(Aa - Ba @ gains, dt_s))
+    return longitudinal_modes(acl, MODE_SCALE, _SHORT_ROWS, _PHUGOID_ROWS)
 
 
 def _continuous_equivalent(phi_cl, dt_s):

@@ -44,7 +44,7 @@ NEWTON_TOLERANCE = 1e-7  # |g| relative to the size of its terms at which Newton
 @dataclass(frozen=True)
 class DHPConfig:
     """Learning rates and bounds of the online phase (all steps and bounds are fractions of
-    the RMS of each weight block's initial values; see ``controller.rprop``).
+    each weight's initial magnitude; see ``controller.rprop``).
 
     Attributes
     ----------
@@ -64,12 +64,12 @@ class DHPConfig:
     """
 
     action_step_init: float = 1e-4
-    action_step_min: float = 1e-8
+    action_step_min: float = 1e-6
     action_step_max: float = 1e-3
     critic_step_init: float = 1e-4
-    critic_step_min: float = 1e-8
+    critic_step_min: float = 1e-6
     critic_step_max: float = 1e-3
-    bound: float = 0.05
+    bound: float = 0.02
     newton_iterations: int = 4
     target_tolerance: float = 1e-6
 
