@@ -68,7 +68,7 @@ class DHPConfig:
     action_step_max: float = 1e-3
     critic_step_init: float = 1e-4
     critic_step_min: float = 1e-6
-    critic_step_max: float = 1e-3
+    critic_step_max: float = 1e-4
     bound: float = 0.02
     newton_iterations: int = 4
     target_tolerance: float = 1e-6

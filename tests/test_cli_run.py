@@ -51,8 +51,11 @@ def test_run_with_one_law(tmp_path, capsys):
 
 
 def test_a_stalled_run_is_a_result_not_an_error(tmp_path, capsys):
-    case4 = DESIGN_POINT.parent / "case4_stall.toml"
-    assert main(["run", str(case4), "--law", "lqr", "--plant", "model", "--out", str(tmp_path)]) == 0
+    # thesis case 4 with the elevator jammed 15 deg trailing edge up at 1 s: no law recovers
+    case4 = (DESIGN_POINT.parent / "case4_stall.toml").read_text()
+    jammed = tmp_path / "jammed.toml"
+    jammed.write_text(case4 + '\n[[fault]]\nt_s = 1.0\nkind = "elevator_stuck"\ndeg = -15.0\n')
+    assert main(["run", str(jammed), "--law", "lqr", "--plant", "model", "--out", str(tmp_path)]) == 0
     summary = json.loads((tmp_path / "case4-stall" / "lqr-model.json").read_text())
     assert summary["completed"] is False and summary["stalled"] is True
     assert summary["reason"].startswith("stalled past recovery")

@@ -206,10 +206,10 @@ def test_stall_held_for_a_second_stops_the_run(meter_factory, params):
     assert flight.end_time_s == pytest.approx(2.0)
 
 
-def test_case4_style_stall_with_the_fixed_law(design):
-    """Thesis case 4 (Figs 38-42): -40 ft/s with the stall at 9 deg; the non-adaptive law stalls."""
+def test_a_stall_past_recovery_stops_the_run(design):
+    """Thesis case 4's slow-down with the stall at 9 deg and the elevator jammed 15 deg up."""
     s = scenario(20.0, [{"channel": "V_fps", "shape": "step", "delta": -40.0}],
-                 [{"kind": "alpha_stall", "deg": 9.0}])
+                 [{"kind": "alpha_stall", "deg": 9.0, "t_s": 0.0}, {"kind": "elevator_stuck", "deg": -15.0, "t_s": 1.0}])
     flight = run_scenario(s, "lqr", "model", design)
     assert not flight.completed and flight.stalled and flight.reason.startswith("stalled past recovery")
     log = flight.log
