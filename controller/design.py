@@ -233,10 +233,12 @@ def run_design(p: ModelParams, cfg: DesignConfig) -> Design:
     return Design(points=points, Fm=Fm, regions=regions, config=cfg, params=p)
 
 
-def design_at(design: Design, V_fps: float, h_ft: float) -> PointDesign:
+def design_at(design: Design, V_fps: float, h_ft: float, params: ModelParams | None = None) -> PointDesign:
     """PI-LQR designed at an arbitrary condition with the schedule's ideal model and weights.
 
-    Raises TrimError when the assumed model has no level trim there.
+    ``params`` (default the design's) is the model designed on, e.g. one with failures
+    applied (the oracle). Raises TrimError when that model has no level trim there.
     """
-    lm = linearize(trim(V_fps, h_ft, design.params), design.params)
+    p = design.params if params is None else params
+    lm = linearize(trim(V_fps, h_ft, p), p)
     return design_point(lm, design.Fm, design.config, design.regions.classify(V_fps, h_ft))

@@ -14,20 +14,25 @@ so they do not wind up.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Callable, Protocol
 
 import numpy as np
 
 from .design import Design, PointDesign, design_at
 from .dhp import DHPAdapter, DHPConfig
+from .errors import TrimError
+from .identification import ID_PARAMETERS, IdentificationConfig, ParameterEstimator, elevator_rate_ok
+from .params import ModelParams
 from .pinn import PinnNetworks, initialise_networks
 from .prediction import AssumedModelPrediction
 from .schedule import GainSchedule, MatrixSchedule
 from .setpoint import LinearSetPoint, TrimSetPoint
 from .shaping import CommandShaper
+from .tecs import TECSLaw
 from .vectors import IELEVATOR, ITHROTTLE, IV, N_CONTROL, N_OUTPUT, OUTPUT_STATE_INDEX
 
-LAW_NAMES = ("lqr", "scheduled", "pinn", "adaptive")
+LAW_NAMES = ("lqr", "scheduled", "pinn", "adaptive", "adaptive-id", "oracle", "tecs")
 
 
 class ControlLaw(Protocol):
@@ -114,17 +119,18 @@ def _limits(design: Design, dt_s: float):
 
 
 def lqr_law(
-    design: Design, V_fps: float, h_ft: float, dt_s: float, set_point: str = "trim"
+    design: Design, V_fps: float, h_ft: float, dt_s: float, set_point: str = "trim", params: ModelParams | None = None
 ) -> tuple[PILaw, PointDesign]:
     """Fixed-gain PI-LQR designed at the initial condition.
 
     ``set_point="linear"`` is Fig. 10 exactly (``u = u0 + CF dyc - CB dx - CI xi``, the set
     point of the linear model, eq 86); ``"trim"`` (default) takes the set point from the
     assumed model's trim at the command, as the scheduled and network laws do, so that the
-    laws differ only in their gains.
+    laws differ only in their gains. ``params``: the model designed on (default the design's).
     """
-    point = design_at(design, V_fps, h_ft)
-    generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimSetPoint(design.params)}
+    p = design.params if params is None else params
+    point = design_at(design, V_fps, h_ft, p)
+    generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimSetPoint(p)}
     if set_point not in generators:
         raise ValueError(f"unknown set point '{set_point}'; allowed: {', '.join(generators)}")
     law = PILaw(
@@ -190,12 +196,129 @@ class AdaptiveLaw(PILaw):
         return dict(self.adapter.diagnostics)
 
 
+class AdaptiveIdLaw(AdaptiveLaw):
+    """The adaptive critic with a model learned online (beyond the thesis).
+
+    Every step, the failure multipliers of the assumed model are re-estimated from the
+    flown data (``controller.identification``); the estimated model gives both the set point
+    (its trim at the command: the learned trim shift reaches the command state generator)
+    and DHP's predictions and transition matrices. The networks adapt as in ``adaptive``.
+    """
+
+    def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig(),
+                 identification: IdentificationConfig = IdentificationConfig()):
+        super().__init__(design, dt_s, config)
+        self.name = "adaptive-id"
+        self.estimator = ParameterEstimator(design.params, dt_s, identification)
+        self._identification = identification
+        self._nominal = design.params
+        self._previous = None  # (x, u, h, u before)
+        self._model_theta = self.estimator.theta.copy()
+
+    def reset(self) -> None:
+        super().reset()
+        self.estimator = ParameterEstimator(self._nominal, self.dt_s, self._identification)
+        self._previous = None
+        self._use(self.estimator.params())
+
+    def _use(self, params: ModelParams) -> None:
+        self.set_point = TrimSetPoint(params, fallback=self.set_point)
+        self.adapter.prediction = AssumedModelPrediction(params, self.dt_s)
+        self._model_theta = self.estimator.theta.copy()
+
+    def step(self, x, h_ft: float, yc) -> np.ndarray:
+        x = np.asarray(x, float)
+        if self._previous is not None:
+            x_prev, u_prev, h_prev, u_before = self._previous
+            inside = bool(np.all(u_prev > self.u_min) and np.all(u_prev < self.u_max))
+            usable = inside and elevator_rate_ok(u_prev, u_before, self._nominal, self.dt_s)
+            self.estimator.update(x_prev, u_prev, h_prev, x, usable)
+            if np.max(np.abs(self.estimator.theta - self._model_theta)) > MODEL_UPDATE_THRESHOLD:
+                self._use(self.estimator.params())
+        u = super().step(x, h_ft, yc)
+        u_before = self._previous[1] if self._previous is not None else u
+        self._previous = (x, u, h_ft, u_before)
+        return u
+
+    def diagnostics(self) -> dict[str, float]:
+        out = super().diagnostics()
+        out.update({f"id_{name}": float(v) for name, v in zip(ID_PARAMETERS, self.estimator.theta)})
+        out["id_residual_sigma"] = self.estimator.residual_sigma
+        out["id_update_used"] = float(self.estimator.used)
+        return out
+
+
+#: Largest change of an estimated multiplier before the set point and prediction are rebuilt.
+MODEL_UPDATE_THRESHOLD = 0.005
+
+
+@dataclass(frozen=True)
+class KnownFailure:
+    """A failure told to the oracle: from ``t_s`` on, the model parameters ``changes``
+    (keywords of ``ModelParams.with_faults``) hold."""
+
+    t_s: float
+    changes: dict
+
+
+class OracleLaw:
+    """The ``lqr`` law redesigned on the true, failed model from each failure's onset.
+
+    A benchmark, not a controller anyone could fly: it is told the failures. Before the
+    first failure it is the nominal ``lqr``; at each onset it switches to an ``lqr``
+    designed at the initial condition on the assumed model with every failure so far
+    applied (same ideal model and weights, the failed model's trim for the set point),
+    carrying the integral states and the shaped command over. Where the failed model has
+    no trim at the initial condition, the previous design is kept (``diagnostics`` says so).
+    """
+
+    name = "oracle"
+
+    def __init__(self, design: Design, V_fps: float, h_ft: float, dt_s: float, failures=()):
+        self.dt_s = dt_s
+        self.phases = [(0.0, lqr_law(design, V_fps, h_ft, dt_s)[0], True)]
+        params = design.params
+        for t_s in sorted({f.t_s for f in failures}):
+            for f in failures:
+                if f.t_s == t_s:
+                    params = params.with_faults(**f.changes)
+            try:
+                law, designed = lqr_law(design, V_fps, h_ft, dt_s, params=params)[0], True
+            except TrimError:
+                law, designed = self.phases[-1][1], False
+            if t_s <= 0.0:
+                self.phases = [(0.0, law, designed)]
+            else:
+                self.phases.append((t_s, law, designed))
+        self.k = 0
+        self.active = 0
+
+    def reset(self) -> None:
+        for _, law, _ in self.phases:
+            law.reset()
+        self.k, self.active = 0, 0
+
+    def step(self, x, h_ft: float, yc) -> np.ndarray:
+        t = self.k * self.dt_s
+        self.k += 1
+        while self.active + 1 < len(self.phases) and t >= self.phases[self.active + 1][0] - 1e-9:
+            old, new = self.phases[self.active][1], self.phases[self.active + 1][1]
+            new.xi, new.shaper.value = old.xi.copy(), None if old.shaper.value is None else old.shaper.value.copy()
+            self.active += 1
+        return self.phases[self.active][1].step(x, h_ft, yc)
+
+    def diagnostics(self) -> dict[str, float]:
+        return {"oracle_redesigned": float(self.phases[self.active][2])}
+
+
 def build_law(
-    name: str, design: Design, V_fps: float, h_ft: float, dt_s: float, dhp: DHPConfig | None = None
+    name: str, design: Design, V_fps: float, h_ft: float, dt_s: float, dhp: DHPConfig | None = None,
+    failures=(),
 ) -> ControlLaw:
     """The law called ``name`` (one of ``LAW_NAMES``) for a flight starting at (V, h).
 
-    ``dhp`` configures the adaptive law's online phase (default ``DHPConfig()``).
+    ``dhp`` configures the adaptive laws' online phase (default ``DHPConfig()``);
+    ``failures`` (``KnownFailure``) are told to the oracle, and to no other law.
     """
     if name == "lqr":
         return lqr_law(design, V_fps, h_ft, dt_s)[0]
@@ -205,4 +328,10 @@ def build_law(
         return pinn_law(design, dt_s)
     if name == "adaptive":
         return AdaptiveLaw(design, dt_s, dhp if dhp is not None else DHPConfig())
+    if name == "adaptive-id":
+        return AdaptiveIdLaw(design, dt_s, dhp if dhp is not None else DHPConfig())
+    if name == "oracle":
+        return OracleLaw(design, V_fps, h_ft, dt_s, failures)
+    if name == "tecs":
+        return TECSLaw(design.params, *_limits(design, dt_s))
     raise ValueError(f"unknown law '{name}'; allowed: {', '.join(LAW_NAMES)}")

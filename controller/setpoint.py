@@ -8,8 +8,10 @@ Two forms (thesis Figs 10-11, eqs 85-86):
 * :class:`TrimSetPoint` — the assumed model's own equilibrium at the commanded speed and
   flight-path angle at the current altitude (the nonlinear form of eq 85, which the
   linear one approximates to first order). Used by the scheduled and network laws, which
-  fly across the envelope. Trims are cached; where the command has no trim (e.g. a climb
-  beyond the power available) the last valid set point is kept.
+  fly across the envelope. Trims are cached. The equilibrium is taken even where it needs
+  a control beyond its limit (a climb beyond the power available asks for throttle > 1:
+  the law saturates, its integrators do not wind up); where the trim equations have no
+  solution at all, the last set point is kept with the commanded outputs.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ from .design import set_point_matrices
 from .errors import TrimError
 from .linearize import LinearModel
 from .params import ModelParams
-from .trim import trim
+from .trim import RESIDUAL_TOL, equilibrium, solve_level_trim
 from .vectors import OUTPUT_STATE_INDEX
 
 
@@ -47,11 +49,15 @@ class TrimSetPoint:
     h_quantum_ft : float
         Altitude resolution of the cache: the set point is re-trimmed when the altitude
         moves by more than this (density changes 0.3 % per 100 ft).
+    fallback : callable, optional
+        Set point used where this model has no equilibrium at all before any was found
+        (e.g. the nominal aircraft's, for a failed one that cannot fly level).
     """
 
-    def __init__(self, params: ModelParams, h_quantum_ft: float = 10.0):
+    def __init__(self, params: ModelParams, h_quantum_ft: float = 10.0, fallback=None):
         self.params = params
         self.h_quantum_ft = h_quantum_ft
+        self.fallback = fallback
         self._key = None
         self._value = None
 
@@ -59,12 +65,15 @@ class TrimSetPoint:
         Vc, gc = float(yc[0]), float(yc[1])
         key = (Vc, gc, round(h_ft / self.h_quantum_ft))
         if key != self._key:
-            try:
-                op = trim(Vc, key[2] * self.h_quantum_ft, self.params, gamma_rad=gc)
-                self._value = (op.x0, op.u0)
-            except TrimError:
+            h = key[2] * self.h_quantum_ft
+            z, res, _, message = solve_level_trim(Vc, h, self.params, gamma_rad=gc)
+            if np.all(np.isfinite(res)) and np.max(np.abs(res)) <= RESIDUAL_TOL:
+                self._value = equilibrium(z, Vc, gc)
+            else:
+                if self._value is None and self.fallback is not None:
+                    self._value = self.fallback(yc, h_ft)
                 if self._value is None:
-                    raise
+                    raise TrimError(f"no equilibrium at V = {Vc:.2f} ft/s, h = {h:.0f} ft, gamma = {gc:.4f} rad: {message}")
                 # no equilibrium at the command: keep the last one, with the commanded outputs
                 x_last, u_last = self._value
                 x_new = x_last.copy()

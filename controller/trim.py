@@ -54,6 +54,11 @@ class OperatingPoint:
         return float(self.x0[ITHETA] - self.x0[IGAMMA])
 
 
+def equilibrium(z, V_fps, gamma_rad):
+    """``(x0, u0)`` of a trim solution ``z = [alpha, throttle, elevator]``."""
+    return _unpack(z, V_fps, gamma_rad)
+
+
 def _unpack(z, V_fps, gamma_rad):
     alpha, throttle, de = z
     x = np.zeros(N_STATE)

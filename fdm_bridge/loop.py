@@ -25,7 +25,7 @@ import pandas as pd
 from controller.cost import CostMeter
 from controller.design import Design, design_at
 from controller.envelope import max_level_speed_fps, stall_speed_fps
-from controller.laws import ControlLaw, build_law
+from controller.laws import ControlLaw, KnownFailure, build_law
 from controller.params import ModelParams
 from controller.setpoint import TrimSetPoint
 from controller.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, OUTPUT_STATE_INDEX
@@ -33,7 +33,7 @@ from controller.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, OUT
 from . import limits
 from .commands import TIME_TOLERANCE_S
 from .errors import PlantError
-from .faults import FAULTS
+from .faults import FAULTS, fault_kind
 from .plant import CONTROL_DT_S, Plant
 from .scenario import PLANT_KINDS, Fault, Scenario
 
@@ -238,16 +238,43 @@ def make_plant(kind: str) -> LoggedPlant:
     raise ValueError(f"unknown plant '{kind}'; allowed: {', '.join(PLANT_KINDS)}")
 
 
+def known_failures(scenario: Scenario) -> list[KnownFailure]:
+    """The scenario's failures as model-parameter changes (what the oracle is told).
+
+    A stuck elevator has no model parameter: the oracle is not told of it.
+    """
+    out = []
+    for f in scenario.fault:
+        fk = fault_kind(f.kind)
+        if fk.model_parameter is not None:
+            value = math.radians(f.value) if fk.parameter == "deg" else float(f.value)
+            out.append(KnownFailure(f.t_s, {fk.model_parameter: value}))
+    return out
+
+
 def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Design) -> Flight:
     """Trim a plant at the scenario's initial condition, build the law, fly.
 
     The cost is scored with the weights of a PI-LQR designed at the initial condition
-    (``controller.cost``), the same for every law.
+    (``controller.cost``), the same for every law. The plant flies in the scenario's
+    turbulence (``[plant] turbulence`` and ``seed``) from the end of its still-air trim.
     """
     init = scenario.initial
     plant = make_plant(plant_kind)
+    plant.set_turbulence(scenario.plant.turbulence, scenario.plant.seed)
     plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
     dhp = scenario.law.dhp.config() if scenario.law is not None and scenario.law.dhp is not None else None
-    law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp)
-    meter = CostMeter(design_at(design, init.V_fps, init.h_ft), TrimSetPoint(design.params), plant.dt_s)
+    law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp, known_failures(scenario))
+    meter = CostMeter(design_at(design, init.V_fps, init.h_ft), true_set_points(scenario, design.params), plant.dt_s)
     return fly(scenario, law, plant, meter, design.params, plant.dt_s)
+
+
+def true_set_points(scenario: Scenario, params: ModelParams) -> list:
+    """``(t_s, TrimSetPoint)`` of the aircraft as it is from each failure's onset (the cost's
+    yardstick, ``controller.cost``): the assumed model with the failures so far applied."""
+    phases = [(0.0, TrimSetPoint(params))]
+    for failure in sorted(known_failures(scenario), key=lambda f: f.t_s):
+        params = params.with_faults(**failure.changes)
+        entry = (failure.t_s, TrimSetPoint(params, fallback=phases[-1][1]))
+        phases = [p for p in phases if p[0] < failure.t_s] + [entry]
+    return phases
