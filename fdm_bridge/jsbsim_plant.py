@@ -11,7 +11,10 @@ Conventions (set by ``bonanza.xml``; see ``properties.py``):
   by the FCS; the propeller is governed to ``fcs/governor-rpm-cmd`` (2,700 rpm, rated);
 * the terrain is 1,000 ft below sea level, so that sea-level design points are in free air
   (the atmosphere depends on the altitude above sea level only);
-* fuel burn frozen, so the weight stays 3,400 lb.
+* fuel burn frozen, so the weight stays 3,400 lb;
+* turbulence (:meth:`JSBSimPlant.set_turbulence`): JSBSim's Milspec model
+  (``atmosphere/turb-type`` 3) at the intensities of ``fdm_bridge.turbulence``, seeded
+  through ``simulation/randomseed``, switched on after the trim (which is in still air).
 
 Trim is JSBSim's full trim (a longitudinal-only trim leaves the propeller torque unbalanced
 and a single-engine aircraft drifts off in roll and yaw). JSBSim's governor cannot be run
@@ -46,10 +49,12 @@ from . import properties as jp
 from .errors import AircraftNotFoundError, FaultError, PlantError, PlantTrimError, UnknownPropertyError
 from .faults import validate
 from .plant import CONTROL_DT_S, TrimInfo, frames_per_step
+from .turbulence import LEVELS
 
 FRAME_DT_S = 1.0 / 120.0  # JSBSim's default integration step
 RPM_TOLERANCE = 0.5  # rpm: trimmed engine speed vs governor set speed
 TERRAIN_FT = -1000.0  # terrain elevation (ft above sea level): the gear is clear at h = 0
+TURB_TYPE_MILSPEC = 3  # FGWinds::ttMilspec
 _MAX_PITCH_ITERATIONS = 10
 
 
@@ -98,6 +103,7 @@ class JSBSimPlant:
         self.params: ModelParams = load_params(aircraft=aircraft)
         self._pitch_limits_deg = _propeller_pitch_limits_deg(self._folder, aircraft)
         self._faults: dict[str, float] = {}  # property -> value, re-applied on every trim
+        self._turbulence: tuple[str, int] | None = None  # (level, seed), switched on after every trim
         self._fdm = None
         self._nodes: dict[str, object] = {}
         self._load()
@@ -198,6 +204,12 @@ class JSBSimPlant:
         self._set(jp.PITCH_TRIM_CMD, 0.0)
         self._set(jp.ELEVATOR_CMD, elevator_rad / self._elevator_norm_rad)
         self._set(jp.CONSTANT_SPEED, 1.0)
+        if self._turbulence is not None:
+            level, seed = LEVELS[self._turbulence[0]], self._turbulence[1]
+            self._set(jp.RANDOM_SEED, seed)
+            self._set(jp.TURB_TYPE, TURB_TYPE_MILSPEC)
+            self._set(jp.TURB_W20, level.windspeed_20ft_fps)
+            self._set(jp.TURB_SEVERITY, level.exceedance_index)
         info = TrimInfo(self.V_fps, self.h_ft, self.gamma_rad, self.alpha_rad, self.theta_rad,
                         self._get(jp.THROTTLE_CMD), elevator_rad)
         if info.alpha_rad > math.radians(self._get(jp.FAULT_ALPHA_STALL)) + 1e-6:
@@ -269,6 +281,23 @@ class JSBSimPlant:
         for _ in range(self._frames):
             if not self._fdm.run():
                 raise PlantError(f"JSBSim run() failed at t = {self.time_s:.3f} s")
+
+    def set_turbulence(self, level: str, seed: int) -> None:
+        """Fly in JSBSim's Milspec turbulence of ``level`` (``light``, ``moderate``, ``severe``)
+        with JSBSim's generator seeded by ``seed``, or in still air for ``"none"``. Takes effect
+        at the next :meth:`trim` (the trim is in still air).
+
+        Raises
+        ------
+        PlantError
+            For an unknown level.
+        """
+        if level == "none":
+            self._turbulence = None
+            return
+        if level not in LEVELS:
+            raise PlantError(f"unknown turbulence '{level}'; allowed: none, {', '.join(LEVELS)}")
+        self._turbulence = (level, int(seed))
 
     # --- faults -----------------------------------------------------------------------------
     def apply_fault(self, kind: str, value: float | None = None) -> None:

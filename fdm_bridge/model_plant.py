@@ -5,6 +5,16 @@ throttle clipped to 0..1, elevator command clipped to its travel and reached at 
 actuator's rate limit (the ramp is resolved inside the RK4 step). Altitude is integrated
 with the state (``dh/dt = V sin gamma``). Failures change the parameters through
 ``ModelParams.with_faults``.
+
+Turbulence (:meth:`ModelPlant.set_turbulence`, ``fdm_bridge.turbulence``): Dryden gusts
+``u_g`` (horizontal, positive with the motion) and ``w_g`` (positive down), held over each
+step, change the air-relative velocity: the integrated ``V, gamma`` are then the inertial
+(ground-relative) speed and flight-path angle, and the aerodynamic forces and moment act at
+the airspeed ``V_a`` and angle of attack ``alpha_a = theta - gamma_a`` of the air-relative
+velocity. The forces are evaluated by ``controller.model.derivatives`` at the air-relative
+state and turned from the air-path axes into the inertial path axes; gravity acts on the
+inertial path. Like JSBSim's ``vt-fps`` and ``alpha-rad``, the plant reports the airspeed
+and the air-relative angle of attack, and the inertial flight-path angle.
 """
 
 from __future__ import annotations
@@ -21,6 +31,7 @@ from controller.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_C
 from .errors import FaultError, PlantError
 from .faults import validate
 from .plant import CONTROL_DT_S, TrimInfo
+from .turbulence import LEVELS, DrydenGusts
 
 _IH = N_STATE  # altitude appended to the state inside the integrator
 
@@ -45,6 +56,8 @@ class ModelPlant:
         self._elevator_rad = 0.0
         self._stuck_rad: float | None = None
         self._time_s = 0.0
+        self._turbulence: tuple[str, int] | None = None
+        self._gusts: DrydenGusts | None = None
 
     def trim(self, V_fps: float, h_ft: float, gamma_rad: float = 0.0) -> TrimInfo:
         """Trim the assumed model (``controller.trim.trim``, failures included) and reset time.
@@ -58,14 +71,53 @@ class ModelPlant:
         self._y = np.append(op.x0, h_ft)
         self._elevator_rad = float(op.u0[IELEVATOR])
         self._time_s = 0.0
+        self._gusts = None if self._turbulence is None else DrydenGusts(
+            LEVELS[self._turbulence[0]], float(V_fps), float(h_ft), self.dt_s, self._turbulence[1])
         return TrimInfo(float(V_fps), float(h_ft), float(gamma_rad), op.alpha_rad, float(op.x0[ITHETA]),
                         float(op.u0[ITHROTTLE]), self._elevator_rad)
+
+    def set_turbulence(self, level: str, seed: int) -> None:
+        """Fly in Dryden turbulence of ``level`` (``light``, ``moderate``, ``severe``) drawn with
+        ``seed``, or in still air for ``"none"``. Takes effect at the next :meth:`trim` (the
+        trim is in still air; the gusts start at the trim condition's scales).
+
+        Raises
+        ------
+        PlantError
+            For an unknown level.
+        """
+        if level == "none":
+            self._turbulence = None
+            return
+        if level not in LEVELS:
+            raise PlantError(f"unknown turbulence '{level}'; allowed: none, {', '.join(LEVELS)}")
+        self._turbulence = (level, int(seed))
+
+    def _air_relative(self, x) -> tuple[float, float]:
+        """Airspeed (ft/s) and air-path angle (rad) of the inertial state ``x`` in the gusts now."""
+        g = self._gusts
+        horizontal = x[IV] * math.cos(x[IGAMMA]) - g.u_g_fps
+        vertical = x[IV] * math.sin(x[IGAMMA]) + g.w_g_fps
+        return math.hypot(horizontal, vertical), math.atan2(vertical, horizontal)
 
     def _rates(self, y, throttle, elevator_rad):
         u = np.empty(N_CONTROL)
         u[ITHROTTLE], u[IELEVATOR] = throttle, elevator_rad
         x = y[:N_STATE]
-        return np.append(derivatives(x, u, self.params, y[_IH]), altitude_rate_fps(x))
+        if self._gusts is None:
+            return np.append(derivatives(x, u, self.params, y[_IH]), altitude_rate_fps(x))
+        V_a, gamma_a = self._air_relative(x)
+        x_a = x.copy()
+        x_a[IV], x_a[IGAMMA] = V_a, gamma_a
+        rates_a = derivatives(x_a, u, self.params, y[_IH])
+        g = self.params.g_fps2
+        along = rates_a[IV] + g * math.sin(gamma_a)  # thrust + aerodynamic force / m, air-path axes
+        normal = V_a * rates_a[IGAMMA] + g * math.cos(gamma_a)
+        d = gamma_a - x[IGAMMA]
+        rates = rates_a.copy()
+        rates[IV] = along * math.cos(d) - normal * math.sin(d) - g * math.sin(x[IGAMMA])
+        rates[IGAMMA] = (along * math.sin(d) + normal * math.cos(d) - g * math.cos(x[IGAMMA])) / x[IV]
+        return np.append(rates, altitude_rate_fps(x))
 
     def _elevator_at(self, start_rad: float, target_rad: float, t_s: float) -> float:
         """Rate-limited elevator ``t_s`` into the step (the actuator ramps toward the target)."""
@@ -101,6 +153,8 @@ class ModelPlant:
         self._y = y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
         self._elevator_rad = e1
         self._time_s += h
+        if self._gusts is not None:
+            self._gusts.advance()
 
     def apply_fault(self, kind: str, value: float | None = None) -> None:
         """Apply a failure of the fault catalogue from the next step on.
@@ -120,8 +174,10 @@ class ModelPlant:
 
     @property
     def V_fps(self) -> float:
-        """True airspeed (ft/s)."""
-        return float(self._y[IV])
+        """True airspeed (ft/s), relative to the air (gusts included)."""
+        if self._gusts is None:
+            return float(self._y[IV])
+        return self._air_relative(self._y)[0]
 
     @property
     def gamma_rad(self) -> float:
@@ -140,8 +196,10 @@ class ModelPlant:
 
     @property
     def alpha_rad(self) -> float:
-        """Angle of attack ``theta - gamma`` (rad)."""
-        return float(self._y[ITHETA] - self._y[IGAMMA])
+        """Angle of attack ``theta - gamma_a`` (rad), ``gamma_a`` the air-path angle (``gamma`` in still air)."""
+        if self._gusts is None:
+            return float(self._y[ITHETA] - self._y[IGAMMA])
+        return float(self._y[ITHETA] - self._air_relative(self._y)[1])
 
     @property
     def h_ft(self) -> float:
@@ -159,5 +217,5 @@ class ModelPlant:
         return self._elevator_rad
 
     def state(self) -> State:
-        """The controller's state ``[V, gamma, q, theta]``."""
-        return State.from_array(self._y[:N_STATE])
+        """The controller's state ``[V, gamma, q, theta]`` (airspeed, inertial flight-path angle)."""
+        return State(self.V_fps, self.gamma_rad, self.q_radps, self.theta_rad)

@@ -91,6 +91,16 @@ IC_R = JSBSimProperty("ic/r-rad_sec", "rad/s", "initial yaw rate", True)
 HOLD_DOWN = JSBSimProperty("forces/hold-down", "1", "1: JSBSim zeroes the accelerations (aircraft held in place)", True)
 WIND_NORTH = JSBSimProperty("atmosphere/wind-north-fps", "ft/s", "wind toward north (negative: from the north)", True)
 
+# --- turbulence (fdm_bridge/turbulence.py; JSBSim FGWinds) ------------------------------------
+RANDOM_SEED = JSBSimProperty("simulation/randomseed", "1", "seed of JSBSim's random generator (turbulence)", True)
+TURB_TYPE = JSBSimProperty("atmosphere/turb-type", "1", "turbulence model: 0 none, 3 Milspec (MIL-STD-1797A Dryden), 4 Tustin", True)
+TURB_W20 = JSBSimProperty("atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps", "ft/s",
+                          "wind speed at 20 ft of the low-altitude Milspec model", True)
+TURB_SEVERITY = JSBSimProperty("atmosphere/turbulence/milspec/severity", "1",
+                               "Milspec probability-of-exceedance index (0 off, 3 light, 4 moderate, 6 severe)", True)
+TURB_NORTH = JSBSimProperty("atmosphere/turb-north-fps", "ft/s", "turbulence velocity toward north (the flight direction)")
+TURB_DOWN = JSBSimProperty("atmosphere/turb-down-fps", "ft/s", "turbulence velocity downward")
+
 # --- failures (bonanza.xml; fdm_bridge/faults.py) -------------------------------------------
 FAULT_ELEVATOR_EFFECTIVENESS = JSBSimProperty("fault/elevator-effectiveness", "1", "multiplies CL_de and Cm_de", True)
 FAULT_THRUST_SCALE = JSBSimProperty("fault/thrust-scale", "1", "multiplies the propeller thrust", True)

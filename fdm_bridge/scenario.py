@@ -16,7 +16,9 @@ Rules beyond the types (decisions written down here):
   (``fdm_bridge.limits.GAMMA_LIMIT_DEG``);
 * fault values obey the catalogue (``scale >= 0``, ``alpha_stall`` needs ``deg > 0``,
   ``elevator_stuck`` takes ``deg`` or nothing); each fault carries only its kind's key;
-* ``[plant] turbulence`` accepts only ``"none"`` so far.
+* ``[plant] turbulence`` is ``none``, ``light``, ``moderate`` or ``severe``
+  (MIL-F-8785C, ``fdm_bridge.turbulence``) and ``[plant] seed`` (an integer >= 0, default
+  0) seeds it: the same seed flies the same gusts.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from .commands import CHANNELS, SHAPES, ReferenceGenerator
 from .faults import FAULTS
 from .limits import GAMMA_LIMIT_DEG
 from .plant import CONTROL_DT_S
+from .turbulence import TURBULENCE_NAMES
 
 PLANT_KINDS = ("jsbsim", "model")
 
@@ -69,14 +72,8 @@ class PlantSection(_Strict):
     """Which plant flies the scenario (``--plant`` overrides)."""
 
     kind: Literal[PLANT_KINDS] = "jsbsim"
-    turbulence: str = "none"
-
-    @field_validator("turbulence")
-    @classmethod
-    def _no_turbulence_yet(cls, v: str) -> str:
-        if v != "none":
-            raise ValueError(f"'{v}' is not supported yet; only \"none\" is (turbulence is a later addition)")
-        return v
+    turbulence: Literal[TURBULENCE_NAMES] = "none"
+    seed: Annotated[int, Field(ge=0, lt=2**31)] = 0
 
 
 class DHPSettings(_Strict):

@@ -95,7 +95,8 @@ BAD = [
     ("missing delta", lambda t: t.replace("delta = 2.0\n", ""), "command[0].delta", "required"),
     ("ramp without duration", lambda t: t.replace("duration_s = 4.0\n", ""), "command[1].duration_s", "required"),
     ("step with a period", lambda t: t.replace("delta = 2.0", "delta = 2.0\nperiod_s = 3.0"), "command[0].period_s", "step"),
-    ("turbulence", lambda t: t.replace('kind = "model"', 'kind = "model"\nturbulence = "light"'), "plant.turbulence", '"none"'),
+    ("unknown turbulence", lambda t: t.replace('kind = "model"', 'kind = "model"\nturbulence = "gale"'), "plant.turbulence", "'severe'"),
+    ("negative turbulence seed", lambda t: t.replace('kind = "model"', 'kind = "model"\nseed = -1'), "plant.seed", "greater than or equal to 0"),
     ("command not a list", lambda t: t.replace("[[command]]", "[command]", 1).replace("[[command]]", "[command2]"), "command", "list"),
 ]
 
