@@ -1,7 +1,7 @@
 """The ``acfc`` command line (interfaces.md): ``acfc design``, ``run``, ``compare`` and the commands built on it.
 
 Exit codes: 0 success, 2 bad input (one line on stderr naming the file, the key and what is
-allowed), 1 internal error.
+allowed), 1 internal error, 130 a campaign interrupted by Ctrl-C (run it again to resume).
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from pathlib import Path
 from controller.errors import ParameterError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 + SIGINT)
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
@@ -129,6 +130,26 @@ def _cmd_plant_vs_model(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _cmd_campaign(args: argparse.Namespace) -> int:
+    from .campaign import run_campaign
+    from .campaign_file import load_campaign
+
+    if args.workers is not None and args.workers < 1:
+        raise ParameterError(f"--workers {args.workers}: must be an integer >= 1")
+    campaign = load_campaign(args.campaign)
+    try:
+        result = run_campaign(campaign, Path(args.out), workers=args.workers, scheduler=args.scheduler)
+    except KeyboardInterrupt:
+        print(f"\nacfc: interrupted; run the same command again to resume ({Path(args.out) / campaign.name})",
+              file=sys.stderr)
+        return EXIT_INTERRUPTED
+    columns = ["law", "runs", "failed", "completed", "stalled", "successes", "success_rate", "cost_median", "cost_p90"]
+    print(result["summary"][columns].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    print(f"{result['flown']} tasks flown in {result['wall_time_s']:.1f} s, {result['skipped']} already finished; "
+          f"wrote {result['folder']}")
+    return EXIT_OK
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Argument parser of ``acfc``."""
     parser = argparse.ArgumentParser(prog="acfc", description="Adaptive critic flight control of a Bonanza")
@@ -153,6 +174,13 @@ def build_parser() -> argparse.ArgumentParser:
     pvm.add_argument("--aircraft", default="bonanza", help="folder under aircraft/ (default bonanza)")
     pvm.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
     pvm.set_defaults(func=_cmd_plant_vs_model)
+    camp = sub.add_parser("campaign", help="fly many sampled runs of a scenario with several laws (resumable)")
+    camp.add_argument("campaign", help="campaign file (TOML)")
+    engine = camp.add_mutually_exclusive_group()
+    engine.add_argument("--workers", type=int, help="local worker processes (default: every core)")
+    engine.add_argument("--scheduler", help="address of a Dask distributed scheduler, e.g. tcp://host:8786")
+    camp.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
+    camp.set_defaults(func=_cmd_campaign)
     return parser
 
 
