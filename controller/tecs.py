@@ -38,8 +38,10 @@ Pitch (the energy balance loop, ``TECS_PTCH_DAMP`` / ``FW_T_I_GAIN_PIT``)::
 
 ``alpha_trim`` plays the pitch-trim offset of the autopilots. The inner pitch-attitude loop
 (the autopilots' separate pitch attitude controller) gives a pitch-rate demand ``q_c =
-(theta_c - theta) / tau_theta`` (limited) and the elevator ``de = de_trim - K_q (q_c - q)``
-(pitch-rate damping; positive elevator is trailing edge down, nose down).
+(theta_c - theta) / tau_theta`` (limited) and the elevator from a PI pitch-rate loop,
+``de = de_trim - K_q ((q_c - q) + K_I,q int (q_c - q) dt)`` (pitch-rate damping; the integral,
+PX4's ``FW_PR_I``, removes the elevator the trim feed-forward gets wrong, so the attitude
+follows its demand without a standing error; positive elevator is trailing edge down).
 
 Integrators are clipped to their limits and frozen while the control they feed is saturated
 in the direction they push (anti-windup). Pitch demand is limited to the pitch limits.
@@ -107,6 +109,10 @@ class TECSConfig:
         Pitch-rate demand limit.
     elevator_per_pitch_rate_s : float
         ``K_q``, elevator (rad) per pitch-rate error (rad/s) (``FW_PR_P``).
+    pitch_rate_integ_gain_ps : float
+        ``K_I,q`` (1/s), the pitch-rate loop's integral relative to ``K_q`` (``FW_PR_I``).
+    elevator_integ_limit_rad : float
+        Limit of the pitch-rate integral's elevator (``FW_PR_IMAX``).
     vdot_filter_s : float
         Time constant of the speed-rate estimate's low-pass filter.
     min_speed_factor : float
@@ -121,13 +127,15 @@ class TECSConfig:
     throttle_integ_gain_ps: float = 0.3
     throttle_integ_limit_norm: float = 0.3
     pitch_damping: float = 1.0
-    pitch_integ_gain_ps: float = 1.0
+    pitch_integ_gain_ps: float = 0.6
     pitch_integ_limit_rad: float = math.radians(8.0)
     pitch_min_rad: float = math.radians(-15.0)
     pitch_max_rad: float = math.radians(20.0)
     pitch_time_const_s: float = 0.4
     pitch_rate_max_radps: float = math.radians(10.0)
     elevator_per_pitch_rate_s: float = 0.25
+    pitch_rate_integ_gain_ps: float = 1.0
+    elevator_integ_limit_rad: float = math.radians(5.0)
     vdot_filter_s: float = 0.2
     min_speed_factor: float = 1.2
     underspeed_full_factor: float = 0.9
@@ -197,6 +205,7 @@ class TECSLaw:
         self.shaper.reset()
         self.integ_thr = 0.0  # ft^2/s^3 (specific energy rate units)
         self.integ_pitch_rad = 0.0
+        self.integ_elevator_rad = 0.0
         self._V_prev_fps = None
         self._Vdot_fps2 = 0.0
         self._diag = {"tecs_underspeed_ratio": 0.0, "tecs_pitch_sp_deg": 0.0, "tecs_throttle_integ_norm": 0.0,
@@ -253,8 +262,12 @@ class TECSLaw:
 
         # inner pitch-attitude loop -> elevator, with pitch-rate damping
         q_c = min(max((pitch_sp - theta) / c.pitch_time_const_s, -c.pitch_rate_max_radps), c.pitch_rate_max_radps)
-        de_raw = uc[IELEVATOR] - c.elevator_per_pitch_rate_s * (q_c - q)
+        de_raw = uc[IELEVATOR] - c.elevator_per_pitch_rate_s * (q_c - q) + self.integ_elevator_rad
         de = min(max(de_raw, self.u_min[IELEVATOR]), self.u_max[IELEVATOR])
+        push_de = -c.elevator_per_pitch_rate_s * c.pitch_rate_integ_gain_ps * (q_c - q)
+        if not ((de_raw >= self.u_max[IELEVATOR] and push_de > 0) or (de_raw <= self.u_min[IELEVATOR] and push_de < 0)):
+            self.integ_elevator_rad = min(max(self.integ_elevator_rad + push_de * self.dt_s, -c.elevator_integ_limit_rad),
+                                          c.elevator_integ_limit_rad)
         push = c.pitch_integ_gain_ps * e_seb / (V * g)  # > 0 asks for more pitch, i.e. less elevator
         pitch_limited = (pitch_raw >= c.pitch_max_rad and push > 0) or (pitch_raw <= c.pitch_min_rad and push < 0)
         elevator_limited = (de_raw <= self.u_min[IELEVATOR] and push > 0) or (de_raw >= self.u_max[IELEVATOR] and push < 0)
