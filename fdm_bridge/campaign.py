@@ -134,6 +134,9 @@ def _claim_folder(folder: Path, campaign: Campaign) -> None:
 
 
 def _finished(folder: Path) -> set[str]:
+    """Stems of the finished tasks; removes temporary files a killed campaign left behind."""
+    for stale in (folder / RUN_FOLDER).glob(".*.tmp"):
+        stale.unlink(missing_ok=True)
     return {p.stem for p in (folder / RUN_FOLDER).glob("*.json")}
 
 
