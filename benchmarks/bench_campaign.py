@@ -1,0 +1,80 @@
+"""Campaign throughput and closed-loop speed. Prints the figures; no assertions.
+
+1. Campaign throughput in runs per second with 1 and with 2 local workers: the same campaign
+   (thesis case 1 with the elevator effectiveness drawn in 0.3..1.0, ``pinn``, ``RUNS`` runs
+   of ``DURATION_S`` s on JSBSim) flown into a fresh temporary folder each time; the wall time
+   includes starting the worker processes and each worker's design (what a user waits for).
+2. Simulated seconds per wall second of each law on each plant: thesis case 1 flown for
+   ``DURATION_S`` s (trim and law construction excluded by timing a second, identical flight
+   in a warmed-up process is not done: the figure includes them, as a campaign run does).
+
+Run: ``python benchmarks/bench_campaign.py [--runs N] [--plant jsbsim|model]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+import tomllib
+from pathlib import Path
+
+from controller.config import load_design_config
+from controller.design import run_design
+from controller.laws import LAW_NAMES
+from controller.params import load_params
+from fdm_bridge.campaign import run_campaign
+from fdm_bridge.campaign_file import parse_campaign
+from fdm_bridge.loop import run_scenario
+from fdm_bridge.scenario import PLANT_KINDS, parse_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+CASE1 = ROOT / "scenarios" / "thesis" / "case1_elevator.toml"
+RUNS = 40
+DURATION_S = 10.0
+
+
+def throughput(runs: int, workers: int, plant: str) -> tuple[float, float]:
+    """Runs per second and wall time (s) of a ``runs``-run campaign with ``workers`` workers."""
+    spec = {"name": "bench", "scenario": str(CASE1), "laws": ["pinn"], "plant": plant, "runs": runs, "seed": 1,
+            "duration_s": DURATION_S,
+            "vary": [{"key": "fault[0].scale", "distribution": "uniform", "low": 0.3, "high": 1.0}]}
+    campaign = parse_campaign(spec, ROOT / "benchmarks" / "bench.toml")
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        run_campaign(campaign, Path(out), workers=workers, progress=False)
+        wall = time.perf_counter() - start
+    return runs / wall, wall
+
+
+def law_speeds(design) -> None:
+    """Print simulated s per wall s of every law on every plant (thesis case 1)."""
+    data = tomllib.loads(CASE1.read_text())
+    data["duration_s"] = DURATION_S
+    scenario = parse_scenario(data, str(CASE1))
+    print(f"\nsimulated seconds per wall second, thesis case 1, {DURATION_S:g} s (trim and law set-up included)")
+    for plant in PLANT_KINDS:
+        for law in LAW_NAMES:
+            run_scenario(scenario, law, plant, design)  # warm-up: imports, caches
+            start = time.perf_counter()
+            flight = run_scenario(scenario, law, plant, design)
+            wall = time.perf_counter() - start
+            print(f"  {plant:7s} {law:10s} {flight.end_time_s / wall:8.1f}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=RUNS)
+    parser.add_argument("--plant", default="jsbsim", choices=PLANT_KINDS)
+    args = parser.parse_args()
+    rates = {}
+    for workers in (1, 2):
+        rates[workers], wall = throughput(args.runs, workers, args.plant)
+        print(f"campaign, {args.runs} runs x {DURATION_S:g} s, pinn on {args.plant}, {workers} worker(s): "
+              f"{rates[workers]:.2f} runs/s ({wall:.1f} s)")
+    print(f"speed-up with 2 workers: {rates[2] / rates[1]:.2f}x")
+    law_speeds(run_design(load_params(), load_design_config()))
+
+
+if __name__ == "__main__":
+    main()
