@@ -25,8 +25,14 @@ identification fail in practice, and what is done about it:
 * outliers: a step whose normalised residual exceeds ``outlier_sigma`` (chi-square on the
   three rows) is not used;
 * actuator saturation and rate limits: a step whose elevator command moved faster than the
-  actuator can follow, or whose control sat on a limit, is not used (the control applied
-  is not known well enough);
+  actuator can follow, or whose control sat on a limit, is not used (the deflection or the
+  power applied is not the one the model would compute from the command: rate limit, and
+  on JSBSim the engine's manifold-pressure lag when the throttle is slammed to a stop);
+* weakly determined combinations (thrust against induced drag in level flight, Cm_alpha
+  against elevator power in a trim): every step also carries a weak pseudo-measurement of
+  the nominal value (``prior_pull_std``), so a direction the data do not determine drifts
+  back to nominal instead of wandering to a bound; where the data speak, they outweigh it
+  by orders of magnitude;
 * bounds: each multiplier stays in ``[lower, upper]``.
 """
 
@@ -63,6 +69,8 @@ class IdentificationConfig:
         Normalised residual beyond which a step is rejected.
     lower, upper : float
         Bounds of every multiplier.
+    prior_pull_std : float
+        Standard deviation of the per-step pseudo-measurement of the nominal value.
     """
 
     forgetting: float = 0.99
@@ -72,6 +80,7 @@ class IdentificationConfig:
     outlier_sigma: float = 30.0
     lower: float = 0.1
     upper: float = 2.0
+    prior_pull_std: float = 0.5
 
 
 class ParameterEstimator:
@@ -83,6 +92,7 @@ class ParameterEstimator:
         self.config = config
         n = len(ID_PARAMETERS)
         self.theta = np.array([getattr(nominal, name) for name in ID_PARAMETERS], dtype=float)
+        self.theta_nominal = self.theta.copy()
         self.P = np.eye(n) * config.prior_std**2
         self._noise = np.asarray(config.noise, float)
         self.residual_sigma = 0.0
@@ -114,15 +124,20 @@ class ParameterEstimator:
             shifted = replace(p, **{name: float(self.theta[j] + delta)})
             H[:, j] = (derivatives_at(x_prev, u_prev, shifted, f)[_ROWS] - base) * self.dt_s / delta
         H = H / self._noise[:, None]
-        S = H @ self.P @ H.T + np.eye(len(_ROWS))
-        self.residual_sigma = float(np.sqrt(r @ np.linalg.solve(S, r) / len(_ROWS)))
+        # the pseudo-measurements of the nominal values (module docstring)
+        n = len(ID_PARAMETERS)
+        H = np.vstack([H, np.eye(n) / self.config.prior_pull_std])
+        r = np.concatenate([r, (self.theta_nominal - self.theta) / self.config.prior_pull_std])
+        S = H @ self.P @ H.T + np.eye(len(r))
+        m = len(_ROWS)
+        self.residual_sigma = float(np.sqrt(r[:m] @ np.linalg.solve(S[:m, :m], r[:m]) / m))
         self.used = bool(usable and self.residual_sigma <= self.config.outlier_sigma)
         if not self.used:
             return
         K = self.P @ H.T @ np.linalg.inv(S)
         self.theta = np.clip(self.theta + K @ r, self.config.lower, self.config.upper)
         P = self.P - K @ H @ self.P
-        if np.sum(H**2) >= self.config.excitation:
+        if np.sum(H[:m] ** 2) >= self.config.excitation:
             P = P / self.config.forgetting
         w, v = np.linalg.eigh(0.5 * (P + P.T))
         self.P = (v * np.clip(w, 1e-12, self.config.prior_std**2)) @ v.T

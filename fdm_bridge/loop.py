@@ -35,6 +35,7 @@ from .commands import TIME_TOLERANCE_S
 from .errors import PlantError
 from .faults import FAULTS, fault_kind
 from .plant import CONTROL_DT_S, Plant
+from .reference import PlantEquilibrium
 from .scenario import PLANT_KINDS, Fault, Scenario
 
 #: Required flight-log columns, in order (interfaces.md, "Flight log").
@@ -265,16 +266,31 @@ def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Des
     plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
     dhp = scenario.law.dhp.config() if scenario.law is not None and scenario.law.dhp is not None else None
     law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp, known_failures(scenario))
-    meter = CostMeter(design_at(design, init.V_fps, init.h_ft), true_set_points(scenario, design.params), plant.dt_s)
+    meter = CostMeter(design_at(design, init.V_fps, init.h_ft), true_set_points(scenario, design.params, plant_kind),
+                      plant.dt_s)
     return fly(scenario, law, plant, meter, design.params, plant.dt_s)
 
 
-def true_set_points(scenario: Scenario, params: ModelParams) -> list:
-    """``(t_s, TrimSetPoint)`` of the aircraft as it is from each failure's onset (the cost's
-    yardstick, ``controller.cost``): the assumed model with the failures so far applied."""
-    phases = [(0.0, TrimSetPoint(params))]
-    for failure in sorted(known_failures(scenario), key=lambda f: f.t_s):
-        params = params.with_faults(**failure.changes)
-        entry = (failure.t_s, TrimSetPoint(params, fallback=phases[-1][1]))
-        phases = [p for p in phases if p[0] < failure.t_s] + [entry]
+def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) -> list:
+    """``(t_s, set point)`` of the aircraft as it is from each failure's onset: the cost's
+    yardstick (``controller.cost``, ``fdm_bridge.reference``).
+
+    The assumed model with the failures so far applied; on JSBSim, JSBSim's own trim with
+    those failures set, the assumed model's equilibrium standing in where JSBSim has none.
+    """
+    faults = sorted(scenario.fault, key=lambda f: f.t_s)
+    phases = []
+    for t_s in [0.0] + sorted({f.t_s for f in faults if f.t_s > 0.0}):
+        in_force = [f for f in faults if f.t_s <= t_s]
+        for failure in known_failures(scenario):
+            if failure.t_s <= t_s and (not phases or failure.t_s > phases[-1][0]):
+                params = params.with_faults(**failure.changes)
+        model = TrimSetPoint(params, fallback=phases[-1][1] if phases else None)
+        if plant_kind == "jsbsim":
+            reference = make_plant(plant_kind)
+            for f in in_force:
+                reference.apply_fault(f.kind, f.value)
+            phases.append((t_s, PlantEquilibrium(reference, model)))
+        else:
+            phases.append((t_s, model))
     return phases
