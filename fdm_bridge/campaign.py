@@ -4,7 +4,9 @@ Execution. A task is one run flown by one law. By default the tasks go to a loca
 processes (``workers``, default every core); with a scheduler address they go to a Dask
 distributed cluster (``dask.distributed.Client``). Each worker builds the design once and
 flies its tasks with ``fdm_bridge.loop.run_scenario``. A task that raises is recorded as
-failed, with its error, and the campaign goes on.
+failed, with its error, and the campaign goes on (on Dask, so is a task that kills every
+worker that tries it). A lost local worker process (``BrokenProcessPool``) or a lost cluster
+stops the campaign, unrecorded: the tasks it held are flown when the campaign is resumed.
 
 Reproducibility. Every run's values (and its turbulence seed) are drawn up front from the
 campaign's seed, and a flight depends only on its scenario and law, so the numbers do not
@@ -174,14 +176,14 @@ def _local_results(work: list[tuple[Task, object]], plant: str, workers: int):
     try:
         futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
         for future in as_completed(futures):
-            yield futures[future], _result_of(future)
+            yield futures[future], future.result()  # a lost worker (BrokenProcessPool) stops the campaign
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _dask_results(work: list[tuple[Task, object]], plant: str, address: str):
     """Yield ``(task, result)`` as the Dask cluster at ``address`` finishes them."""
-    from dask.distributed import Client
+    from dask.distributed import Client, KilledWorker
     from dask.distributed import as_completed as dask_as_completed
 
     with Client(address) as client:
@@ -190,17 +192,13 @@ def _dask_results(work: list[tuple[Task, object]], plant: str, address: str):
             futures[client.submit(fly_task, scenario, task.law, plant, pure=False)] = task
         try:
             for future in dask_as_completed(list(futures)):
-                yield futures[future], _result_of(future)
+                try:
+                    result = future.result()
+                except KilledWorker as exc:  # this task killed every worker that tried it
+                    result = {"status": "failed", "error": f"KilledWorker: {exc}", "traceback": ""}
+                yield futures[future], result
         finally:
             client.cancel(list(futures))
-
-
-def _result_of(future) -> dict:
-    """The task's result, or a failed result when the worker itself was lost."""
-    try:
-        return future.result()
-    except Exception as exc:  # a worker process died or the cluster lost the task
-        return {"status": "failed", "error": f"{type(exc).__name__}: {exc}", "traceback": ""}
 
 
 def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, scheduler: str | None = None,
