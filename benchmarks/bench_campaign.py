@@ -1,14 +1,15 @@
 """Campaign throughput and closed-loop speed. Prints the figures; no assertions.
 
 1. Campaign throughput in runs per second with 1 and with 2 local workers: the same campaign
-   (thesis case 1 with the elevator effectiveness drawn in 0.3..1.0, ``pinn``, ``RUNS`` runs
-   of ``DURATION_S`` s on JSBSim) flown into a fresh temporary folder each time; the wall time
-   includes starting the worker processes and each worker's design (what a user waits for).
+   (thesis case 1 with the elevator effectiveness drawn in 0.3..1.0, ``RUNS`` runs of
+   ``DURATION_S`` s, one law, default ``adaptive`` on JSBSim) flown into a fresh temporary
+   folder each time; the wall time includes starting the worker processes and each
+   worker's design (what a user waits for).
 2. Simulated seconds per wall second of each law on each plant: thesis case 1 flown for
-   ``DURATION_S`` s (trim and law construction excluded by timing a second, identical flight
-   in a warmed-up process is not done: the figure includes them, as a campaign run does).
+   ``DURATION_S`` s after a warm-up flight; the timing includes the trim and the law's
+   set-up, as a campaign run does.
 
-Run: ``python benchmarks/bench_campaign.py [--runs N] [--plant jsbsim|model]``.
+Run: ``python benchmarks/bench_campaign.py [--runs N] [--law LAW] [--plant jsbsim|model]``.
 """
 
 from __future__ import annotations
@@ -30,13 +31,13 @@ from fdm_bridge.scenario import PLANT_KINDS, parse_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE1 = ROOT / "scenarios" / "thesis" / "case1_elevator.toml"
-RUNS = 40
+RUNS = 20
 DURATION_S = 10.0
 
 
-def throughput(runs: int, workers: int, plant: str) -> tuple[float, float]:
+def throughput(runs: int, workers: int, law: str, plant: str) -> tuple[float, float]:
     """Runs per second and wall time (s) of a ``runs``-run campaign with ``workers`` workers."""
-    spec = {"name": "bench", "scenario": str(CASE1), "laws": ["pinn"], "plant": plant, "runs": runs, "seed": 1,
+    spec = {"name": "bench", "scenario": str(CASE1), "laws": [law], "plant": plant, "runs": runs, "seed": 1,
             "duration_s": DURATION_S,
             "vary": [{"key": "fault[0].scale", "distribution": "uniform", "low": 0.3, "high": 1.0}]}
     campaign = parse_campaign(spec, ROOT / "benchmarks" / "bench.toml")
@@ -65,12 +66,13 @@ def law_speeds(design) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--runs", type=int, default=RUNS)
+    parser.add_argument("--law", default="adaptive", choices=LAW_NAMES)
     parser.add_argument("--plant", default="jsbsim", choices=PLANT_KINDS)
     args = parser.parse_args()
     rates = {}
     for workers in (1, 2):
-        rates[workers], wall = throughput(args.runs, workers, args.plant)
-        print(f"campaign, {args.runs} runs x {DURATION_S:g} s, pinn on {args.plant}, {workers} worker(s): "
+        rates[workers], wall = throughput(args.runs, workers, args.law, args.plant)
+        print(f"campaign, {args.runs} runs x {DURATION_S:g} s, {args.law} on {args.plant}, {workers} worker(s): "
               f"{rates[workers]:.2f} runs/s ({wall:.1f} s)")
     print(f"speed-up with 2 workers: {rates[2] / rates[1]:.2f}x")
     law_speeds(run_design(load_params(), load_design_config()))
