@@ -77,7 +77,11 @@ def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
 def _print_table(table, folder: Path) -> None:
     import pandas as pd
 
-    shown = pd.DataFrame(table)[list(_TABLE_COLUMNS)].astype(object).fillna(float("nan"))
+    frame = pd.DataFrame(table)
+    columns = list(_TABLE_COLUMNS)
+    if "gap_closed" in frame and frame["gap_closed"].notna().any():
+        columns.insert(columns.index("cost_total") + 1, "gap_closed")
+    shown = frame[columns].astype(object).fillna(float("nan"))
     print(shown.to_string(index=False, na_rep="-", float_format=lambda v: f"{v:.3f}"))
     for _, row in pd.DataFrame(table).iterrows():
         if row["reason"]:

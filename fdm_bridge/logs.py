@@ -48,10 +48,25 @@ def write_summary(summary: dict, path: Path) -> Path:
     return atomic_write_text(path, json.dumps(ordered, indent=2, allow_nan=False) + "\n")
 
 
+def gap_closed(costs: dict) -> dict:
+    """``(J_pinn - J_law) / (J_pinn - J_oracle)`` per law (issue 8), when both are flown.
+
+    1 means the law does as well as the oracle, 0 as well as the PINN; NaN where the
+    oracle's cost equals the PINN's (no gap to close) or either was not flown.
+    """
+    if "pinn" not in costs or "oracle" not in costs or costs["pinn"] == costs["oracle"]:
+        return {law: float("nan") for law in costs}
+    gap = costs["pinn"] - costs["oracle"]
+    return {law: (costs["pinn"] - J) / gap for law, J in costs.items()}
+
+
 def write_comparison(summaries: list[dict], path: Path) -> pd.DataFrame:
-    """Write ``comparison.csv``: one row per law, the summary keys as columns."""
+    """Write ``comparison.csv``: one row per law, the summary keys as columns, and
+    ``gap_closed`` beside the cost when the PINN and the oracle are among the laws."""
     table = pd.DataFrame(summaries)
     keys = [*SUMMARY_KEYS, *(c for c in table.columns if c not in SUMMARY_KEYS)]
     table = table[keys]
+    gaps = gap_closed(dict(zip(table["law"], table["cost_total"])))
+    table.insert(table.columns.get_loc("cost_total") + 1, "gap_closed", [gaps[law] for law in table["law"]])
     atomic_write_text(path, table.to_csv(index=False, float_format="%.9g", lineterminator="\n"))
     return table
