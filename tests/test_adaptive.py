@@ -6,15 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from controller.cost import CostMeter
-from controller.design import closed_loop_modes, design_at, design_point
-from controller.laws import build_law
+from controller.design import closed_loop_modes, design_point
 from controller.linearize import linearize
 from controller.modes import meets_table1
-from controller.setpoint import TrimSetPoint
 from controller.trim import trim
-from fdm_bridge.loop import fly, make_plant
 from fdm_bridge.scenario import load_scenario
+from flying import fly_law
 
 THESIS = Path(__file__).resolve().parent.parent / "scenarios" / "thesis"
 
@@ -31,15 +28,6 @@ _STEPS = [("V_fps", 4.0), ("gamma_deg", 1.5), ("V_fps", -4.0), ("gamma_deg", -1.
 COMMANDS = "\n".join(
     f'[[command]]\nchannel = "{ch}"\nshape = "step"\nt_s = {5.0 * i}\ndelta = {d}' for i, (ch, d) in enumerate(_STEPS)
 )
-
-
-def fly_law(scenario, law_name, design, plant_kind="model"):
-    init = scenario.initial
-    plant = make_plant(plant_kind)
-    plant.trim(init.V_fps, init.h_ft, np.radians(init.gamma_deg))
-    law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s)
-    meter = CostMeter(design_at(design, init.V_fps, init.h_ft), TrimSetPoint(design.params), plant.dt_s)
-    return fly(scenario, law, plant, meter, design.params, plant.dt_s), law, plant
 
 
 @pytest.fixture(scope="module")
