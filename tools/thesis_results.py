@@ -1,9 +1,12 @@
-"""Fly every thesis scenario with every law on both plants; print the README's results table.
+"""The README's results tables, from runs made here.
 
-Run from the repository root: ``python tools/thesis_results.py [OUT]`` (default
-``acfc-out/thesis``). Each plant's outputs go to ``OUT/<plant>/<scenario>/`` exactly as
-``acfc compare`` writes them; the table printed at the end (Markdown) is the one in the
-README, so every number there comes from this command. Takes about a minute.
+``python tools/thesis_results.py [OUT]`` flies every thesis scenario with every law on both
+plants and prints the thesis table; ``python tools/thesis_results.py --failures [OUT]`` flies
+the thesis failure cases and the large failures of ``scenarios/failures/`` with ``pinn``,
+``adaptive``, ``adaptive-id`` and ``oracle`` on JSBSim and prints their costs and gap closed.
+Run from the repository root (default OUT ``acfc-out/thesis``). Outputs go to
+``OUT/<plant>/<scenario>/`` exactly as ``acfc compare`` writes them, so every number in the
+README's tables comes from these commands. A few minutes each.
 """
 
 from __future__ import annotations
@@ -37,6 +40,27 @@ def _cell(value) -> str:
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
+FAILURE_LAWS = ("pinn", "adaptive", "adaptive-id", "oracle")
+
+
+def failures(out: Path) -> None:
+    """The issue-8 table: cost and gap closed per law, JSBSim."""
+    design = run_design(load_params(), load_design_config())
+    paths = [ROOT / "scenarios" / "thesis" / f"{n}.toml" for n in SCENARIOS if n.startswith("case")]
+    paths += sorted((ROOT / "scenarios" / "failures").glob("*.toml"))
+    print("| scenario | " + " | ".join(f"J {law}" for law in FAILURE_LAWS) + " | oracle vs pinn | "
+          + " | ".join(f"gap closed {law}" for law in FAILURE_LAWS[1:3]) + " |")
+    print("|" + "---|" * (2 + len(FAILURE_LAWS) + 2))
+    for path in paths:
+        scenario = load_scenario(path, design.params)
+        table = compare(scenario, list(FAILURE_LAWS), "jsbsim", design, out / "jsbsim")
+        J = dict(zip(table["law"], table["cost_total"]))
+        gap = dict(zip(table["law"], table["gap_closed"]))
+        print(f"| {scenario.name} | " + " | ".join(f"{J[law]:.4g}" for law in FAILURE_LAWS)
+              + f" | {100 * (J['oracle'] / J['pinn'] - 1):+.0f} % | "
+              + " | ".join(f"{gap[law]:.2f}" for law in FAILURE_LAWS[1:3]) + " |")
+
+
 def main(out: Path) -> None:
     design = run_design(load_params(), load_design_config())
     tables = []
@@ -55,4 +79,7 @@ def main(out: Path) -> None:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]) if len(sys.argv) > 1 else Path("acfc-out/thesis"))
+    args = sys.argv[1:]
+    job = failures if args[:1] == ["--failures"] else main
+    rest = [a for a in args if a != "--failures"]
+    job(Path(rest[0]) if rest else Path("acfc-out/thesis"))
