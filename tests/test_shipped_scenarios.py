@@ -17,7 +17,8 @@ from fdm_bridge.metrics import summarize
 from fdm_bridge.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"
-SCENARIOS = sorted(ROOT.rglob("*.toml"))
+# campaign files are another schema (tests/test_campaign.py); their base scenarios are scenarios
+SCENARIOS = sorted(p for p in ROOT.rglob("*.toml") if "campaigns" not in p.parts or p.parent.name == "base")
 PHYSICAL_STOPS = ("stalled past recovery", "hit the ground", "left the envelope")
 MAY_STALL = {"case4-stall"}
 
