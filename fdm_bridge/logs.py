@@ -48,13 +48,17 @@ def write_summary(summary: dict, path: Path) -> Path:
     return atomic_write_text(path, json.dumps(ordered, indent=2, allow_nan=False) + "\n")
 
 
+GAP_FLOOR = 0.01  # a gap below 1 % of the PINN's cost is not a gap
+
+
 def gap_closed(costs: dict) -> dict:
     """``(J_pinn - J_law) / (J_pinn - J_oracle)`` per law (issue 8), when both are flown.
 
-    1 means the law does as well as the oracle, 0 as well as the PINN; NaN where the
-    oracle's cost equals the PINN's (no gap to close) or either was not flown.
+    1 means the law does as well as the oracle, 0 as well as the PINN; NaN where either was
+    not flown or the two costs are within ``GAP_FLOOR`` of the PINN's of each other (no gap
+    to close: the ratio would be noise).
     """
-    if "pinn" not in costs or "oracle" not in costs or costs["pinn"] == costs["oracle"]:
+    if "pinn" not in costs or "oracle" not in costs or abs(costs["pinn"] - costs["oracle"]) < GAP_FLOOR * abs(costs["pinn"]):
         return {law: float("nan") for law in costs}
     gap = costs["pinn"] - costs["oracle"]
     return {law: (costs["pinn"] - J) / gap for law, J in costs.items()}
