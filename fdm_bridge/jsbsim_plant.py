@@ -36,6 +36,9 @@ trims at the first start in 0.01-0.04 s).
 from __future__ import annotations
 
 import math
+import os
+import sys
+from contextlib import contextmanager
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -56,6 +59,20 @@ RPM_TOLERANCE = 0.5  # rpm: trimmed engine speed vs governor set speed
 TERRAIN_FT = -1000.0  # terrain elevation (ft above sea level): the gear is clear at h = 0
 TURB_TYPE_MILSPEC = 3  # FGWinds::ttMilspec
 _MAX_PITCH_ITERATIONS = 10
+
+
+@contextmanager
+def _quiet_stdout():
+    """Send the process's file descriptor 1 to /dev/null for the duration (C++ output)."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as sink:
+            os.dup2(sink.fileno(), 1)
+            yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 def _propeller_pitch_limits_deg(folder: Path, name: str) -> tuple[float, float]:
@@ -218,9 +235,14 @@ class JSBSimPlant:
         return info
 
     def _full_trim(self, where: str) -> float:
-        """One JSBSim full trim at the current blade angle; returns the engine rpm."""
+        """One JSBSim full trim at the current blade angle; returns the engine rpm.
+
+        JSBSim's trimmer prints its failures to the process's standard output whatever the
+        debug level; they become the typed error below, so the output is silenced here.
+        """
         try:
-            self._set(jp.DO_TRIM, 1.0)
+            with _quiet_stdout():
+                self._set(jp.DO_TRIM, 1.0)
         except jsbsim.TrimFailureError:
             raise PlantTrimError(f"{where}: JSBSim's full trim did not converge (outside the flight envelope?)") from None
         return self._get(jp.ENGINE_RPM)
