@@ -65,12 +65,12 @@ def gap_closed(costs: dict) -> dict:
 
 
 def write_comparison(summaries: list[dict], path: Path) -> pd.DataFrame:
-    """Write ``comparison.csv``: one row per law, the summary keys as columns, and
-    ``gap_closed`` beside the cost when the PINN and the oracle are among the laws."""
+    """Write ``comparison.csv``: one row per law, the summary keys as columns (in the order
+    of the contract), then ``gap_closed`` (issue 8), then any further keys."""
     table = pd.DataFrame(summaries)
     keys = [*SUMMARY_KEYS, *(c for c in table.columns if c not in SUMMARY_KEYS)]
     table = table[keys]
     gaps = gap_closed(dict(zip(table["law"], table["cost_total"])))
-    table.insert(table.columns.get_loc("cost_total") + 1, "gap_closed", [gaps[law] for law in table["law"]])
+    table.insert(len(SUMMARY_KEYS), "gap_closed", [gaps[law] for law in table["law"]])
     atomic_write_text(path, table.to_csv(index=False, float_format="%.9g", lineterminator="\n"))
     return table
