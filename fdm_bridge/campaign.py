@@ -2,7 +2,8 @@
 
 Execution. A task is one run flown by one law. By default the tasks go to a local pool of
 processes (``workers``, default every core); with a scheduler address they go to a Dask
-distributed cluster (``dask.distributed.Client``). Each worker builds the design once and
+distributed cluster (``dask.distributed.Client``; start its workers with
+``OMP_NUM_THREADS=1``, as the local pool's are). Each worker builds the design once and
 flies its tasks with ``fdm_bridge.loop.run_scenario``. A task that raises is recorded as
 failed, with its error, and the campaign goes on (on Dask, so is a task that kills every
 worker that tries it). A lost local worker process (``BrokenProcessPool``) or a lost cluster
@@ -37,6 +38,7 @@ A run **succeeds** when it completed, did not stall, and its steady-state errors
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 import json
@@ -60,6 +62,7 @@ SSE_LIMIT_GAMMA_DEG = 0.05
 SSE_LIMIT_V_FPS = 0.2
 RUN_FOLDER = "runs"
 PLAN_FILE = "campaign.json"
+BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 #: Summary keys that are not campaign.csv metrics (already columns, or machine-dependent).
 _NOT_METRICS = ("scenario", "law", "plant", "wall_time_s")
 
@@ -169,12 +172,31 @@ class Progress:
         self.stream.flush()
 
 
+@contextlib.contextmanager
+def _single_threaded_math():
+    """Environment in which new processes run numpy's BLAS on one thread (unless the user
+    chose a thread count): the laws' arrays are small, and BLAS threads only fight the other
+    workers for the cores (measured: an adaptive run on JSBSim 1.7x faster on one thread)."""
+    saved = {name: os.environ.get(name) for name in BLAS_THREAD_VARIABLES}
+    for name in BLAS_THREAD_VARIABLES:
+        os.environ.setdefault(name, "1")
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
 def _local_results(work: list[tuple[Task, object]], plant: str, workers: int):
     """Yield ``(task, result)`` as a local process pool finishes them."""
     context = multiprocessing.get_context("spawn")  # no state inherited from the parent
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
     try:
-        futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
+        with _single_threaded_math():  # the workers start during the submissions
+            futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
         for future in as_completed(futures):
             yield futures[future], future.result()  # a lost worker (BrokenProcessPool) stops the campaign
     finally:
