@@ -31,7 +31,7 @@ from fdm_bridge.scenario import PLANT_KINDS, parse_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE1 = ROOT / "scenarios" / "thesis" / "case1_elevator.toml"
-RUNS = 20
+RUNS = 60
 DURATION_S = 10.0
 
 
