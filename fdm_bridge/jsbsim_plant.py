@@ -52,7 +52,7 @@ from . import properties as jp
 from .errors import AircraftNotFoundError, FaultError, PlantError, PlantTrimError, UnknownPropertyError
 from .faults import validate
 from .plant import CONTROL_DT_S, TrimInfo, frames_per_step
-from .turbulence import LEVELS
+from .turbulence import LEVELS, turbulence_setting
 
 FRAME_DT_S = 1.0 / 120.0  # JSBSim's default integration step
 RPM_TOLERANCE = 0.5  # rpm: trimmed engine speed vs governor set speed
@@ -314,12 +314,7 @@ class JSBSimPlant:
         PlantError
             For an unknown level.
         """
-        if level == "none":
-            self._turbulence = None
-            return
-        if level not in LEVELS:
-            raise PlantError(f"unknown turbulence '{level}'; allowed: none, {', '.join(LEVELS)}")
-        self._turbulence = (level, int(seed))
+        self._turbulence = turbulence_setting(level, seed)
 
     # --- faults -----------------------------------------------------------------------------
     def apply_fault(self, kind: str, value: float | None = None) -> None:

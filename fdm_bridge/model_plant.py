@@ -31,7 +31,7 @@ from controller.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_C
 from .errors import FaultError, PlantError
 from .faults import validate
 from .plant import CONTROL_DT_S, TrimInfo
-from .turbulence import LEVELS, DrydenGusts
+from .turbulence import LEVELS, DrydenGusts, turbulence_setting
 
 _IH = N_STATE  # altitude appended to the state inside the integrator
 
@@ -86,12 +86,7 @@ class ModelPlant:
         PlantError
             For an unknown level.
         """
-        if level == "none":
-            self._turbulence = None
-            return
-        if level not in LEVELS:
-            raise PlantError(f"unknown turbulence '{level}'; allowed: none, {', '.join(LEVELS)}")
-        self._turbulence = (level, int(seed))
+        self._turbulence = turbulence_setting(level, seed)
 
     def _air_relative(self, x) -> tuple[float, float]:
         """Airspeed (ft/s) and air-path angle (rad) of the inertial state ``x`` in the gusts now."""

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm, solve_discrete_lyapunov
 
+from .errors import PlantError
+
 KNOT_FPS = 6076.12 / 3600.0  # 1 kt in ft/s (international nautical mile, 6,076.12 ft)
 LOW_ALTITUDE_TOP_FT = 1000.0
 HIGH_ALTITUDE_BOTTOM_FT = 2000.0
@@ -71,6 +73,21 @@ LEVELS: dict[str, TurbulenceLevel] = {
 }
 #: Allowed values of ``[plant] turbulence``.
 TURBULENCE_NAMES = ("none", *LEVELS)
+
+
+def turbulence_setting(level: str, seed: int) -> tuple[str, int] | None:
+    """A plant's turbulence setting: ``None`` for still air, else ``(level, seed)``.
+
+    Raises
+    ------
+    PlantError
+        For an unknown level.
+    """
+    if level == "none":
+        return None
+    if level not in LEVELS:
+        raise PlantError(f"unknown turbulence '{level}'; allowed: {', '.join(TURBULENCE_NAMES)}")
+    return level, int(seed)
 
 
 @dataclass(frozen=True)
