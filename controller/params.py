@@ -107,11 +107,6 @@ class ModelParams:
         """Mass, W / g."""
         return self.W_lbf / self.g_fps2
 
-    @property
-    def aspect_ratio(self) -> float:
-        """Wing aspect ratio b^2 / S."""
-        return self.b_ft**2 / self.S_ft2
-
     def with_faults(self, **scales: float) -> "ModelParams":
         """Return a copy with failure multipliers or a stall angle set.
 

@@ -65,7 +65,8 @@ class AssumedModelPrediction:
 
 
     def step_with_control_jacobian(self, x, xi, u, yc, h_ft: float):
-        """Prediction and ``Gam`` only (3 columns instead of 9: the Newton iterates' need)."""
+        """Prediction and ``Gam`` only (3 columns instead of 9), at any control: what the
+        full eq 138 needs (the tests' fsolve reference of the action target)."""
         n = N_AUGMENTED
         cols = np.concatenate([x, xi, u])[:, None] + 1j * _COMPLEX_STEP * self._control_dirs
         z_next = self._rk4(cols[:n], cols[n:], np.asarray(yc, float), h_ft)
@@ -87,9 +88,5 @@ class LinearPrediction:
     def step_with_jacobians(self, x, xi, u, yc, h_ft: float):
         xn, xin = self.step(x, xi, u, yc, h_ft)
         return xn, xin, self.Phi, self.Gam
-
-    def step_with_control_jacobian(self, x, xi, u, yc, h_ft: float):
-        xn, xin = self.step(x, xi, u, yc, h_ft)
-        return xn, xin, self.Gam
 
 

@@ -14,7 +14,6 @@ import numpy as np
 STATE_FIELDS = ("V_fps", "gamma_rad", "q_radps", "theta_rad")
 CONTROL_FIELDS = ("throttle_norm", "elevator_rad")
 OUTPUT_FIELDS = ("V_fps", "gamma_rad")
-SCHEDULE_FIELDS = ("V_fps", "h_ft")
 
 IV, IGAMMA, IQ, ITHETA = (STATE_FIELDS.index(n) for n in STATE_FIELDS)
 ITHROTTLE, IELEVATOR = (CONTROL_FIELDS.index(n) for n in CONTROL_FIELDS)
@@ -23,10 +22,6 @@ N_AUGMENTED = N_STATE + N_OUTPUT
 
 #: Rows of the state that are the outputs (H_x of eq 107 is the selection of these rows).
 OUTPUT_STATE_INDEX = tuple(STATE_FIELDS.index(n) for n in OUTPUT_FIELDS)
-
-AUGMENTED_FIELDS = tuple(f"{n}_error" for n in STATE_FIELDS) + tuple(
-    f"{n}_integral" for n in OUTPUT_FIELDS
-)
 
 
 def output_matrix() -> np.ndarray:
