@@ -67,6 +67,7 @@ from controller.laws import LAW_NAMES
 from controller.params import ModelParams, load_params
 
 from .scenario import PLANT_KINDS, Scenario, ScenarioError, load_scenario, parse_scenario
+from .tomlio import read_toml
 from .turbulence import TURBULENCE_NAMES
 
 DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
@@ -357,12 +358,5 @@ def load_campaign(path: str | Path, params: ModelParams | None = None) -> Campai
         When the file is missing, not TOML, or invalid (one line naming the file and key).
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except (FileNotFoundError, IsADirectoryError):
-        raise CampaignError(f"{path}: campaign file not found") from None
-    except UnicodeDecodeError:
-        raise CampaignError(f"{path}: not a text file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise CampaignError(f"{path}: not valid TOML ({exc})") from None
+    data = read_toml(path, CampaignError, "campaign")
     return parse_campaign(data, path, params)

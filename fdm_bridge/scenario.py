@@ -24,7 +24,6 @@ Rules beyond the types (decisions written down here):
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -41,6 +40,7 @@ from .commands import CHANNELS, SHAPES, ReferenceGenerator
 from .faults import FAULTS
 from .limits import GAMMA_LIMIT_DEG
 from .plant import CONTROL_DT_S
+from .tomlio import read_toml
 from .turbulence import TURBULENCE_NAMES
 
 PLANT_KINDS = ("jsbsim", "model")
@@ -301,12 +301,5 @@ def load_scenario(path: str | Path, params: ModelParams | None = None) -> Scenar
         When the file is missing, not TOML, or invalid (one line naming file and key).
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except (FileNotFoundError, IsADirectoryError):
-        raise ScenarioError(f"{path}: scenario file not found") from None
-    except UnicodeDecodeError:
-        raise ScenarioError(f"{path}: not a text file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML ({exc})") from None
+    data = read_toml(path, ScenarioError, "scenario")
     return parse_scenario(data, str(path), params)
