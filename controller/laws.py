@@ -196,6 +196,10 @@ class AdaptiveLaw(PILaw):
         return dict(self.adapter.diagnostics)
 
 
+#: Largest change of an estimated multiplier before the set point and prediction are rebuilt.
+MODEL_UPDATE_THRESHOLD = 0.005
+
+
 class AdaptiveIdLaw(AdaptiveLaw):
     """The adaptive critic with a model learned online (beyond the thesis).
 
@@ -246,10 +250,6 @@ class AdaptiveIdLaw(AdaptiveLaw):
         out["id_residual_sigma"] = self.estimator.residual_sigma
         out["id_update_used"] = float(self.estimator.used)
         return out
-
-
-#: Largest change of an estimated multiplier before the set point and prediction are rebuilt.
-MODEL_UPDATE_THRESHOLD = 0.005
 
 
 @dataclass(frozen=True)

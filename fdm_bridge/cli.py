@@ -158,33 +158,32 @@ def build_parser() -> argparse.ArgumentParser:
     """Argument parser of ``acfc``."""
     parser = argparse.ArgumentParser(prog="acfc", description="Adaptive critic flight control of a Bonanza")
     sub = parser.add_subparsers(dest="command", required=True)
-    design = sub.add_parser("design", help="flight envelope, design points, PI-LQR, handling qualities")
-    design.add_argument("--aircraft", default="bonanza", help="folder under aircraft/ (default bonanza)")
-    design.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
-    design.set_defaults(func=_cmd_design)
-    run = sub.add_parser("run", help="fly a scenario file with one law")
+
+    def command(name, help_text, func, aircraft=False):
+        p = sub.add_parser(name, help=help_text)
+        if aircraft:
+            p.add_argument("--aircraft", default="bonanza", help="folder under aircraft/ (default bonanza)")
+        p.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
+        p.set_defaults(func=func)
+        return p
+
+    plant_help = "jsbsim or model (default: the file's [plant] kind, else jsbsim)"
+    command("design", "flight envelope, design points, PI-LQR, handling qualities", _cmd_design, aircraft=True)
+    run = command("run", "fly a scenario file with one law", _cmd_run)
     run.add_argument("scenario", help="scenario file (TOML)")
     run.add_argument("--law", help="control law (default: the file's [law] kind, else lqr)")
-    run.add_argument("--plant", help="jsbsim or model (default: the file's [plant] kind, else jsbsim)")
-    run.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
-    run.set_defaults(func=_cmd_run)
-    comp = sub.add_parser("compare", help="fly a scenario file with several laws and compare them")
+    run.add_argument("--plant", help=plant_help)
+    comp = command("compare", "fly a scenario file with several laws and compare them", _cmd_compare)
     comp.add_argument("scenario", help="scenario file (TOML)")
     comp.add_argument("--laws", help="comma-separated laws (default: every law)")
-    comp.add_argument("--plant", help="jsbsim or model (default: the file's [plant] kind, else jsbsim)")
-    comp.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
-    comp.set_defaults(func=_cmd_compare)
-    pvm = sub.add_parser("plant-vs-model", help="trim, linear models, modes and responses of both plants compared")
-    pvm.add_argument("--aircraft", default="bonanza", help="folder under aircraft/ (default bonanza)")
-    pvm.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
-    pvm.set_defaults(func=_cmd_plant_vs_model)
-    camp = sub.add_parser("campaign", help="fly many sampled runs of a scenario with several laws (resumable)")
+    comp.add_argument("--plant", help=plant_help)
+    command("plant-vs-model", "trim, linear models, modes and responses of both plants compared", _cmd_plant_vs_model,
+            aircraft=True)
+    camp = command("campaign", "fly many sampled runs of a scenario with several laws (resumable)", _cmd_campaign)
     camp.add_argument("campaign", help="campaign file (TOML)")
     engine = camp.add_mutually_exclusive_group()
     engine.add_argument("--workers", type=int, help="local worker processes (default: every core)")
     engine.add_argument("--scheduler", help="address of a Dask distributed scheduler, e.g. tcp://host:8786")
-    camp.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
-    camp.set_defaults(func=_cmd_campaign)
     return parser
 
 

@@ -76,6 +76,13 @@ class PlantSection(_Strict):
     seed: Annotated[int, Field(ge=0, lt=2**31)] = 0
 
 
+def _one_of(value: str, allowed, what: str) -> str:
+    """``value`` if it is one of ``allowed``; else the schema's one-line error."""
+    if value not in allowed:
+        raise ValueError(f"unknown {what} '{value}'; allowed: {', '.join(allowed)}")
+    return value
+
+
 class DHPSettings(_Strict):
     """Optional settings of the adaptive law's online phase (``controller.dhp.DHPConfig``);
     any key left out keeps its documented default."""
@@ -109,9 +116,7 @@ class LawSection(_Strict):
     @field_validator("kind")
     @classmethod
     def _known_law(cls, v: str) -> str:
-        if v not in LAW_NAMES:
-            raise ValueError(f"unknown law '{v}'; allowed: {', '.join(LAW_NAMES)}")
-        return v
+        return _one_of(v, LAW_NAMES, "law")
 
 
 class Command(_Strict):
@@ -136,9 +141,7 @@ class Fault(_Strict):
     @field_validator("kind")
     @classmethod
     def _known_fault(cls, v: str) -> str:
-        if v not in FAULTS:
-            raise ValueError(f"unknown fault kind '{v}'; allowed: {', '.join(FAULTS)}")
-        return v
+        return _one_of(v, FAULTS, "fault kind")
 
     @property
     def value(self) -> float | None:
