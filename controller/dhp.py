@@ -28,11 +28,12 @@ outputs and no weight moves (tested). The scheduling input ``a`` is held over th
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .networks import MirroredNetwork, sigmoid, sigmoid_slope
+from .networks import HiddenLayer, MirroredNetwork
 from .pinn import PinnNetworks
 from .rprop import ModifiedRprop
 from .schedule import MatrixSchedule
@@ -82,14 +83,6 @@ class DHPConfig:
             raise ValueError("DHPConfig: bound must be > 0, newton_iterations >= 0, target_tolerance >= 0")
 
 
-def _weight_gradients(net: MirroredNetwork, p, a, err):
-    """``(dE/dV, dE/dWp)`` of ``E = 1/2 |z(p, a) - target|^2`` with ``err = z - target``."""
-    n, n0 = net.node_inputs(p, a)
-    grad_V = np.outer(err, sigmoid(n) - sigmoid(n0))
-    grad_Wp = np.outer((net.V.T @ err) * sigmoid_slope(n), np.asarray(p, float) / net.p_scale)
-    return grad_V, grad_Wp
-
-
 def _typical_output(net: MirroredNetwork) -> float:
     """Size of a network's response to a typical deviation, at the schedule's centre."""
     centre = net.schedule.offset
@@ -97,26 +90,34 @@ def _typical_output(net: MirroredNetwork) -> float:
 
 
 class _NetworkTrainer:
-    """Modified Rprop on a network's adaptable layers: output weights and deviation inputs."""
+    """Modified Rprop on a network's adaptable layers: output weights and deviation inputs
+    (their non-zero entries, ``controller.rprop`` point 4), updated in place."""
 
     def __init__(self, net: MirroredNetwork, step_init, step_min, step_max, bound, typical_output: float):
         self.net = net
         self.typical_output = typical_output
+        net.V, net.Wp = np.ascontiguousarray(net.V), np.ascontiguousarray(net.Wp)
         self.opt_V = ModifiedRprop(net.V, step_init, step_min, step_max, bound)
         self.opt_Wp = ModifiedRprop(net.Wp, step_init, step_min, step_max, bound)
 
-    def train(self, p, a, err, output, tolerance: float) -> bool:
-        """One step toward ``output - err``; returns False (no step) inside the dead band."""
-        if np.linalg.norm(err) <= tolerance * max(np.linalg.norm(output), 1e-3 * self.typical_output):
+    def train(self, layer: HiddenLayer, err, output, tolerance: float) -> bool:
+        """One step of ``E = 1/2 |z - target|^2`` with ``err = z - target`` at the evaluated
+        hidden layer; returns False (no step) inside the dead band."""
+        if _norm(err) <= tolerance * max(_norm(output), 1e-3 * self.typical_output):
             return False
-        grad_V, grad_Wp = _weight_gradients(self.net, p, a, err)
-        self.net.V = self.opt_V.update(self.net.V, grad_V)
-        self.net.Wp = self.opt_Wp.update(self.net.Wp, grad_Wp)
+        back = (self.net.V.T @ err) * layer.slope  # error at the node inputs (before V moves)
+        self.opt_V.update(self.net.V, err, layer.s - layer.s0)  # dE/dV = err (s - s0)'
+        self.opt_Wp.update(self.net.Wp, back, layer.p_normalised)  # dE/dWp = back p_normalised'
         return True
 
     def distance(self) -> float:
         """Largest weight change since initialisation, as a fraction of the bound."""
-        return max(self.opt_V.distance(self.net.V), self.opt_Wp.distance(self.net.Wp))
+        return max(self.opt_V.distance, self.opt_Wp.distance)
+
+
+#: The design matrices a DHP step reads at the flown condition: the utility's weights and,
+#: for the learning diagnostics, the LQR gains ``[CB, CI]`` and the Riccati matrix.
+DHP_MATRICES = ("Qa", "Ma", "Ra", "gains", "Pa")
 
 
 class DHPAdapter:
@@ -128,22 +129,23 @@ class DHPAdapter:
         The initialised networks; adapted in place.
     prediction : object
         ``step(x, xi, u, yc, h)`` and ``step_with_jacobians(...)`` (``controller.prediction``).
-    weights : MatrixSchedule
-        ``(Qa, Ma, Ra)`` of the design at a flight condition.
+    matrices : MatrixSchedule
+        The design's :data:`DHP_MATRICES` at a flight condition.
     weight_scale : float
         1 for a discrete design's weights, ``dt`` for a continuous one's.
-    references : MatrixSchedule
-        ``(CB, CI, Pa)`` at a flight condition, for the learning diagnostics.
     config : DHPConfig
+    u_limits : (ndarray, ndarray), optional
+        Control limits ``(u_min, u_max)``: while the network's control is outside them the
+        action network is not updated. None: never saturated.
     """
 
-    def __init__(self, networks: PinnNetworks, prediction, weights: MatrixSchedule, weight_scale: float,
-                 references: MatrixSchedule, config: DHPConfig = DHPConfig()):
+    def __init__(self, networks: PinnNetworks, prediction, matrices: MatrixSchedule, weight_scale: float,
+                 config: DHPConfig = DHPConfig(), u_limits=None):
         self.nets = networks
         self.prediction = prediction
-        self.weights, self.weight_scale = weights, weight_scale
-        self.references = references
+        self.matrices, self.weight_scale = matrices, weight_scale
         self.config = config
+        self.u_limits = u_limits
         c = config
         self.action = _NetworkTrainer(networks.action, c.action_step_init, c.action_step_min, c.action_step_max, c.bound,
                                       _typical_output(networks.action))
@@ -156,59 +158,71 @@ class DHPAdapter:
 
         ``xa(k+1), Phi, Gam`` are those at the network's output ``u0``.
         """
-        xn, xin, Phi, Gam0 = self.prediction.step_with_jacobians(x, xi, uc + u0, yc, h_ft)
+        xn, xin, Phi, Gam = self.prediction.step_with_jacobians(x, xi, uc + u0, yc, h_ft)
         xa_next = np.concatenate([xn - xc, xin])
         dL_du_fixed = Ma.T @ xa
-
-        def g_of(u, xa_n, gam):
-            return dL_du_fixed + Ra @ u + gam.T @ self.nets.critic(xa_n, a)
-
+        critic = self.nets.critic
+        layer = critic.hidden(xa_next, a)
         u = u0
-        g = g_of(u, xa_next, Gam0)
-        g0 = float(np.linalg.norm(g))
-        H = Ra + Gam0.T @ self.nets.critic.jacobian(xa_next, a) @ Gam0
-        converged = NEWTON_TOLERANCE * (np.linalg.norm(Ra @ u0) + np.linalg.norm(dL_du_fixed) + g0)
+        g = dL_du_fixed + Ra @ u + Gam.T @ critic.output(layer)
+        g0 = g_norm = _norm(g)
+        H = Ra + Gam.T @ critic.jacobian_at(layer) @ Gam
+        converged = NEWTON_TOLERANCE * (_norm(Ra @ u0) + _norm(dL_du_fixed) + g0)
         for _ in range(self.config.newton_iterations):
-            if np.linalg.norm(g) <= converged:
+            if g_norm <= converged:
                 break
             step = -np.linalg.solve(H, g)
             u_try = u + step
             xn, xin = self.prediction.step(x, xi, uc + u_try, yc, h_ft)
-            g_try = g_of(u_try, np.concatenate([xn - xc, xin]), Gam0)
-            if not np.linalg.norm(g_try) < np.linalg.norm(g):
+            g_try = dL_du_fixed + Ra @ u_try + Gam.T @ critic(np.concatenate([xn - xc, xin]), a)
+            g_try_norm = _norm(g_try)
+            if not g_try_norm < g_norm:
                 break
             # Broyden's update restores the dropped d(Gam)/du~ term: superlinear convergence
             H = H + np.outer(g_try - g - H @ step, step) / (step @ step)
-            u, g = u_try, g_try
-        return u, xa_next, Phi, Gam0, g0, float(np.linalg.norm(g))
+            u, g, g_norm = u_try, g_try, g_try_norm
+        return u, xa_next, Phi, Gam, g0, g_norm
 
-    def step(self, x, xi, xc, uc, yc, h_ft: float, a, saturated: bool) -> None:
-        """One DHP adaptation at the flown state (updates the networks in place)."""
-        Qa, Ma, Ra = (m * self.weight_scale for m in self.weights(*a))
+    def step(self, x, xi, xc, uc, yc, h_ft: float, a) -> np.ndarray:
+        """One DHP adaptation at the flown state (updates the networks in place).
+
+        Returns the adapted action network's output ``u~`` at the flown state.
+        """
+        Qa, Ma, Ra, gains, Pa = self.matrices(*a)
+        if self.weight_scale != 1.0:
+            Qa, Ma, Ra = (m * self.weight_scale for m in (Qa, Ma, Ra))
+        action, critic = self.nets.action, self.nets.critic
         xa = np.concatenate([np.asarray(x, float) - xc, xi])
-        u0 = self.nets.action(xa, a)
+        layer = action.hidden(xa, a)
+        u0 = action.output(layer)
+        saturated = self.u_limits is not None and bool(
+            np.any(uc + u0 > self.u_limits[1]) or np.any(uc + u0 < self.u_limits[0]))
         uD, xa_next, Phi, Gam, g0, g = self.action_target(xa, u0, x, xi, xc, uc, yc, h_ft, a, Ma, Ra)
         tol = self.config.target_tolerance
-        action_moved = False if saturated else self.action.train(xa, a, u0 - uD, u0, tol)
-        u_new = self.nets.action(xa, a)
-        K_a = self.nets.action.jacobian(xa, a)
-        lam_next = self.nets.critic(xa_next + Gam @ (u_new - u0), a)
-        lamD = Qa @ xa + Ma @ u_new + K_a.T @ (Ma.T @ xa + Ra @ u_new) + (Phi + Gam @ K_a).T @ lam_next
-        lam = self.nets.critic(xa, a)
-        critic_moved = self.critic.train(xa, a, lam - lamD, lam, tol)
-        CB, CI, Pa = self.references(*a)
-        K_ref = -np.hstack([CB, CI])
-        lam_ref = Pa @ xa
+        action_moved = False if saturated else self.action.train(layer, u0 - uD, u0, tol)
+        if action_moved:
+            layer = action.hidden(xa, a)
+        u_new, K_a = action.output(layer), action.jacobian_at(layer)
+        lam_next = critic(xa_next + Gam @ (u_new - u0), a)
+        # eq 141: dL/dxa + K_a' dL/du~ + (Phi + Gam K_a)' lambda(k+1)
+        lamD = Qa @ xa + Ma @ u_new + Phi.T @ lam_next + K_a.T @ (Ma.T @ xa + Ra @ u_new + Gam.T @ lam_next)
+        critic_layer = critic.hidden(xa, a)
+        lam = critic.output(critic_layer)
+        critic_moved = self.critic.train(critic_layer, lam - lamD, lam, tol)
         self.diagnostics = {
             "action_target_residual_rel": g / g0 if g0 > 0 else 0.0,
-            "action_target_gap_norm": float(np.linalg.norm(u0 - uD)),
-            "critic_target_gap_norm": float(np.linalg.norm(lam - lamD)),
+            "action_target_gap_norm": _norm(u0 - uD),
+            "critic_target_gap_norm": _norm(lam - lamD),
             "action_updated": float(action_moved),
             "critic_updated": float(critic_moved),
             "action_weight_change_frac": self.action.distance(),
             "critic_weight_change_frac": self.critic.distance(),
-            "action_jacobian_error_rel": float(np.linalg.norm(K_a - K_ref) / np.linalg.norm(K_ref)),
-            "critic_lambda_error_rel": float(np.linalg.norm(lam - lam_ref) / max(np.linalg.norm(lam_ref), 1e-300)),
+            "action_jacobian_error_rel": _norm(K_a + gains) / _norm(gains),
+            "critic_lambda_error_rel": _norm(lam - Pa @ xa) / max(_norm(Pa @ xa), 1e-300),
         }
+        return u_new
 
 
+def _norm(v: np.ndarray) -> float:
+    """Euclidean (Frobenius) norm of a small array, without ``np.linalg.norm``'s overhead."""
+    return math.sqrt(float(np.vdot(v, v)))

@@ -20,7 +20,7 @@ from typing import Callable, Protocol
 import numpy as np
 
 from .design import Design, PointDesign, design_at
-from .dhp import DHPAdapter, DHPConfig
+from .dhp import DHP_MATRICES, DHPAdapter, DHPConfig
 from .errors import TrimError
 from .identification import ID_PARAMETERS, IdentificationConfig, ParameterEstimator, elevator_rate_ok
 from .params import ModelParams
@@ -97,14 +97,20 @@ class PILaw:
     def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
         """Saturated ``uc + f(x~, xi, a)`` and the anti-windup integration (module docstring)."""
         x_tilde = x - xc
-        u_tilde = self.action(x_tilde, self.xi, a)
+        return self._apply(x, x_tilde, yc, uc, a, self.action(x_tilde, self.xi, a))
+
+    def _apply(self, x, x_tilde, yc, uc, a, u_tilde) -> np.ndarray:
+        """Saturate ``uc + u~`` and integrate, unless that would push a saturated control
+        further into its limit (conditional integration)."""
         u_raw = uc + u_tilde
         u = np.clip(u_raw, self.u_min, self.u_max)
         xi_next = self.xi + self.dt_s * (x[list(OUTPUT_STATE_INDEX)] - yc)
-        push = self.action(x_tilde, xi_next, a) - u_tilde
-        winding = ((u_raw > self.u_max) & (push > 0)) | ((u_raw < self.u_min) & (push < 0))
-        if not winding.any():
-            self.xi = xi_next
+        above, below = u_raw > self.u_max, u_raw < self.u_min
+        if above.any() or below.any():
+            push = self.action(x_tilde, xi_next, a) - u_tilde
+            if ((above & (push > 0)) | (below & (push < 0))).any():
+                return u
+        self.xi = xi_next
         return u
 
 
@@ -178,18 +184,17 @@ class AdaptiveLaw(PILaw):
         self.adapter = DHPAdapter(
             self.networks,
             AssumedModelPrediction(design.params, dt_s),
-            MatrixSchedule(design, ("Qa", "Ma", "Ra")),
+            MatrixSchedule(design, DHP_MATRICES),
             1.0 if design.config.lqr.time == "discrete" else dt_s,
-            MatrixSchedule(design, ("CB", "CI", "Pa")),
             config,
+            u_limits=(self.u_min, self.u_max),
         )
 
     def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
-        """Adapt the networks on the flown state (one DHP step), then apply the PI law."""
-        u_raw = uc + self.action(x - xc, self.xi, a)
-        saturated = bool(np.any(u_raw > self.u_max) or np.any(u_raw < self.u_min))
-        self.adapter.step(x, self.xi, xc, uc, yc, h_ft, a, saturated)
-        return super()._control(x, h_ft, yc, xc, uc, a)
+        """Adapt the networks on the flown state (one DHP step), then apply the PI law with
+        the adapted action network's output (the adapter's last evaluation of it)."""
+        u_tilde = self.adapter.step(x, self.xi, xc, uc, yc, h_ft, a)
+        return self._apply(x, x - xc, yc, uc, a, u_tilde)
 
     def diagnostics(self) -> dict[str, float]:
         """The DHP step's learning diagnostics (``controller.dhp.DHPAdapter.diagnostics``)."""

@@ -24,11 +24,13 @@ gravity (the data sheet gives a thrust line within 0.3 ft of the CG, bonanza.md 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .atmosphere import density_ratio, density_slugft3
 from .params import ModelParams
-from .vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_STATE
+from .vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 
 
 def stall_shape_rad(alpha_rad, p: ModelParams):
@@ -40,11 +42,10 @@ def stall_shape_rad(alpha_rad, p: ModelParams):
     ``-r`` beyond (``r`` the post-stall slope ratio). The curve is continuously
     differentiable, so trim and linearisation near the stall stay well posed.
     """
-    a = np.asarray(alpha_rad)
-    branch = np.real(a)  # branches chosen on the real part, so complex-step derivatives are exact
+    a = np.asarray(alpha_rad, dtype=float)
     w, r = p.stall_rounding_rad, p.post_stall_slope_ratio
     a1, a_s = p.alpha_stall_rad - w, p.alpha_stall_rad
-    if np.all(branch <= a1):  # the linear range: most calls, so return early
+    if np.all(a <= a1):  # the linear range: most calls, so return early
         return a
     peak = a_s - 0.5 * w
     d1 = a - a1
@@ -52,7 +53,16 @@ def stall_shape_rad(alpha_rad, p: ModelParams):
     d2 = a - a_s
     rounding = peak - r * d2**2 / (2.0 * w)
     post = peak - r * w / 2.0 - r * (d2 - w)
-    return np.where(branch <= a1, a, np.where(branch <= a_s, pre, np.where(np.real(d2) <= w, rounding, post)))
+    return np.where(a <= a1, a, np.where(a <= a_s, pre, np.where(d2 <= w, rounding, post)))
+
+
+def stall_shape_slope(alpha_rad, p: ModelParams):
+    """``d phi / d alpha`` of :func:`stall_shape_rad`: 1, falling linearly to 0 at
+    ``alpha_stall`` and on to ``-r`` one rounding width beyond, then ``-r``."""
+    a = np.asarray(alpha_rad, dtype=float)
+    w, r = p.stall_rounding_rad, p.post_stall_slope_ratio
+    a1, a_s = p.alpha_stall_rad - w, p.alpha_stall_rad
+    return np.where(a <= a1, 1.0, np.where(a <= a_s, 1.0 - (a - a1) / w, -r * np.minimum((a - a_s) / w, 1.0)))
 
 
 def lift_static(alpha_rad, p: ModelParams):
@@ -88,8 +98,12 @@ def thrust_lbf(V_fps, h_ft, throttle_norm, p: ModelParams):
 
 def thrust_from_power(V_fps, eta_p_ftlbfps, p: ModelParams):
     """:func:`thrust_lbf` for a given thrust power ``eta P`` (ft lbf/s)."""
-    v0 = p.prop_efficiency * p.power_sl_ftlbfps / p.static_thrust_lbf
-    return p.thrust_scale * eta_p_ftlbfps / (V_fps**4 + v0**4) ** 0.25
+    return p.thrust_scale * eta_p_ftlbfps / (V_fps**4 + _thrust_speed_fps(p) ** 4) ** 0.25
+
+
+def _thrust_speed_fps(p: ModelParams) -> float:
+    """``V0 = eta P_SL / T_static`` of :func:`thrust_lbf` (ft/s)."""
+    return p.prop_efficiency * p.power_sl_ftlbfps / p.static_thrust_lbf
 
 
 def flight_factors(h_ft: float, p: ModelParams) -> tuple[float, float]:
@@ -121,11 +135,6 @@ def derivatives(x, u, p: ModelParams, h_ft: float) -> np.ndarray:
     -------
     ndarray, shape (4,)
         ``[dV/dt (ft/s^2), dgamma/dt (rad/s), dq/dt (rad/s^2), dtheta/dt (rad/s)]``.
-
-    Notes
-    -----
-    Also evaluates columns of inputs at once (``x`` of shape (4, n), ``u`` of (2, n) ->
-    (4, n)) and complex inputs (complex-step differentiation).
     """
     return derivatives_at(x, u, p, flight_factors(h_ft, p))
 
@@ -136,35 +145,126 @@ def derivatives_at(x, u, p: ModelParams, factors: tuple[float, float]) -> np.nda
     The same equations; for callers that evaluate many states at one altitude (the online
     phase's predictions).
     """
-    half_rho_S, eta_p_full = factors
-    V, gamma, q, theta = x[IV], x[IGAMMA], x[IQ], x[ITHETA]
-    throttle, de = u[ITHROTTLE], u[IELEVATOR]
-    alpha = theta - gamma
-    m = p.mass_slug
-    qbar_S = half_rho_S * V**2
-    c_2v = p.c_ft / (2.0 * V)
-    thrust = thrust_from_power(V, throttle * eta_p_full, p)
+    return np.array(rates(x, u, p, factors))
 
-    cl_no_alphadot = lift_static(alpha, p) + p.CL_q * q * c_2v + p.elevator_effectiveness * p.CL_de * de
-    k_alphadot = qbar_S * p.CL_alphadot * c_2v  # lift per unit alphadot (lbf s / rad)
-    gamma_dot = (thrust * np.sin(alpha) + qbar_S * cl_no_alphadot + k_alphadot * q - p.W_lbf * np.cos(gamma)) / (
-        m * V + k_alphadot
-    )
+
+def rates(x, u, p: ModelParams, factors: tuple[float, float]) -> list[float]:
+    """:func:`derivatives_at` as a list of floats: the online phase's fast path (it calls
+    the model a dozen times per control step, where numpy's overhead on 4-vectors would
+    dominate)."""
+    return _rates(x, u, p, factors, False)[0]
+
+
+def rates_and_jacobian(x, u, p: ModelParams, factors: tuple[float, float]):
+    """:func:`rates` and its exact Jacobian over ``[x, u]``, shape (4, 6).
+
+    The analytic partial derivatives of eqs 143-149: the chain rule through every
+    intermediate quantity of :func:`_rates`, including the closed-form alpha-dot solution
+    and the stall shape's slope; no differences. What the online phase's Newton step and
+    transition matrices need (eqs 138-141).
+    """
+    values, partials = _rates(x, u, p, factors, True)
+    return values, np.array(partials)
+
+
+def _rates(x, u, p: ModelParams, factors, with_partials: bool):
+    """The equations of the module docstring in scalar arithmetic on Python floats.
+
+    Returns the rates (list of 4) and, if asked, their partials (4 rows over ``[x, u]``);
+    each partial of a quantity ``Q`` is written ``Q_<input>``.
+    """
+    half_rho_S, eta_p_full = factors
+    V, gamma, q, theta = float(x[IV]), float(x[IGAMMA]), float(x[IQ]), float(x[ITHETA])
+    throttle, de = float(u[ITHROTTLE]), float(u[IELEVATOR])
+    alpha = theta - gamma
+    m, ee, W = p.mass_slug, p.elevator_effectiveness, p.W_lbf
+    CL_alpha, CL_q, CL_ad, CL_de = p.CL_alpha, p.CL_q, p.CL_alphadot, ee * p.CL_de
+    Cm_alpha, Cm_q, Cm_ad, Cm_de = p.cm_alpha_scale * p.Cm_alpha, p.cm_q_scale * p.Cm_q, p.Cm_alphadot, ee * p.Cm_de
+    k_drag = p.cdk_scale * p.CDk
+    sin_a, cos_a, sin_g, cos_g = math.sin(alpha), math.cos(alpha), math.sin(gamma), math.cos(gamma)
+    qbar_S = half_rho_S * V * V
+    c_2v = p.c_ft / (2.0 * V)
+    thrust_per_throttle = float(thrust_from_power(V, eta_p_full, p))
+    thrust = throttle * thrust_per_throttle
+    if alpha <= p.alpha_stall_rad - p.stall_rounding_rad:  # the linear range: most calls
+        phi, phi_slope = alpha, 1.0
+    else:
+        phi, phi_slope = float(stall_shape_rad(alpha, p)), float(stall_shape_slope(alpha, p))
+
+    cl_na = p.CL0 + CL_alpha * phi + CL_q * q * c_2v + CL_de * de  # CL without the alpha-dot term
+    k_ad = qbar_S * CL_ad * c_2v  # lift per unit alphadot (lbf s / rad)
+    num = thrust * sin_a + qbar_S * cl_na + k_ad * q - W * cos_g
+    den = m * V + k_ad
+    gamma_dot = num / den
     alpha_dot = q - gamma_dot
-    cl = cl_no_alphadot + p.CL_alphadot * alpha_dot * c_2v
-    drag = qbar_S * (p.CD0 + p.cdk_scale * p.CDk * cl**2)
-    V_dot = (thrust * np.cos(alpha) - drag) / m - p.g_fps2 * np.sin(gamma)
-    cm = (
-        p.Cm0
-        + p.cm_alpha_scale * p.Cm_alpha * alpha
-        + p.Cm_alphadot * alpha_dot * c_2v
-        + p.cm_q_scale * p.Cm_q * q * c_2v
-        + p.elevator_effectiveness * p.Cm_de * de
+    cl = cl_na + CL_ad * alpha_dot * c_2v
+    cd = p.CD0 + k_drag * cl * cl
+    drag = qbar_S * cd
+    V_dot = (thrust * cos_a - drag) / m - p.g_fps2 * sin_g
+    cm = p.Cm0 + Cm_alpha * alpha + Cm_ad * alpha_dot * c_2v + Cm_q * q * c_2v + Cm_de * de
+    moment_per_cm = qbar_S * p.c_ft / p.Iyy_slugft2
+    values = _in_state_order(V_dot, gamma_dot, moment_per_cm * cm, q)
+    if not with_partials:
+        return values, None
+
+    # inputs: V, gamma (g), q, theta (t), throttle (dt), elevator (de); alpha_g = -1, alpha_t = 1
+    qbar_S_V = 2.0 * half_rho_S * V
+    c_2v_V = -c_2v / V
+    thrust_V = -thrust * V**3 / (V**4 + _thrust_speed_fps(p) ** 4)
+    cl_na_V, cl_na_g, cl_na_q = CL_q * q * c_2v_V, -CL_alpha * phi_slope, CL_q * c_2v
+    cl_na_t, cl_na_de = CL_alpha * phi_slope, CL_de
+    k_ad_V = k_ad / V
+    num_V = thrust_V * sin_a + qbar_S_V * cl_na + qbar_S * cl_na_V + k_ad_V * q
+    num_g = -thrust * cos_a + qbar_S * cl_na_g + W * sin_g
+    num_q = qbar_S * cl_na_q + k_ad
+    num_t = thrust * cos_a + qbar_S * cl_na_t
+    num_dt = thrust_per_throttle * sin_a
+    num_de = qbar_S * cl_na_de
+    gd_V = (num_V - gamma_dot * (m + k_ad_V)) / den
+    gd_g, gd_q, gd_t, gd_dt, gd_de = num_g / den, num_q / den, num_t / den, num_dt / den, num_de / den
+    ad_V, ad_g, ad_q, ad_t, ad_dt, ad_de = -gd_V, -gd_g, 1.0 - gd_q, -gd_t, -gd_dt, -gd_de
+    cl_V = cl_na_V + CL_ad * (ad_V * c_2v + alpha_dot * c_2v_V)
+    cl_g, cl_q = cl_na_g + CL_ad * ad_g * c_2v, cl_na_q + CL_ad * ad_q * c_2v
+    cl_t, cl_dt, cl_de = cl_na_t + CL_ad * ad_t * c_2v, CL_ad * ad_dt * c_2v, cl_na_de + CL_ad * ad_de * c_2v
+    drag_cl = 2.0 * qbar_S * k_drag * cl
+    drag_V = qbar_S_V * cd + drag_cl * cl_V
+    Vd = _in_input_order(
+        (thrust_V * cos_a - drag_V) / m,
+        (thrust * sin_a - drag_cl * cl_g) / m - p.g_fps2 * cos_g,
+        -drag_cl * cl_q / m,
+        (-thrust * sin_a - drag_cl * cl_t) / m,
+        (thrust_per_throttle * cos_a - drag_cl * cl_dt) / m,
+        -drag_cl * cl_de / m,
     )
-    q_dot = qbar_S * p.c_ft * cm / p.Iyy_slugft2
-    rows = [None] * N_STATE
-    rows[IV], rows[IGAMMA], rows[IQ], rows[ITHETA] = V_dot, gamma_dot, q_dot, q + 0.0 * V_dot
-    return np.array(rows)
+    cm_V = Cm_ad * (ad_V * c_2v + alpha_dot * c_2v_V) + Cm_q * q * c_2v_V
+    qd = _in_input_order(
+        qbar_S_V * p.c_ft / p.Iyy_slugft2 * cm + moment_per_cm * cm_V,
+        moment_per_cm * (-Cm_alpha + Cm_ad * ad_g * c_2v),
+        moment_per_cm * (Cm_ad * ad_q * c_2v + Cm_q * c_2v),
+        moment_per_cm * (Cm_alpha + Cm_ad * ad_t * c_2v),
+        moment_per_cm * Cm_ad * ad_dt * c_2v,
+        moment_per_cm * (Cm_ad * ad_de * c_2v + Cm_de),
+    )
+    gd = _in_input_order(gd_V, gd_g, gd_q, gd_t, gd_dt, gd_de)
+    return values, _in_state_order(Vd, gd, qd, _D_Q)
+
+
+def _in_state_order(V_part, gamma_part, q_part, theta_part) -> list:
+    """The four rows of the state in the order of ``controller.vectors``."""
+    out = [None] * N_STATE
+    out[IV], out[IGAMMA], out[IQ], out[ITHETA] = V_part, gamma_part, q_part, theta_part
+    return out
+
+
+def _in_input_order(d_V, d_gamma, d_q, d_theta, d_throttle, d_elevator) -> list[float]:
+    """Partials over ``[x, u]`` in the order of ``controller.vectors``."""
+    out = [0.0] * (N_STATE + N_CONTROL)
+    out[IV], out[IGAMMA], out[IQ], out[ITHETA] = d_V, d_gamma, d_q, d_theta
+    out[N_STATE + ITHROTTLE], out[N_STATE + IELEVATOR] = d_throttle, d_elevator
+    return out
+
+
+_D_Q = _in_input_order(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # partials of dtheta/dt = q
 
 
 def altitude_rate_fps(x) -> float:

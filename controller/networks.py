@@ -15,7 +15,7 @@ the output weights, eqs 122-137): no output changes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -53,9 +53,35 @@ class ScheduleNormaliser:
         return (np.asarray(a, float) - self.offset) / self.scale
 
 
+class HiddenLayer:
+    """One evaluation of a network's hidden layer at ``(p, a)``, for reuse.
+
+    Attributes
+    ----------
+    s, s0 : ndarray, shape (H,)
+        Node outputs at the deviation and at zero deviation (same ``a``).
+    p_normalised : ndarray, shape (e,)
+        The deviation inputs divided by their typical amplitudes.
+    """
+
+    __slots__ = ("s", "s0", "p_normalised")
+
+    def __init__(self, s: np.ndarray, s0: np.ndarray, p_normalised: np.ndarray):
+        self.s, self.s0, self.p_normalised = s, s0, p_normalised
+
+    @property
+    def slope(self) -> np.ndarray:
+        """``s'(n) = (1 - s^2) / 2`` at the deviation."""
+        return 0.5 * (1.0 - self.s**2)
+
+
 @dataclass
 class MirroredNetwork:
     """Mirrored sigmoidal network ``z(p, a)`` with physical-unit deviation inputs.
+
+    ``Wa`` and ``d`` (the scheduling layer) are fixed once the network is built: online
+    adaptation moves ``V`` and ``Wp`` only. The scheduling layer's outputs at the last ``a``
+    are therefore cached (a control step evaluates a network several times at one ``a``).
 
     Attributes
     ----------
@@ -79,21 +105,37 @@ class MirroredNetwork:
     V: np.ndarray
     p_scale: np.ndarray
     schedule: ScheduleNormaliser
+    _zero: tuple = field(default=(None, None, None), init=False, repr=False, compare=False)
 
-    def node_inputs(self, p, a):
-        """``(n, n0)``: node inputs at the deviation and at zero deviation."""
-        n0 = self.Wa @ self.schedule(a) + self.d
-        return n0 + self.Wp @ (np.asarray(p, float) / self.p_scale), n0
+    def _zero_layer(self, a):
+        """``(n0, s(n0))`` at ``a``: the scheduling layer, cached for the last ``a``."""
+        key = (float(a[0]), float(a[1]))
+        if self._zero[0] != key:
+            n0 = self.Wa @ self.schedule(a) + self.d
+            self._zero = (key, n0, sigmoid(n0))
+        return self._zero[1], self._zero[2]
+
+    def hidden(self, p, a) -> HiddenLayer:
+        """The hidden layer at ``(p, a)`` (see :class:`HiddenLayer`)."""
+        n0, s0 = self._zero_layer(a)
+        pn = np.asarray(p, float) / self.p_scale
+        return HiddenLayer(s=sigmoid(n0 + self.Wp @ pn), s0=s0, p_normalised=pn)
+
+    def output(self, layer: HiddenLayer) -> np.ndarray:
+        """``z`` from an evaluated hidden layer."""
+        return self.V @ (layer.s - layer.s0)
+
+    def jacobian_at(self, layer: HiddenLayer) -> np.ndarray:
+        """``dz/dp`` (physical units) from an evaluated hidden layer."""
+        return (self.V * layer.slope) @ self.Wp / self.p_scale
 
     def __call__(self, p, a) -> np.ndarray:
         """Outputs ``z(p, a)`` (exactly zero at ``p = 0``)."""
-        n, n0 = self.node_inputs(p, a)
-        return self.V @ (sigmoid(n) - sigmoid(n0))
+        return self.output(self.hidden(p, a))
 
     def jacobian(self, p, a) -> np.ndarray:
         """``dz/dp`` in physical units, shape (m, e)."""
-        n, _ = self.node_inputs(p, a)
-        return (self.V * sigmoid_slope(n)) @ self.Wp / self.p_scale
+        return self.jacobian_at(self.hidden(p, a))
 
     @property
     def n_nodes(self) -> int:

@@ -17,50 +17,78 @@ What is modified, so that the algebraic initialisation is preserved online
    a network's gradients can move by about twice ``bound`` at most (output weight times
    input weight), wherever the aircraft flew.
 4. Structure is kept: weights that are zero in the initialised, combined network (the
-   blocks that separate feedback, integral and critic sub-networks) have zero steps and
-   zero bounds, so combining and adapting commute.
+   blocks that separate feedback, integral and critic sub-networks) are not adapted (by 1
+   and 3 their steps and bounds would be zero; the caller leaves them out of the adapted
+   vector altogether), so combining and adapting commute.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 GROW, SHRINK = 1.2, 0.5
 
 
 class ModifiedRprop:
-    """Rprop state of one weight array.
+    """Rprop state of the non-zero entries of one weight matrix.
+
+    The gradient is passed as an outer product ``dE/dW = a b'`` (what a layer of a
+    network has: output error times node output, or back-propagated error times input), so
+    that one compiled loop forms each entry's gradient and steps it, with no temporary
+    arrays: the online phase steps ~9,000 weights every control step.
 
     Parameters
     ----------
-    w0 : ndarray
-        Initial weights (kept for the bound).
+    W : ndarray, 2-D
+        Initial weights; its non-zero entries are adapted (point 4 above).
     step_init, step_min, step_max, bound : float
         Initial, minimum and maximum step and the bound on ``|w - w0|``, each as a fraction of
         the weight's own initial magnitude ``|w0|``.
     """
 
-    def __init__(self, w0: np.ndarray, step_init: float, step_min: float, step_max: float, bound: float):
-        self.w0 = np.array(w0, dtype=float)
-        self.mask = self.w0 != 0.0
-        size = np.abs(self.w0)
-        self.step = step_init * size
-        self.step_min, self.step_max, self.limit = step_min * size, step_max * size, bound * size
-        self.prev_sign = np.zeros_like(self.w0)
+    def __init__(self, W: np.ndarray, step_init: float, step_min: float, step_max: float, bound: float):
+        self.shape = W.shape
+        self.index = np.flatnonzero(W)
+        self.rows, self.cols = (np.ascontiguousarray(i) for i in np.unravel_index(self.index, W.shape))
+        self.w0 = np.asarray(W, dtype=float).reshape(-1)[self.index].copy()
+        self.step = step_init * np.abs(self.w0)
+        self.step_min, self.step_max, self.bound = float(step_min), float(step_max), float(bound)
+        self.prev_sign = np.zeros(self.w0.size, dtype=np.int8)
+        self.distance = 0.0  # max |w - w0| / bound after the last update (0: untouched, 1: at the bound)
 
-    def update(self, w: np.ndarray, grad: np.ndarray) -> np.ndarray:
-        """Return the weights after one step against ``grad`` (masked, bounded)."""
-        sign = np.sign(grad) * self.mask
-        agree = sign * self.prev_sign
-        self.step = np.where(agree > 0, np.minimum(self.step * GROW, self.step_max), self.step)
-        self.step = np.where(agree < 0, np.maximum(self.step * SHRINK, self.step_min), self.step)
-        sign = np.where(agree < 0, 0.0, sign)
-        self.prev_sign = sign
-        w_new = w - sign * self.step
-        return np.clip(w_new, self.w0 - self.limit, self.w0 + self.limit)
+    def update(self, W: np.ndarray, a: np.ndarray, b: np.ndarray) -> None:
+        """One step of ``W`` (in place, C-contiguous) against the gradient ``a b'``."""
+        if W.shape != self.shape or not W.flags.c_contiguous:
+            raise ValueError(f"weights must be a C-contiguous array of shape {self.shape}")
+        self.distance = _irprop_minus_step(
+            W.reshape(-1), self.index, self.rows, self.cols, np.ascontiguousarray(a, dtype=float),
+            np.ascontiguousarray(b, dtype=float), self.w0, self.step, self.prev_sign,
+            self.step_min, self.step_max, self.bound,
+        )
 
-    def distance(self, w: np.ndarray) -> float:
-        """``max |w - w0| / bound`` over the weights (0: untouched, 1: one is at its bound)."""
-        if not self.mask.any():
-            return 0.0
-        return float(np.max(np.abs(w - self.w0)[self.mask] / self.limit[self.mask]))
+
+@njit(cache=True)
+def _irprop_minus_step(w, index, rows, cols, a, b, w0, step, prev_sign, step_min, step_max, bound) -> float:
+    """iRprop- on the entries ``w[index]`` with gradients ``a[rows] b[cols]``, in place.
+
+    Steps and bounds are the fractions times ``|w0|``. Returns ``max |w - w0| / bound``.
+    """
+    distance = 0.0
+    for k in range(index.size):
+        g = a[rows[k]] * b[cols[k]]
+        sign = 1 if g > 0.0 else (-1 if g < 0.0 else 0)
+        size = abs(w0[k])
+        agreement = sign * prev_sign[k]
+        if agreement > 0:
+            step[k] = min(step[k] * GROW, step_max * size)
+        elif agreement < 0:
+            step[k] = max(step[k] * SHRINK, step_min * size)
+            sign = 0  # a flipped sign: no update this step
+        prev_sign[k] = sign
+        limit = bound * size
+        i = index[k]
+        w[i] = min(max(w[i] - sign * step[k], w0[k] - limit), w0[k] + limit)
+        if limit > 0.0:
+            distance = max(distance, abs(w[i] - w0[k]) / limit)
+    return distance

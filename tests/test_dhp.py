@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.optimize import fsolve
 
-from controller.dhp import DHPAdapter, DHPConfig
+from controller.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
 from controller.pinn import initialise_networks
 from controller.prediction import AssumedModelPrediction, LinearPrediction
 from controller.schedule import MatrixSchedule
@@ -12,10 +12,7 @@ from controller.schedule import MatrixSchedule
 
 def _adapter(design, prediction, config=DHPConfig()):
     nets = initialise_networks(design)
-    return nets, DHPAdapter(
-        nets, prediction, MatrixSchedule(design, ("Qa", "Ma", "Ra")), 1.0,
-        MatrixSchedule(design, ("CB", "CI", "Pa")), config,
-    )
+    return nets, DHPAdapter(nets, prediction, MatrixSchedule(design, DHP_MATRICES), 1.0, config)
 
 
 @pytest.mark.parametrize("index", [0, 17, 36])
@@ -31,7 +28,7 @@ def test_fixed_point_on_the_linear_model(design, index):
     )
     assert np.linalg.norm(uD - u0) <= 1e-6 * np.linalg.norm(u0)
     assert np.allclose(uD, -pt.gains @ xa, rtol=1e-6)
-    dhp.step(xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a, saturated=False)
+    dhp.step(xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a)
     assert dhp.diagnostics["critic_target_gap_norm"] <= 1e-6 * np.linalg.norm(pt.Pa @ xa)
     assert not dhp.diagnostics["action_updated"] and not dhp.diagnostics["critic_updated"]
     after = (nets.action.V, nets.action.Wp, nets.critic.V, nets.critic.Wp)
@@ -51,7 +48,7 @@ def test_newton_target_matches_fsolve_reference(design, params):
     uD, *_ = dhp.action_target(xa, u0, x, xi, op.x0, op.u0, yc, op.h_ft, a, pt.Ma, pt.Ra)
 
     def g(u):  # eq 138 in full, as the thesis solved it with fsolve: Gam at u
-        xn, xin, Gam = dhp.prediction.step_with_control_jacobian(x, xi, op.u0 + u, yc, op.h_ft)
+        xn, xin, _, Gam = dhp.prediction.step_with_jacobians(x, xi, op.u0 + u, yc, op.h_ft)
         return pt.Ma.T @ xa + pt.Ra @ u + Gam.T @ nets.critic(np.concatenate([xn - op.x0, xin]), a)
 
     reference = fsolve(g, u0, xtol=1e-13)
@@ -71,7 +68,7 @@ def test_weights_stay_within_their_bound(design, params):
     with np.errstate(all="raise"):
         for _ in range(200):
             x = op.x0 + rng.normal(size=4) * np.array([5.0, 0.03, 0.05, 0.05])
-            dhp.step(x, rng.normal(size=2) * np.array([5.0, 0.05]), op.x0, op.u0, op.x0[:2], op.h_ft, a, False)
+            dhp.step(x, rng.normal(size=2) * np.array([5.0, 0.05]), op.x0, op.u0, op.x0[:2], op.h_ft, a)
     assert dhp.diagnostics["action_weight_change_frac"] <= 1.0 + 1e-12
     assert dhp.diagnostics["critic_weight_change_frac"] <= 1.0 + 1e-12
     assert dhp.diagnostics["action_weight_change_frac"] > 0.5  # it did move, up to the bound
@@ -87,5 +84,5 @@ def test_adaptation_keeps_the_network_structure(design, params):
     zero_V, zero_Wp = nets.action.V == 0, nets.action.Wp == 0
     for k in range(20):
         x = op.x0 + np.array([3.0, 0.02, 0.01, 0.03]) * np.cos(0.3 * k)
-        dhp.step(x, np.array([2.0, 0.01]), op.x0, op.u0, op.x0[:2], op.h_ft, a, False)
+        dhp.step(x, np.array([2.0, 0.01]), op.x0, op.u0, op.x0[:2], op.h_ft, a)
     assert np.all(nets.action.V[zero_V] == 0) and np.all(nets.action.Wp[zero_Wp] == 0)
