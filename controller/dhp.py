@@ -96,7 +96,6 @@ class _NetworkTrainer:
     def __init__(self, net: MirroredNetwork, step_init, step_min, step_max, bound, typical_output: float):
         self.net = net
         self.typical_output = typical_output
-        net.V, net.Wp = np.ascontiguousarray(net.V), np.ascontiguousarray(net.Wp)
         self.opt_V = ModifiedRprop(net.V, step_init, step_min, step_max, bound)
         self.opt_Wp = ModifiedRprop(net.Wp, step_init, step_min, step_max, bound)
 
@@ -166,12 +165,12 @@ class DHPAdapter:
         u = u0
         g = dL_du_fixed + Ra @ u + Gam.T @ critic.output(layer)
         g0 = g_norm = _norm(g)
-        H = Ra + Gam.T @ critic.jacobian_at(layer) @ Gam
+        H = Ra + Gam.T @ critic.jacobian_times(layer, Gam)
         converged = NEWTON_TOLERANCE * (_norm(Ra @ u0) + _norm(dL_du_fixed) + g0)
         for _ in range(self.config.newton_iterations):
             if g_norm <= converged:
                 break
-            step = -np.linalg.solve(H, g)
+            step = -_solve(H, g)
             u_try = u + step
             xn, xin = self.prediction.step(x, xi, uc + u_try, yc, h_ft)
             g_try = dL_du_fixed + Ra @ u_try + Gam.T @ critic(np.concatenate([xn - xc, xin]), a)
@@ -221,6 +220,19 @@ class DHPAdapter:
             "critic_lambda_error_rel": _norm(lam - Pa @ xa) / max(_norm(Pa @ xa), 1e-300),
         }
         return u_new
+
+
+def _solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """``H^-1 g``; in closed form for the two controls of this model (``np.linalg.solve``'s
+    overhead is most of a 2x2 solve)."""
+    if H.shape != (2, 2):
+        return np.linalg.solve(H, g)
+    (a, b), (c, d) = H.tolist()
+    det = a * d - b * c
+    if det == 0.0:
+        raise np.linalg.LinAlgError("singular Newton matrix")
+    g0, g1 = g.tolist()
+    return np.array([(d * g0 - b * g1) / det, (a * g1 - c * g0) / det])
 
 
 def _norm(v: np.ndarray) -> float:

@@ -20,15 +20,22 @@ where ``q_hat = q c / (2V)`` and ``alphadot_hat = alphadot c / (2V)``. The alpha
 makes the lift equation implicit in ``dgamma/dt``; since ``alphadot = q - dgamma/dt`` it is
 linear and is solved in closed form. Thrust acts along the body x axis through the centre of
 gravity (the data sheet gives a thrust line within 0.3 ft of the CG, bonanza.md s3).
+
+The rates are written once, in :func:`model_kernel`, compiled (numba) with their analytic
+Jacobian: the online phase evaluates the model and its Jacobian several times per 20 Hz
+control step (``controller.prediction``). The stall shape and the thrust law are shared by
+the kernel and the array functions here (one source each).
 """
 
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
 from .atmosphere import density_ratio, density_slugft3
+from .compiled import compiled
 from .params import ModelParams
 from .vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 
@@ -42,27 +49,38 @@ def stall_shape_rad(alpha_rad, p: ModelParams):
     ``-r`` beyond (``r`` the post-stall slope ratio). The curve is continuously
     differentiable, so trim and linearisation near the stall stay well posed.
     """
-    a = np.asarray(alpha_rad, dtype=float)
-    w, r = p.stall_rounding_rad, p.post_stall_slope_ratio
-    a1, a_s = p.alpha_stall_rad - w, p.alpha_stall_rad
-    if np.all(a <= a1):  # the linear range: most calls, so return early
-        return a
-    peak = a_s - 0.5 * w
-    d1 = a - a1
-    pre = a1 + d1 - d1**2 / (2.0 * w)
-    d2 = a - a_s
-    rounding = peak - r * d2**2 / (2.0 * w)
-    post = peak - r * w / 2.0 - r * (d2 - w)
-    return np.where(a <= a1, a, np.where(a <= a_s, pre, np.where(d2 <= w, rounding, post)))
+    return _stall_shape_of(alpha_rad, p)[0]
 
 
 def stall_shape_slope(alpha_rad, p: ModelParams):
     """``d phi / d alpha`` of :func:`stall_shape_rad`: 1, falling linearly to 0 at
     ``alpha_stall`` and on to ``-r`` one rounding width beyond, then ``-r``."""
+    return _stall_shape_of(alpha_rad, p)[1]
+
+
+def _stall_shape_of(alpha_rad, p: ModelParams):
+    """``(phi, slope)`` arrays of :func:`stall_shape_rad` for any array of angles."""
     a = np.asarray(alpha_rad, dtype=float)
-    w, r = p.stall_rounding_rad, p.post_stall_slope_ratio
-    a1, a_s = p.alpha_stall_rad - w, p.alpha_stall_rad
-    return np.where(a <= a1, 1.0, np.where(a <= a_s, 1.0 - (a - a1) / w, -r * np.minimum((a - a_s) / w, 1.0)))
+    args = (p.alpha_stall_rad, p.stall_rounding_rad, p.post_stall_slope_ratio)
+    pairs = np.array([_stall_shape_py(v, *args) for v in a.ravel().tolist()], dtype=float).reshape(a.shape + (2,))
+    return pairs[..., 0], pairs[..., 1]
+
+
+def _stall_shape_py(alpha, alpha_stall, w, r):
+    """``(phi, d phi / d alpha)`` of :func:`stall_shape_rad` at one angle."""
+    a1 = alpha_stall - w
+    if alpha <= a1:
+        return alpha, 1.0
+    if alpha <= alpha_stall:
+        d1 = alpha - a1
+        return a1 + d1 - d1 * d1 / (2.0 * w), 1.0 - d1 / w
+    peak, d2 = alpha_stall - 0.5 * w, alpha - alpha_stall
+    if d2 <= w:
+        return peak - r * d2 * d2 / (2.0 * w), -r * d2 / w
+    return peak - r * w / 2.0 - r * (d2 - w), -r
+
+
+_stall_shape = compiled(_stall_shape_py)  # the kernel's copy of the same source
 
 
 def lift_static(alpha_rad, p: ModelParams):
@@ -98,7 +116,17 @@ def thrust_lbf(V_fps, h_ft, throttle_norm, p: ModelParams):
 
 def thrust_from_power(V_fps, eta_p_ftlbfps, p: ModelParams):
     """:func:`thrust_lbf` for a given thrust power ``eta P`` (ft lbf/s)."""
-    return p.thrust_scale * eta_p_ftlbfps / (V_fps**4 + _thrust_speed_fps(p) ** 4) ** 0.25
+    return p.thrust_scale * eta_p_ftlbfps * _thrust_per_power_py(V_fps, _thrust_speed_fps(p))
+
+
+def _thrust_per_power_py(V_fps, v0_fps):
+    """``1 / (V^4 + V0^4)^(1/4)`` (s/ft): thrust per unit thrust power, :func:`thrust_lbf`;
+    for floats and arrays alike."""
+    v2, w2 = V_fps * V_fps, v0_fps * v0_fps
+    return 1.0 / (v2 * v2 + w2 * w2) ** 0.25
+
+
+_thrust_per_power = compiled(_thrust_per_power_py)  # the kernel's copy of the same source
 
 
 def _thrust_speed_fps(p: ModelParams) -> float:
@@ -145,72 +173,94 @@ def derivatives_at(x, u, p: ModelParams, factors: tuple[float, float]) -> np.nda
     The same equations; for callers that evaluate many states at one altitude (the online
     phase's predictions).
     """
-    return np.array(rates(x, u, p, factors))
-
-
-def rates(x, u, p: ModelParams, factors: tuple[float, float]) -> list[float]:
-    """:func:`derivatives_at` as a list of floats: the online phase's fast path (it calls
-    the model a dozen times per control step, where numpy's overhead on 4-vectors would
-    dominate)."""
-    return _rates(x, u, p, factors, False)[0]
+    out = np.empty(N_STATE)
+    model_kernel(_as_vector(x), _as_vector(u), packed_params(p), factors[0], factors[1], out, _NO_JACOBIAN)
+    return out
 
 
 def rates_and_jacobian(x, u, p: ModelParams, factors: tuple[float, float]):
-    """:func:`rates` and its exact Jacobian over ``[x, u]``, shape (4, 6).
+    """:func:`derivatives_at` and its exact Jacobian over ``[x, u]``, shape (4, 6).
 
-    The analytic partial derivatives of eqs 143-149: the chain rule through every
-    intermediate quantity of :func:`_rates`, including the closed-form alpha-dot solution
-    and the stall shape's slope; no differences. What the online phase's Newton step and
-    transition matrices need (eqs 138-141).
+    The analytic partial derivatives of eqs 143-149 (:func:`model_kernel`); no differences.
     """
-    values, partials = _rates(x, u, p, factors, True)
-    return values, np.array(partials)
+    out, jac = np.empty(N_STATE), np.empty((N_STATE, N_STATE + N_CONTROL))
+    model_kernel(_as_vector(x), _as_vector(u), packed_params(p), factors[0], factors[1], out, jac)
+    return out, jac
 
 
-def _rates(x, u, p: ModelParams, factors, with_partials: bool):
-    """The equations of the module docstring in scalar arithmetic on Python floats.
+def _as_vector(v) -> np.ndarray:
+    return np.ascontiguousarray(v, dtype=np.float64)
 
-    Returns the rates (list of 4) and, if asked, their partials (4 rows over ``[x, u]``);
-    each partial of a quantity ``Q`` is written ``Q_<input>``.
+
+#: Fields of :class:`ModelParams` in the order :func:`packed_params` lays them out for the
+#: compiled kernel, then the derived thrust speed ``V0`` (:func:`thrust_lbf`) and mass.
+_PACKED = (
+    "CL0", "CL_alpha", "CL_q", "CL_alphadot", "CL_de", "Cm0", "Cm_alpha", "Cm_q", "Cm_alphadot", "Cm_de",
+    "CD0", "CDk", "c_ft", "Iyy_slugft2", "W_lbf", "g_fps2", "alpha_stall_rad", "stall_rounding_rad",
+    "post_stall_slope_ratio", "elevator_effectiveness", "thrust_scale", "cm_alpha_scale", "cm_q_scale", "cdk_scale",
+)
+(_CL0, _CLA, _CLQ, _CLAD, _CLDE, _CM0, _CMA, _CMQ, _CMAD, _CMDE, _CD0, _CDK, _C, _IYY, _W, _G, _ASTALL, _WSTALL,
+ _RSTALL, _EE, _TS, _CMAS, _CMQS, _CDKS) = range(len(_PACKED))
+_V0, _MASS = len(_PACKED), len(_PACKED) + 1
+_NO_JACOBIAN = np.empty((0, N_STATE + N_CONTROL))
+
+
+@lru_cache(maxsize=256)
+def packed_params(p: ModelParams) -> np.ndarray:
+    """The parameters :func:`model_kernel` reads, as one float vector (cached per model)."""
+    values = [getattr(p, name) for name in _PACKED] + [_thrust_speed_fps(p), p.mass_slug]
+    packed = np.array(values, dtype=np.float64)
+    packed.setflags(write=False)
+    return packed
+
+
+@compiled
+def model_kernel(x, u, pv, half_rho_S, eta_p_full, out, jac):
+    """The equations of the module docstring, compiled: rates into ``out`` (4) and, unless
+    ``jac`` has no rows, their analytic Jacobian over ``[x, u]`` into ``jac`` (4x6).
+
+    ``pv`` is :func:`packed_params`; ``half_rho_S, eta_p_full`` are :func:`flight_factors`.
+    The Jacobian is the chain rule through every intermediate quantity below (the partial
+    of a quantity ``Q`` is written ``Q_<input>``), including the closed-form alpha-dot
+    solution and the stall shape's slope; no differences. The online phase's Newton step and
+    transition matrices need it (eqs 138-141).
     """
-    half_rho_S, eta_p_full = factors
-    V, gamma, q, theta = float(x[IV]), float(x[IGAMMA]), float(x[IQ]), float(x[ITHETA])
-    throttle, de = float(u[ITHROTTLE]), float(u[IELEVATOR])
+    V, gamma, q, theta = x[IV], x[IGAMMA], x[IQ], x[ITHETA]
+    throttle, de = u[ITHROTTLE], u[IELEVATOR]
     alpha = theta - gamma
-    m, ee, W = p.mass_slug, p.elevator_effectiveness, p.W_lbf
-    CL_alpha, CL_q, CL_ad, CL_de = p.CL_alpha, p.CL_q, p.CL_alphadot, ee * p.CL_de
-    Cm_alpha, Cm_q, Cm_ad, Cm_de = p.cm_alpha_scale * p.Cm_alpha, p.cm_q_scale * p.Cm_q, p.Cm_alphadot, ee * p.Cm_de
-    k_drag = p.cdk_scale * p.CDk
+    m, W, ee = pv[_MASS], pv[_W], pv[_EE]
+    CL_alpha, CL_q, CL_ad, CL_de = pv[_CLA], pv[_CLQ], pv[_CLAD], ee * pv[_CLDE]
+    Cm_alpha, Cm_q, Cm_ad, Cm_de = pv[_CMAS] * pv[_CMA], pv[_CMQS] * pv[_CMQ], pv[_CMAD], ee * pv[_CMDE]
+    k_drag = pv[_CDKS] * pv[_CDK]
     sin_a, cos_a, sin_g, cos_g = math.sin(alpha), math.cos(alpha), math.sin(gamma), math.cos(gamma)
     qbar_S = half_rho_S * V * V
-    c_2v = p.c_ft / (2.0 * V)
-    thrust_per_throttle = float(thrust_from_power(V, eta_p_full, p))
+    c_2v = pv[_C] / (2.0 * V)
+    thrust_per_throttle = pv[_TS] * eta_p_full * _thrust_per_power(V, pv[_V0])
     thrust = throttle * thrust_per_throttle
-    if alpha <= p.alpha_stall_rad - p.stall_rounding_rad:  # the linear range: most calls
-        phi, phi_slope = alpha, 1.0
-    else:
-        phi, phi_slope = float(stall_shape_rad(alpha, p)), float(stall_shape_slope(alpha, p))
+    phi, phi_slope = _stall_shape(alpha, pv[_ASTALL], pv[_WSTALL], pv[_RSTALL])
 
-    cl_na = p.CL0 + CL_alpha * phi + CL_q * q * c_2v + CL_de * de  # CL without the alpha-dot term
+    cl_na = pv[_CL0] + CL_alpha * phi + CL_q * q * c_2v + CL_de * de  # CL without the alpha-dot term
     k_ad = qbar_S * CL_ad * c_2v  # lift per unit alphadot (lbf s / rad)
     num = thrust * sin_a + qbar_S * cl_na + k_ad * q - W * cos_g
     den = m * V + k_ad
     gamma_dot = num / den
     alpha_dot = q - gamma_dot
     cl = cl_na + CL_ad * alpha_dot * c_2v
-    cd = p.CD0 + k_drag * cl * cl
+    cd = pv[_CD0] + k_drag * cl * cl
     drag = qbar_S * cd
-    V_dot = (thrust * cos_a - drag) / m - p.g_fps2 * sin_g
-    cm = p.Cm0 + Cm_alpha * alpha + Cm_ad * alpha_dot * c_2v + Cm_q * q * c_2v + Cm_de * de
-    moment_per_cm = qbar_S * p.c_ft / p.Iyy_slugft2
-    values = _in_state_order(V_dot, gamma_dot, moment_per_cm * cm, q)
-    if not with_partials:
-        return values, None
+    moment_per_cm = qbar_S * pv[_C] / pv[_IYY]
+    cm = pv[_CM0] + Cm_alpha * alpha + Cm_ad * alpha_dot * c_2v + Cm_q * q * c_2v + Cm_de * de
+    out[IV] = (thrust * cos_a - drag) / m - pv[_G] * sin_g
+    out[IGAMMA] = gamma_dot
+    out[IQ] = moment_per_cm * cm
+    out[ITHETA] = q
+    if jac.shape[0] == 0:
+        return
 
     # inputs: V, gamma (g), q, theta (t), throttle (dt), elevator (de); alpha_g = -1, alpha_t = 1
     qbar_S_V = 2.0 * half_rho_S * V
     c_2v_V = -c_2v / V
-    thrust_V = -thrust * V**3 / (V**4 + _thrust_speed_fps(p) ** 4)
+    thrust_V = -thrust * V * V * V * _thrust_per_power(V, pv[_V0]) ** 4
     cl_na_V, cl_na_g, cl_na_q = CL_q * q * c_2v_V, -CL_alpha * phi_slope, CL_q * c_2v
     cl_na_t, cl_na_de = CL_alpha * phi_slope, CL_de
     k_ad_V = k_ad / V
@@ -227,44 +277,24 @@ def _rates(x, u, p: ModelParams, factors, with_partials: bool):
     cl_g, cl_q = cl_na_g + CL_ad * ad_g * c_2v, cl_na_q + CL_ad * ad_q * c_2v
     cl_t, cl_dt, cl_de = cl_na_t + CL_ad * ad_t * c_2v, CL_ad * ad_dt * c_2v, cl_na_de + CL_ad * ad_de * c_2v
     drag_cl = 2.0 * qbar_S * k_drag * cl
-    drag_V = qbar_S_V * cd + drag_cl * cl_V
-    Vd = _in_input_order(
-        (thrust_V * cos_a - drag_V) / m,
-        (thrust * sin_a - drag_cl * cl_g) / m - p.g_fps2 * cos_g,
-        -drag_cl * cl_q / m,
-        (-thrust * sin_a - drag_cl * cl_t) / m,
-        (thrust_per_throttle * cos_a - drag_cl * cl_dt) / m,
-        -drag_cl * cl_de / m,
-    )
+    _set_row(jac, IV, (thrust_V * cos_a - (qbar_S_V * cd + drag_cl * cl_V)) / m,
+             (thrust * sin_a - drag_cl * cl_g) / m - pv[_G] * cos_g, -drag_cl * cl_q / m,
+             (-thrust * sin_a - drag_cl * cl_t) / m, (thrust_per_throttle * cos_a - drag_cl * cl_dt) / m,
+             -drag_cl * cl_de / m)
+    _set_row(jac, IGAMMA, gd_V, gd_g, gd_q, gd_t, gd_dt, gd_de)
     cm_V = Cm_ad * (ad_V * c_2v + alpha_dot * c_2v_V) + Cm_q * q * c_2v_V
-    qd = _in_input_order(
-        qbar_S_V * p.c_ft / p.Iyy_slugft2 * cm + moment_per_cm * cm_V,
-        moment_per_cm * (-Cm_alpha + Cm_ad * ad_g * c_2v),
-        moment_per_cm * (Cm_ad * ad_q * c_2v + Cm_q * c_2v),
-        moment_per_cm * (Cm_alpha + Cm_ad * ad_t * c_2v),
-        moment_per_cm * Cm_ad * ad_dt * c_2v,
-        moment_per_cm * (Cm_ad * ad_de * c_2v + Cm_de),
-    )
-    gd = _in_input_order(gd_V, gd_g, gd_q, gd_t, gd_dt, gd_de)
-    return values, _in_state_order(Vd, gd, qd, _D_Q)
+    _set_row(jac, IQ, qbar_S_V * pv[_C] / pv[_IYY] * cm + moment_per_cm * cm_V,
+             moment_per_cm * (-Cm_alpha + Cm_ad * ad_g * c_2v), moment_per_cm * (Cm_ad * ad_q * c_2v + Cm_q * c_2v),
+             moment_per_cm * (Cm_alpha + Cm_ad * ad_t * c_2v), moment_per_cm * Cm_ad * ad_dt * c_2v,
+             moment_per_cm * (Cm_ad * ad_de * c_2v + Cm_de))
+    _set_row(jac, ITHETA, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
 
 
-def _in_state_order(V_part, gamma_part, q_part, theta_part) -> list:
-    """The four rows of the state in the order of ``controller.vectors``."""
-    out = [None] * N_STATE
-    out[IV], out[IGAMMA], out[IQ], out[ITHETA] = V_part, gamma_part, q_part, theta_part
-    return out
-
-
-def _in_input_order(d_V, d_gamma, d_q, d_theta, d_throttle, d_elevator) -> list[float]:
-    """Partials over ``[x, u]`` in the order of ``controller.vectors``."""
-    out = [0.0] * (N_STATE + N_CONTROL)
-    out[IV], out[IGAMMA], out[IQ], out[ITHETA] = d_V, d_gamma, d_q, d_theta
-    out[N_STATE + ITHROTTLE], out[N_STATE + IELEVATOR] = d_throttle, d_elevator
-    return out
-
-
-_D_Q = _in_input_order(0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # partials of dtheta/dt = q
+@compiled
+def _set_row(jac, row, d_V, d_gamma, d_q, d_theta, d_throttle, d_elevator):
+    """One row of the Jacobian over ``[x, u]``, in the order of ``controller.vectors``."""
+    jac[row, IV], jac[row, IGAMMA], jac[row, IQ], jac[row, ITHETA] = d_V, d_gamma, d_q, d_theta
+    jac[row, N_STATE + ITHROTTLE], jac[row, N_STATE + IELEVATOR] = d_throttle, d_elevator
 
 
 def altitude_rate_fps(x) -> float:

@@ -129,6 +129,11 @@ class MirroredNetwork:
         """``dz/dp`` (physical units) from an evaluated hidden layer."""
         return (self.V * layer.slope) @ self.Wp / self.p_scale
 
+    def jacobian_times(self, layer: HiddenLayer, M: np.ndarray) -> np.ndarray:
+        """``(dz/dp) M`` from an evaluated hidden layer, without forming ``dz/dp``: cheaper
+        when ``M`` has fewer columns than the network has deviation inputs."""
+        return self.V @ (layer.slope[:, None] * (self.Wp @ (M / self.p_scale[:, None])))
+
     def __call__(self, p, a) -> np.ndarray:
         """Outputs ``z(p, a)`` (exactly zero at ``p = 0``)."""
         return self.output(self.hidden(p, a))

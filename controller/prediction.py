@@ -5,16 +5,18 @@ control and the command held, integrating the output-error integral with it
 (``dxi/dt = y - yc``), so that in the linear limit ``fD`` is the zero-order-hold model the
 discrete design was solved for. Its Jacobians ``Phi = dfD/dxa`` and ``Gam = dfD/du~`` are the
 exact derivatives of the RK4 map: the chain rule through its four stages with the model's
-analytic Jacobians (``controller.model.derivatives_and_jacobian``), no step-size error.
+analytic Jacobians (``controller.model.model_kernel``), no step-size error; compiled, since
+the online phase predicts several times per control step.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .model import flight_factors, rates, rates_and_jacobian
+from .compiled import compiled
+from .model import flight_factors, model_kernel, packed_params
 from .params import ModelParams
-from .vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX, output_matrix
+from .vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX
 
 
 class AssumedModelPrediction:
@@ -23,12 +25,8 @@ class AssumedModelPrediction:
     def __init__(self, params: ModelParams, dt_s: float):
         self.params = params
         self.dt_s = dt_s
-        self._out = list(OUTPUT_STATE_INDEX)
-        self._H = output_matrix()
-        self._E = np.eye(N_STATE, N_STATE + N_CONTROL)  # dx/d[x, u] at the start of the step
+        self._packed = packed_params(params)
         self._factors = (None, None)  # (h_ft, flight_factors) of the last altitude
-        self._full = np.zeros((N_AUGMENTED, N_AUGMENTED + N_CONTROL))  # [Phi Gam]; dxi/dxi = I below
-        self._full[N_STATE:, N_STATE:N_AUGMENTED] = np.eye(N_OUTPUT)
 
     def _flight_factors(self, h_ft: float):
         if self._factors[0] != h_ft:
@@ -37,53 +35,91 @@ class AssumedModelPrediction:
 
     def step(self, x, xi, u, yc, h_ft: float):
         """Predicted ``(x(k+1), xi(k+1))`` for the absolute state, integral and control."""
-        return self._rk4(x, xi, u, yc, h_ft, False)[:2]
+        z = np.empty(N_AUGMENTED)
+        self._run(x, xi, u, yc, h_ft, z, _NO_JACOBIAN)
+        return z[:N_STATE], z[N_STATE:]
 
     def step_with_jacobians(self, x, xi, u, yc, h_ft: float):
-        """Prediction and its exact Jacobians ``Phi`` (6x6) and ``Gam`` (6x2).
+        """Prediction and its exact Jacobians ``Phi`` (6x6) and ``Gam`` (6x2) (see
+        :func:`_rk4_kernel`). Deviations from a held set point have the same Jacobians as the
+        absolute variables."""
+        z, jac = np.empty(N_AUGMENTED), np.empty((N_AUGMENTED, N_AUGMENTED + N_CONTROL))
+        self._run(x, xi, u, yc, h_ft, z, jac)
+        return z[:N_STATE], z[N_STATE:], jac[:, :N_AUGMENTED], jac[:, N_AUGMENTED:]
 
-        The model's state ``x`` does not depend on the integral, so the chain rule runs over
-        ``w = [x, u]``. With ``J_i = [A_i B_i]`` the model's Jacobian at stage ``i`` and
-        ``x_i = x + c_i dt k_(i-1)``, the stage rates have ``dk_1/dw = J_1`` and
-        ``dk_i/dw = J_i + c_i dt A_i dk_(i-1)/dw``; the integral's row follows from
-        ``sum_i w_i dx_i/dw = 6 E + dt (dk_1 + dk_2 + dk_3)/dw`` (``c_i w_i = 1`` for
-        ``i = 2, 3, 4``), and ``dxi(k+1)/dxi = I``. Deviations from a held set point have the
-        same Jacobians as the absolute variables.
-        """
-        return self._rk4(x, xi, u, yc, h_ft, True)
-
-    def _rk4(self, x, xi, u, yc, h_ft: float, with_jacobians: bool):
-        dt, p, f = self.dt_s, self.params, self._flight_factors(h_ft)
-        x0 = [float(v) for v in x]
-        u = [float(v) for v in u]
-        stage_x, k_sum, out_sum = x0, [0.0] * N_STATE, [0.0] * N_STATE
-        dks, frac = [], 0.0
-        for weight, next_frac in _RK4_STAGES:
-            if with_jacobians:
-                k, jac = rates_and_jacobian(stage_x, u, p, f)
-                dks.append(jac + (frac * dt) * (jac[:, :N_STATE] @ dks[-1]) if dks else jac)
-            else:
-                k = rates(stage_x, u, p, f)
-            k_sum = [s + weight * v for s, v in zip(k_sum, k)]
-            out_sum = [s + weight * v for s, v in zip(out_sum, stage_x)]
-            stage_x, frac = [a + next_frac * dt * v for a, v in zip(x0, k)], next_frac
-        x_next = np.array([a + dt / 6.0 * v for a, v in zip(x0, k_sum)])
-        y_mean = np.array(out_sum)[self._out] / 6.0  # RK4's average of the outputs over the step
-        xi_next = np.asarray(xi, float) + dt * (y_mean - np.asarray(yc, float))
-        if not with_jacobians:
-            return x_next, xi_next
-        dk1, dk2, dk3, dk4 = dks
-        dx_next = self._E + (dt / 6.0) * (dk1 + 2.0 * (dk2 + dk3) + dk4)
-        dxi_next = dt * self._H @ (self._E + (dt / 6.0) * (dk1 + dk2 + dk3))
-        full = self._full  # columns [x, xi, u]
-        full[:N_STATE, :N_STATE], full[:N_STATE, N_AUGMENTED:] = dx_next[:, :N_STATE], dx_next[:, N_STATE:]
-        full[N_STATE:, :N_STATE], full[N_STATE:, N_AUGMENTED:] = dxi_next[:, :N_STATE], dxi_next[:, N_STATE:]
-        full = full.copy()
-        return x_next, xi_next, full[:, :N_AUGMENTED], full[:, N_AUGMENTED:]
+    def _run(self, x, xi, u, yc, h_ft, z, jac):
+        half_rho_S, eta_p_full = self._flight_factors(h_ft)
+        vec = [np.ascontiguousarray(v, dtype=np.float64) for v in (x, xi, u, yc)]
+        _rk4_kernel(*vec, self._packed, half_rho_S, eta_p_full, self.dt_s, z, jac)
 
 
-#: RK4's stages: (weight of the stage's rate, fraction of the step to the next stage).
-_RK4_STAGES = ((1.0, 0.5), (2.0, 0.5), (2.0, 1.0), (1.0, 0.0))
+_NO_JACOBIAN = np.empty((0, N_AUGMENTED + N_CONTROL))
+_OUT = OUTPUT_STATE_INDEX
+
+
+@compiled
+def _rk4_kernel(x, xi, u, yc, pv, half_rho_S, eta_p_full, dt, z, jac):
+    """One RK4 step of ``[x, xi]`` into ``z`` and, unless ``jac`` has no rows, its exact
+    Jacobian ``[Phi Gam]`` over ``[x, xi, u]`` into ``jac`` (6x8).
+
+    The model's state ``x`` does not depend on the integral, so the chain rule runs over
+    ``w = [x, u]``. With ``J_i = [A_i B_i]`` the model's Jacobian at stage ``i`` and
+    ``x_i = x + c_i dt k_(i-1)``, the stage rates have ``dk_1/dw = J_1`` and
+    ``dk_i/dw = J_i + c_i dt A_i dk_(i-1)/dw``; the integral's rows follow from
+    ``xi(k+1) = xi + dt/6 sum_i w_i (H x_i - yc)``, and ``dxi(k+1)/dxi = I``.
+    """
+    n, nw = N_STATE, N_STATE + N_CONTROL
+    with_jac = jac.shape[0] > 0
+    k = np.empty(n)
+    J = np.empty((n, nw)) if with_jac else np.empty((0, nw))
+    dk = np.zeros((n, nw))
+    dk_prev = np.zeros((n, nw))
+    dx_sum = np.zeros((n, nw))  # sum_i w_i dx_i/dw
+    dk_sum = np.zeros((n, nw))
+    stage_x = x.copy()
+    x_next = x.copy()
+    y_sum = np.zeros(N_OUTPUT)
+    weights, fracs = (1.0, 2.0, 2.0, 1.0), (0.0, 0.5, 0.5, 1.0)
+    for i in range(4):
+        w = weights[i]
+        if i > 0:
+            for r in range(n):
+                stage_x[r] = x[r] + fracs[i] * dt * k[r]
+        model_kernel(stage_x, u, pv, half_rho_S, eta_p_full, k, J)
+        for j in range(N_OUTPUT):
+            y_sum[j] += w * stage_x[_OUT[j]]
+        for r in range(n):
+            x_next[r] += dt / 6.0 * w * k[r]
+        if with_jac:
+            for r in range(n):
+                for c in range(nw):
+                    acc = J[r, c]
+                    if i > 0:
+                        for m in range(n):
+                            acc += fracs[i] * dt * J[r, m] * dk_prev[m, c]
+                    dk[r, c] = acc
+                    # dx_i/dw = E + c_i dt dk_(i-1)/dw
+                    dx_sum[r, c] += w * ((1.0 if r == c else 0.0) + (fracs[i] * dt * dk_prev[r, c] if i > 0 else 0.0))
+            dk_sum += w * dk
+            dk_prev[:, :] = dk
+    z[:n] = x_next
+    for j in range(N_OUTPUT):
+        z[n + j] = xi[j] + dt * (y_sum[j] / 6.0 - yc[j])
+    if not with_jac:
+        return
+    jac[:, :] = 0.0
+    for r in range(n):
+        for c in range(n):
+            jac[r, c] = (1.0 if r == c else 0.0) + dt / 6.0 * dk_sum[r, c]
+        for c in range(N_CONTROL):
+            jac[r, N_AUGMENTED + c] = dt / 6.0 * dk_sum[r, n + c]
+    for j in range(N_OUTPUT):
+        row = n + j
+        jac[row, row] = 1.0
+        for c in range(n):
+            jac[row, c] = dt / 6.0 * dx_sum[_OUT[j], c]
+        for c in range(N_CONTROL):
+            jac[row, N_AUGMENTED + c] = dt / 6.0 * dx_sum[_OUT[j], n + c]
 
 
 class LinearPrediction:

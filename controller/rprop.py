@@ -25,13 +25,14 @@ What is modified, so that the algebraic initialisation is preserved online
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from .compiled import compiled
 
 GROW, SHRINK = 1.2, 0.5
 
 
 class ModifiedRprop:
-    """Rprop state of the non-zero entries of one weight matrix.
+    """Rprop state of one weight matrix.
 
     The gradient is passed as an outer product ``dE/dW = a b'`` (what a layer of a
     network has: output error times node output, or back-propagated error times input), so
@@ -41,54 +42,51 @@ class ModifiedRprop:
     Parameters
     ----------
     W : ndarray, 2-D
-        Initial weights; its non-zero entries are adapted (point 4 above).
+        Initial weights; its zero entries are never adapted (point 4 above).
     step_init, step_min, step_max, bound : float
         Initial, minimum and maximum step and the bound on ``|w - w0|``, each as a fraction of
         the weight's own initial magnitude ``|w0|``.
     """
 
     def __init__(self, W: np.ndarray, step_init: float, step_min: float, step_max: float, bound: float):
-        self.shape = W.shape
-        self.index = np.flatnonzero(W)
-        self.rows, self.cols = (np.ascontiguousarray(i) for i in np.unravel_index(self.index, W.shape))
-        self.w0 = np.asarray(W, dtype=float).reshape(-1)[self.index].copy()
+        self.w0 = np.array(W, dtype=float, order="C")
         self.step = step_init * np.abs(self.w0)
         self.step_min, self.step_max, self.bound = float(step_min), float(step_max), float(bound)
-        self.prev_sign = np.zeros(self.w0.size, dtype=np.int8)
+        self.prev_sign = np.zeros(self.w0.shape, dtype=np.int8)
         self.distance = 0.0  # max |w - w0| / bound after the last update (0: untouched, 1: at the bound)
 
     def update(self, W: np.ndarray, a: np.ndarray, b: np.ndarray) -> None:
-        """One step of ``W`` (in place, C-contiguous) against the gradient ``a b'``."""
-        if W.shape != self.shape or not W.flags.c_contiguous:
-            raise ValueError(f"weights must be a C-contiguous array of shape {self.shape}")
+        """One step of ``W`` (in place) against the gradient ``a b'``."""
+        if W.shape != self.w0.shape:
+            raise ValueError(f"weights of shape {W.shape}, expected {self.w0.shape}")
         self.distance = _irprop_minus_step(
-            W.reshape(-1), self.index, self.rows, self.cols, np.ascontiguousarray(a, dtype=float),
-            np.ascontiguousarray(b, dtype=float), self.w0, self.step, self.prev_sign,
-            self.step_min, self.step_max, self.bound,
+            W, np.ascontiguousarray(a, dtype=float), np.ascontiguousarray(b, dtype=float), self.w0, self.step,
+            self.prev_sign, self.step_min, self.step_max, self.bound,
         )
 
 
-@njit(cache=True)
-def _irprop_minus_step(w, index, rows, cols, a, b, w0, step, prev_sign, step_min, step_max, bound) -> float:
-    """iRprop- on the entries ``w[index]`` with gradients ``a[rows] b[cols]``, in place.
-
-    Steps and bounds are the fractions times ``|w0|``. Returns ``max |w - w0| / bound``.
+@compiled
+def _irprop_minus_step(W, a, b, w0, step, prev_sign, step_min, step_max, bound) -> float:
+    """iRprop- on each non-zero-initialised entry of ``W`` with gradient ``a[r] b[c]``, in
+    place; steps and bounds are the fractions times ``|w0|``. Returns ``max |w - w0| / bound``.
     """
     distance = 0.0
-    for k in range(index.size):
-        g = a[rows[k]] * b[cols[k]]
-        sign = 1 if g > 0.0 else (-1 if g < 0.0 else 0)
-        size = abs(w0[k])
-        agreement = sign * prev_sign[k]
-        if agreement > 0:
-            step[k] = min(step[k] * GROW, step_max * size)
-        elif agreement < 0:
-            step[k] = max(step[k] * SHRINK, step_min * size)
-            sign = 0  # a flipped sign: no update this step
-        prev_sign[k] = sign
-        limit = bound * size
-        i = index[k]
-        w[i] = min(max(w[i] - sign * step[k], w0[k] - limit), w0[k] + limit)
-        if limit > 0.0:
-            distance = max(distance, abs(w[i] - w0[k]) / limit)
+    for r in range(W.shape[0]):
+        for c in range(W.shape[1]):
+            size = abs(w0[r, c])
+            if size == 0.0:
+                continue
+            g = a[r] * b[c]
+            sign = 1 if g > 0.0 else (-1 if g < 0.0 else 0)
+            agreement = sign * prev_sign[r, c]
+            if agreement > 0:
+                step[r, c] = min(step[r, c] * GROW, step_max * size)
+            elif agreement < 0:
+                step[r, c] = max(step[r, c] * SHRINK, step_min * size)
+                sign = 0  # a flipped sign: no update this step
+            prev_sign[r, c] = sign
+            limit = bound * size
+            w = min(max(W[r, c] - sign * step[r, c], w0[r, c] - limit), w0[r, c] + limit)
+            W[r, c] = w
+            distance = max(distance, abs(w - w0[r, c]) / limit)
     return distance

@@ -3,7 +3,10 @@
 import numpy as np
 import pytest
 
-from controller.model import cl_max, derivatives, lift_static, stall_shape_rad, thrust_lbf
+from controller.model import (
+    cl_max, derivatives, derivatives_at, flight_factors, lift_static, rates_and_jacobian, stall_shape_rad,
+    stall_shape_slope, thrust_lbf,
+)
 from controller.params import ParameterError
 
 
@@ -78,3 +81,54 @@ def test_stall_angle_is_a_fault_parameter(params):
 def test_bad_fault_parameters_are_refused(params, bad):
     with pytest.raises(ParameterError):
         params.with_faults(**bad)
+
+
+def _fourth_order_jacobian(x, u, p, factors, rel_step=1e-5):
+    """Central differences of order 4 of the rates over ``[x, u]``."""
+    w = np.concatenate([x, u])
+    jac = np.zeros((4, 6))
+    for j in range(6):
+        h = rel_step * max(1.0, abs(w[j]))
+
+        def f(shift):
+            ws = w.copy()
+            ws[j] += shift
+            return derivatives_at(ws[:4], ws[4:], p, factors)
+
+        jac[:, j] = (8.0 * (f(h) - f(-h)) - (f(2 * h) - f(-2 * h))) / (12.0 * h)
+    return jac
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_analytic_jacobian_equals_differences(params, seed):
+    # random states, controls, altitudes and failures, alpha from -6 to +14 deg with the stall
+    # moved to 9-16 deg, so that every branch of the stall shape is crossed
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for _ in range(50):
+        p = params.with_faults(
+            elevator_effectiveness=rng.uniform(0.5, 1.2), thrust_scale=rng.uniform(0.5, 1.2),
+            cm_alpha_scale=rng.uniform(0.5, 1.5), cm_q_scale=rng.uniform(0.5, 1.5), cdk_scale=rng.uniform(0.5, 1.5),
+            alpha_stall_rad=np.radians(rng.uniform(9.0, 16.0)),
+        )
+        factors = flight_factors(rng.uniform(0.0, 15000.0), p)
+        gamma = rng.uniform(-0.2, 0.2)
+        x = np.array([rng.uniform(100.0, 280.0), gamma, rng.uniform(-0.3, 0.3), gamma + np.radians(rng.uniform(-6, 14))])
+        u = np.array([rng.uniform(0.0, 1.0), rng.uniform(-0.4, 0.3)])
+        alpha = x[3] - x[1]
+        kinks = p.alpha_stall_rad + p.stall_rounding_rad * np.array([-1.0, 0.0, 1.0])
+        if np.min(np.abs(alpha - kinks)) < 1e-3:  # the slope of the stall shape has kinks there
+            continue
+        rates, jac = rates_and_jacobian(x, u, p, factors)
+        assert np.array_equal(rates, derivatives_at(x, u, p, factors))
+        numeric = _fourth_order_jacobian(x, u, p, factors)
+        scale = np.abs(numeric).max(axis=1, keepdims=True)
+        worst = max(worst, float(np.max(np.abs(jac - numeric) / scale)))
+    assert worst < 1e-7
+
+
+def test_stall_shape_slope_is_the_derivative(params):
+    p = params.with_faults(alpha_stall_rad=np.radians(10.0))
+    alpha = np.radians(np.linspace(-5.0, 25.0, 30001))
+    numeric = np.gradient(stall_shape_rad(alpha, p), alpha)
+    assert np.allclose(stall_shape_slope(alpha, p)[1:-1], numeric[1:-1], atol=2e-3)

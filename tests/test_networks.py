@@ -100,3 +100,15 @@ def test_thesis_construction_is_exact_but_badly_conditioned(design):
         assert np.allclose(net.jacobian(np.zeros(4), a)[0], c, rtol=1e-6, atol=1e-9 * np.abs(c).max())
     off = max(abs(net(DEVIATION, a)[0] - c @ DEVIATION) / abs(c @ DEVIATION) for a, c in zip(pts, C))
     assert off > 0.5  # method.md: off by 225 % at this deviation; ours is as far off
+
+
+def test_jacobian_product_and_reused_layer_agree_with_the_jacobian(design, nets):
+    rng = np.random.default_rng(5)
+    for a in _between_points(design, n=5):
+        xa = rng.normal(size=6) * np.concatenate([DEVIATION, INTEGRALS])
+        layer = nets.critic.hidden(xa, a)
+        J = nets.critic.jacobian(xa, a)
+        M = rng.normal(size=(6, 2))
+        assert np.allclose(nets.critic.jacobian_times(layer, M), J @ M, rtol=1e-12, atol=1e-12 * np.abs(J @ M).max())
+        assert np.array_equal(nets.critic.jacobian_at(layer), J)
+        assert np.array_equal(nets.critic.output(layer), nets.critic(xa, a))
