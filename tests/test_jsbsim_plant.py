@@ -82,7 +82,29 @@ def test_left_alone_after_trim_flies_60_s_bounded():
     assert np.max(np.abs(log[:, GAMMA])) < math.radians(0.5)
     assert np.max(np.abs(log[:, Q])) < math.radians(0.5)
     assert np.max(np.abs(log[:, H] - H0_FT)) < 30.0
-    assert abs(plant.get_property("attitude/phi-deg")) < 5.0  # slow spiral only
+    assert abs(plant.get_property("attitude/phi-deg")) < 0.5  # wings held level (lateral SAS)
+
+
+def _max_bank_in_a_manoeuvre_deg(sas_on: float) -> tuple[float, float]:
+    """Max |bank| and heading change over 60 s: +0.15 throttle for 20 s, -1 deg elevator for 2 s."""
+    plant = JSBSimPlant()
+    info = plant.trim(V0_FPS, H0_FT)
+    plant.set_property("fcs/lateral-sas-on", sas_on)
+    worst = 0.0
+    for k in range(round(60.0 / plant.dt_s)):
+        t = k * plant.dt_s
+        plant.step(info.throttle_norm + (0.15 if 5.0 <= t < 25.0 else 0.0),
+                   info.elevator_rad - (math.radians(1.0) if 5.0 <= t < 7.0 else 0.0))
+        worst = max(worst, abs(plant.get_property("attitude/phi-deg")))
+    heading = (plant.get_property("attitude/psi-deg") + 180.0) % 360.0 - 180.0
+    return worst, abs(heading)
+
+
+def test_lateral_sas_holds_the_wings_level_through_a_longitudinal_manoeuvre():
+    bank_on, heading_on = _max_bank_in_a_manoeuvre_deg(1.0)
+    bank_off, heading_off = _max_bank_in_a_manoeuvre_deg(0.0)
+    assert bank_on < 0.5 and heading_on < 2.0  # measured 0.24 deg, 0.8 deg
+    assert bank_off > 2.0 and heading_off > 10.0  # the bare spiral: 5.1 deg, 27 deg
 
 
 def _speed_change_after_10_s(kind, value):

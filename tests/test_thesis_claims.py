@@ -37,7 +37,7 @@ def test_pinn_flies_like_the_lqr_at_the_design_point(flights, plant):
 JSBSIM_FINDING = pytest.mark.xfail(
     strict=True,
     reason=(
-        "finding: on JSBSim the claim fails by a hair (measured: pinn 0.328 %, scheduled 0.319 % of the "
+        "finding: on JSBSim the claim fails by a hair (measured: pinn 0.334 %, scheduled 0.326 % of the "
         "commanded change from the LQR designed at 209 ft/s, 4,000 ft); the three laws' gains differ by "
         "under 0.6 %, and on JSBSim the plant-model mismatch, common to all three, shapes the responses"
     ),

@@ -151,10 +151,49 @@
       </switch>
     </channel>
 
+    <!-- Lateral stability augmentation: a wings leveller and a yaw damper, as the fly-by-wire
+         testbed would fly the longitudinal experiments (the thesis's model is longitudinal
+         only). Without it a manoeuvre excites the spiral mode: thesis case 1 flown 60 s ends in
+         a 29 deg bank, 140 deg off heading. fcs/lateral-sas-on = 0 switches it off.
+         Wings leveller: aileron = -(K_phi phi + K_p p), K_phi = 1.0 rad/rad, K_p = 0.2 rad/(rad/s):
+         at 181 ft/s, 3,000 ft qbar S b / Ixx = 144 /s^2, so L_da = Clda 144 = 22 /s^2 and the
+         bare roll damping -L_p = -Clp b/(2V) 144 = 6.4 /s; closed bank loop
+         phi'' + (6.4 + 0.2 * 22) phi' + 1.0 * 22 phi = 0: poles -1.9 and -8.9 /s.
+         Yaw damper: rudder = K_r r, K_r = 0.2 rad/(rad/s): adds -Cndr K_r = 0.013 to the bare
+         yaw damping -Cnr b/(2V) = 0.0087 (both per rad/s, nondimensional moment). -->
+    <property value="1.0"> fcs/lateral-sas-on </property>
+    <channel name="Lateral SAS">
+      <fcs_function name="fcs/wing-leveller-norm">
+        <function>
+          <product>
+            <property> fcs/lateral-sas-on </property>
+            <value> -2.864788976 </value>  <!-- 1 / 0.349 rad: aileron norm per rad -->
+            <sum>
+              <product> <value> 1.0 </value> <property> attitude/phi-rad </property> </product>
+              <product> <value> 0.2 </value> <property> velocities/p-rad_sec </property> </product>
+            </sum>
+          </product>
+        </function>
+        <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+      </fcs_function>
+      <fcs_function name="fcs/yaw-damper-norm">
+        <function>
+          <product>
+            <property> fcs/lateral-sas-on </property>
+            <value> 2.291831181 </value>  <!-- 1 / 0.436 rad: rudder norm per rad -->
+            <value> 0.2 </value>
+            <property> velocities/r-rad_sec </property>
+          </product>
+        </function>
+        <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
+      </fcs_function>
+    </channel>
+
     <channel name="Roll">
       <summer name="fcs/roll-trim-sum">
         <input> fcs/aileron-cmd-norm </input>
         <input> fcs/roll-trim-cmd-norm </input>
+        <input> fcs/wing-leveller-norm </input>
         <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
       </summer>
       <aerosurface_scale name="fcs/aileron-control">
@@ -168,6 +207,7 @@
       <summer name="fcs/yaw-trim-sum">
         <input> fcs/rudder-cmd-norm </input>
         <input> fcs/yaw-trim-cmd-norm </input>
+        <input> fcs/yaw-damper-norm </input>
         <clipto> <min> -1.0 </min> <max> 1.0 </max> </clipto>
       </summer>
       <aerosurface_scale name="fcs/rudder-control">
