@@ -17,9 +17,9 @@ What is modified, so that the algebraic initialisation is preserved online
    a network's gradients can move by about twice ``bound`` at most (output weight times
    input weight), wherever the aircraft flew.
 4. Structure is kept: weights that are zero in the initialised, combined network (the
-   blocks that separate feedback, integral and critic sub-networks) are not adapted (by 1
-   and 3 their steps and bounds would be zero; the caller leaves them out of the adapted
-   vector altogether), so combining and adapting commute.
+   blocks that separate feedback, integral and critic sub-networks) are never adapted (by 1
+   and 3 their steps and bounds would be zero anyway; the update skips them), so combining
+   and adapting commute.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ class ModifiedRprop:
     The gradient is passed as an outer product ``dE/dW = a b'`` (what a layer of a
     network has: output error times node output, or back-propagated error times input), so
     that one compiled loop forms each entry's gradient and steps it, with no temporary
-    arrays: the online phase steps ~9,000 weights every control step.
+    arrays: the online phase steps ~8,600 weights every control step.
 
     Parameters
     ----------

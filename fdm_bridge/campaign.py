@@ -16,8 +16,9 @@ depend on the number of workers, the engine or the order of completion.
 Resuming. Each finished task is written at once, atomically, to
 ``OUT/<name>/runs/<index>-<law>.json``; an interrupted campaign started again on the same
 folder flies only the tasks without a file (a failed task is finished too: it is not flown
-again). ``OUT/<name>/campaign.json`` holds the drawn plan; a folder holding a different plan
-is refused, so results of two campaigns are never mixed.
+again). ``OUT/<name>/campaign.json`` holds the drawn plan and a digest of the code; a folder
+holding a different plan, or flown by other code, is refused, so results of two campaigns (or
+of two versions of acfc) are never mixed.
 
 Outputs (``OUT/<name>/``), rebuilt from the run files at the end:
 
@@ -111,9 +112,29 @@ def fly_task(scenario, law: str, plant: str) -> dict:
     return {"status": "ok", "summary": summary, "wall_time_s": time.perf_counter() - start}
 
 
+@functools.lru_cache(maxsize=1)
+def code_digest() -> str:
+    """SHA-256 of the code and aircraft data the runs depend on (the ``controller``,
+    ``fdm_bridge`` and ``aircraft`` packages' sources, XML and TOML files), so that a
+    folder's results are only ever resumed by the code that flew them."""
+    import aircraft
+    import controller
+    import fdm_bridge
+
+    digest = hashlib.sha256()
+    for package in (aircraft, controller, fdm_bridge):
+        root = Path(package.__file__).resolve().parent
+        for path in sorted(root.rglob("*")):
+            if path.suffix in {".py", ".xml", ".toml"} and "__pycache__" not in path.parts:
+                digest.update(path.relative_to(root.parent).as_posix().encode())
+                digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
 def plan(campaign: Campaign) -> dict:
-    """The drawn plan (what a folder's results belong to) with its fingerprint."""
-    body = {"name": campaign.name, "source": str(campaign.source), "plant": campaign.plant,
+    """The drawn plan (what a folder's results belong to) with its fingerprint, which covers
+    the code (:func:`code_digest`) as well as the drawn runs."""
+    body = {"name": campaign.name, "source": str(campaign.source), "code": code_digest(), "plant": campaign.plant,
             "laws": campaign.laws, "keys": campaign.keys,
             "runs": [{"run": r.index, "values": r.values, "scenario": r.scenario.model_dump(mode="json")}
                      for r in campaign.runs]}
@@ -133,7 +154,7 @@ def _claim_folder(folder: Path, campaign: Campaign) -> None:
             existing = None
         if existing != drawn["fingerprint"]:
             raise CampaignError(f"{campaign.source}: 'name': {folder} holds the results of a different campaign "
-                                f"(or another version of this one); use another --out or remove that folder")
+                                f"(or another version of this one, or of acfc); use another --out or remove that folder")
         return
     atomic_write_text(path, json.dumps(drawn, indent=1) + "\n")
 

@@ -164,6 +164,14 @@ def test_a_folder_of_another_campaign_is_refused(small, one_worker):
         run_campaign(load_campaign(changed), one_worker.parent, workers=1, progress=False)
 
 
+def test_a_folder_flown_by_other_code_is_refused(small, one_worker, monkeypatch):
+    import fdm_bridge.campaign as campaign
+
+    monkeypatch.setattr(campaign, "code_digest", lambda: "another version of acfc")
+    with pytest.raises(CampaignError, match="or of acfc"):
+        run_campaign(load_campaign(small), one_worker.parent, workers=1, progress=False)
+
+
 BAD = [
     ("unknown key", lambda t: t.replace("runs = 4", "runs = 4\nrepeats = 2"), "repeats", "allowed keys here"),
     ("unknown vary key", lambda t: t.replace("low = 0.3", "lo = 0.3"), "vary[0].lo", "allowed keys here"),

@@ -154,11 +154,11 @@
     <!-- Lateral stability augmentation: a wings leveller and a yaw damper, as the fly-by-wire
          testbed would fly the longitudinal experiments (the thesis's model is longitudinal
          only). Without it a manoeuvre excites the spiral mode: thesis case 1 flown 60 s ends in
-         a 29 deg bank, 140 deg off heading. fcs/lateral-sas-on = 0 switches it off.
+         a bank of over 20 deg (README). fcs/lateral-sas-on = 0 switches it off.
          Wings leveller: aileron = -(K_phi phi + K_p p), K_phi = 1.0 rad/rad, K_p = 0.2 rad/(rad/s):
          at 181 ft/s, 3,000 ft qbar S b / Ixx = 144 /s^2, so L_da = Clda 144 = 22 /s^2 and the
          bare roll damping -L_p = -Clp b/(2V) 144 = 6.4 /s; closed bank loop
-         phi'' + (6.4 + 0.2 * 22) phi' + 1.0 * 22 phi = 0: poles -1.9 and -8.9 /s.
+         phi'' + (6.4 + 0.2 * 22) phi' + 1.0 * 22 phi = 0: poles -2.7 and -8.1 /s.
          Yaw damper: rudder = K_r r, K_r = 0.2 rad/(rad/s): adds -Cndr K_r = 0.013 to the bare
          yaw damping -Cnr b/(2V) = 0.0087 (both per rad/s, nondimensional moment). -->
     <property value="1.0"> fcs/lateral-sas-on </property>
