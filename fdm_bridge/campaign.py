@@ -123,7 +123,7 @@ def code_digest() -> str:
 
     digest = hashlib.sha256()
     for package in (aircraft, controller, fdm_bridge):
-        root = Path(package.__file__).resolve().parent
+        root = next(Path(p).resolve() for p in package.__path__ if Path(p).is_dir())  # namespace-safe
         for path in sorted(root.rglob("*")):
             if path.suffix in {".py", ".xml", ".toml"} and "__pycache__" not in path.parts:
                 digest.update(path.relative_to(root.parent).as_posix().encode())
