@@ -170,8 +170,8 @@ def derivatives(x, u, p: ModelParams, h_ft: float) -> np.ndarray:
 def derivatives_at(x, u, p: ModelParams, factors: tuple[float, float]) -> np.ndarray:
     """:func:`derivatives` with the altitude's :func:`flight_factors` precomputed.
 
-    The same equations; for callers that evaluate many states at one altitude (the online
-    phase's predictions).
+    The same equations; for callers that evaluate many states at one altitude (the
+    identification's predictions).
     """
     out = np.empty(N_STATE)
     model_kernel(_as_vector(x), _as_vector(u), packed_params(p), factors[0], factors[1], out, _NO_JACOBIAN)
