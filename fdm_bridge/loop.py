@@ -253,12 +253,15 @@ def known_failures(scenario: Scenario) -> list[KnownFailure]:
     return out
 
 
-def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Design) -> Flight:
+def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Design,
+                 yardstick: Design | None = None) -> Flight:
     """Trim a plant at the scenario's initial condition, build the law, fly.
 
     The cost is scored with the weights of a PI-LQR designed at the initial condition
-    (``controller.cost``), the same for every law. The plant flies in the scenario's
-    turbulence (``[plant] turbulence`` and ``seed``) from the end of its still-air trim.
+    (``controller.cost``), the same for every law: that of ``yardstick`` (default ``design``;
+    another design's, to compare laws designed with other weights on one scale). The plant
+    flies in the scenario's turbulence (``[plant] turbulence`` and ``seed``) from the end of
+    its still-air trim.
     """
     init = scenario.initial
     plant = make_plant(plant_kind)
@@ -266,8 +269,8 @@ def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Des
     plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
     dhp = scenario.law.dhp.config() if scenario.law is not None and scenario.law.dhp is not None else None
     law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp, known_failures(scenario))
-    meter = CostMeter(design_at(design, init.V_fps, init.h_ft), true_set_points(scenario, design.params, plant_kind),
-                      plant.dt_s)
+    meter = CostMeter(design_at(yardstick or design, init.V_fps, init.h_ft),
+                      true_set_points(scenario, design.params, plant_kind), plant.dt_s)
     return fly(scenario, law, plant, meter, design.params, plant.dt_s)
 
 

@@ -22,12 +22,10 @@ from pathlib import Path
 import numpy as np
 
 from controller.config import load_design_config
-from controller.cost import CostMeter
-from controller.design import Design, design_at, run_design
-from controller.laws import build_law
+from controller.design import Design, run_design
 from controller.linear_loop import output_error, step_response
 from controller.params import load_params
-from fdm_bridge.loop import fly, known_failures, make_plant, true_set_points
+from fdm_bridge.loop import run_scenario
 from fdm_bridge.metrics import summarize
 from fdm_bridge.scenario import load_scenario
 
@@ -85,19 +83,6 @@ def linear_loop_figures(design: Design, duration_s: float = 40.0) -> dict[str, f
     return worst
 
 
-def fly_thesis_case(name: str, law_name: str, plant_kind: str, design: Design, yardstick: Design) -> dict:
-    """One thesis scenario flown with a law of ``design``, its cost scored with ``yardstick``'s weights."""
-    scenario = load_scenario(ROOT / "scenarios" / "thesis" / f"{name}.toml", design.params)
-    init = scenario.initial
-    plant = make_plant(plant_kind)
-    plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
-    law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, None, known_failures(scenario))
-    meter = CostMeter(design_at(yardstick, init.V_fps, init.h_ft), true_set_points(scenario, design.params, plant_kind),
-                      plant.dt_s)
-    flight = fly(scenario, law, plant, meter, design.params, plant.dt_s)
-    return summarize(flight, scenario.reference(), scenario.name, law_name, plant_kind)
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--law", default="pinn")
@@ -116,7 +101,9 @@ def main() -> None:
                "Table 1 (37 points)": "met" if all(p.meets_handling_qualities for p in design.points) else "NOT met"}
         row.update({k: f"{v:.3g}" for k, v in linear_loop_figures(design).items()})
         for case in FAILURE_CASES + OTHER_CASES:
-            summary = fly_thesis_case(case, args.law, args.plant, design, shipped)
+            scenario = load_scenario(ROOT / "scenarios" / "thesis" / f"{case}.toml", design.params)
+            flight = run_scenario(scenario, args.law, args.plant, design, yardstick=shipped)
+            summary = summarize(flight, scenario.reference(), scenario.name, args.law, args.plant)
             if case in FAILURE_CASES:
                 row[f"{case} V / gamma sse"] = f"{summary['V_sse_fps']:+.2f} / {summary['gamma_sse_deg']:+.3f}"
             base_costs.setdefault(case, summary["cost_total"])
