@@ -1,7 +1,7 @@
 """The package's compiled functions: numba's ``njit`` with one set of options.
 
 Compiled code is kept to the few loops of the online phase that run many times per 20 Hz
-control step (the model and its Jacobian through RK4, the Rprop update of ~9,000 weights),
+control step (the model and its Jacobian through RK4, the Rprop update of ~8,600 weights),
 where numpy's per-call overhead would dominate. Options:
 
 * ``cache=True``: compiled once per installation (in the package's ``__pycache__``), so only
