@@ -30,8 +30,8 @@ class MatrixSchedule:
     """
 
     def __init__(self, design: Design, names):
-        self.scale = design.regions.scale
-        pts = design.schedule_fps_ft / self.scale
+        self._scale = tuple(float(v) for v in design.regions.scale)
+        pts = design.schedule_fps_ft / np.array(self._scale)
         first = design.points[0]
         self.shapes = [getattr(first, n).shape for n in names]
         ends = np.cumsum([getattr(first, n).size for n in names])
@@ -41,7 +41,6 @@ class MatrixSchedule:
         self._tri = Delaunay(pts)
         self._transforms = self._tri.transform.tolist()  # per triangle: 2x2 inverse, then its reference corner
         self._corners = self._tri.simplices.tolist()
-        self._scale = tuple(float(v) for v in self.scale)
         self._cache = (None, None)
         self._simplex = -1
 

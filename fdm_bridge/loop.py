@@ -263,6 +263,12 @@ def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Des
     flies in the scenario's turbulence (``[plant] turbulence`` and ``seed``) from the end of
     its still-air trim.
     """
+    return fly_scenario(scenario, law_name, plant_kind, design, yardstick)[0]
+
+
+def fly_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Design,
+                 yardstick: Design | None = None) -> tuple[Flight, ControlLaw, LoggedPlant]:
+    """:func:`run_scenario`, also returning the law and the plant as they are at the end."""
     init = scenario.initial
     plant = make_plant(plant_kind)
     plant.set_turbulence(scenario.plant.turbulence, scenario.plant.seed)
@@ -271,7 +277,7 @@ def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Des
     law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp, known_failures(scenario))
     meter = CostMeter(design_at(yardstick or design, init.V_fps, init.h_ft),
                       true_set_points(scenario, design.params, plant_kind), plant.dt_s)
-    return fly(scenario, law, plant, meter, design.params, plant.dt_s)
+    return fly(scenario, law, plant, meter, design.params, plant.dt_s), law, plant
 
 
 def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) -> list:
