@@ -14,14 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
-from controller.config import load_design_config
-from controller.cost import CostMeter
-from controller.design import design_at, run_design
-from controller.laws import build_law
-from controller.params import load_params
-from controller.setpoint import TrimSetPoint
-from fdm_bridge.loop import fly, make_plant
-from fdm_bridge.scenario import load_scenario
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.phase import design_at, run_design
+from controller.laws.registry import build_law
+from controller.laws.setpoint import TrimSetPoint
+from controller.online.cost import CostMeter
+from fdm_bridge.flight.loop import fly, make_plant
+from fdm_bridge.flight.scenario import load_scenario
 
 SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "thesis" / "case1_elevator.toml"
 

@@ -20,14 +20,14 @@ import time
 import tomllib
 from pathlib import Path
 
-from controller.config import load_design_config
-from controller.design import run_design
-from controller.laws import LAW_NAMES
-from controller.params import load_params
-from fdm_bridge.campaign import run_campaign
-from fdm_bridge.campaign_file import parse_campaign
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.scenario import PLANT_KINDS, parse_scenario
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.phase import run_design
+from controller.laws.registry import LAW_NAMES
+from fdm_bridge.campaigns.campaign import run_campaign
+from fdm_bridge.campaigns.campaign_file import parse_campaign
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.scenario import PLANT_KINDS, parse_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE1 = ROOT / "scenarios" / "thesis" / "case1_elevator.toml"

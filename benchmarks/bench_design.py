@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import time
 
-from controller.config import load_design_config
-from controller.design import run_design
-from controller.envelope import flight_envelope
-from controller.params import load_params
+from controller.assumed.envelope import flight_envelope
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.phase import run_design
 
 REPEATS = 5
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import time
 
-from fdm_bridge.jsbsim_plant import JSBSimPlant
-from fdm_bridge.model_plant import ModelPlant
+from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
+from fdm_bridge.plants.model_plant import ModelPlant
 
 SIMULATED_S = 120.0
 

@@ -8,7 +8,7 @@ where numpy's per-call overhead would dominate. Options:
   the first run after installing pays the compilation (some seconds).
 * ``error_model="numpy"``: a division by zero gives inf or NaN, as numpy does, instead of
   raising; the flight loop ends a run cleanly on any non-finite state or control
-  (``fdm_bridge.loop``).
+  (``fdm_bridge.flight.loop``).
 """
 
 from __future__ import annotations

@@ -18,12 +18,11 @@ EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 
 
 
 def _cmd_design(args: argparse.Namespace) -> int:
-    from controller.config import load_design_config
-    from controller.design import run_design
-    from controller.envelope import flight_envelope
-    from controller.params import aircraft_dir, load_params
-
-    from .design_report import write_design_outputs
+    from controller.assumed.envelope import flight_envelope
+    from controller.assumed.params import aircraft_dir, load_params
+    from controller.design.config import load_design_config
+    from controller.design.phase import run_design
+    from fdm_bridge.reports.design_report import write_design_outputs
 
     folder = aircraft_dir(args.aircraft)
     params = load_params(folder / "assumed_model.toml")
@@ -57,13 +56,12 @@ _TABLE_COLUMNS = (
 
 def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
     """Check the options and the scenario (before any output), then build the design."""
-    from controller.config import load_design_config
-    from controller.design import run_design
-    from controller.laws import LAW_NAMES
-    from controller.params import load_params
-
-    from .flights import check_choice
-    from .scenario import PLANT_KINDS, load_scenario
+    from controller.assumed.params import load_params
+    from controller.design.config import load_design_config
+    from controller.design.phase import run_design
+    from controller.laws.registry import LAW_NAMES
+    from fdm_bridge.flight.flights import check_choice
+    from fdm_bridge.flight.scenario import PLANT_KINDS, load_scenario
 
     for law in laws:
         check_choice("--law", law, LAW_NAMES)
@@ -90,9 +88,8 @@ def _print_table(table, folder: Path) -> None:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from controller.laws import LAW_NAMES
-
-    from .flights import run_one
+    from controller.laws.registry import LAW_NAMES
+    from fdm_bridge.flight.flights import run_one
 
     scenario, plant, design = _load_flight_inputs(args, [args.law] if args.law else [])
     law = args.law or (scenario.law.kind if scenario.law is not None else LAW_NAMES[0])
@@ -102,9 +99,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from controller.laws import LAW_NAMES
-
-    from .flights import compare
+    from controller.laws.registry import LAW_NAMES
+    from fdm_bridge.flight.flights import compare
 
     laws = [s.strip() for s in args.laws.split(",")] if args.laws else list(LAW_NAMES)
     scenario, plant, design = _load_flight_inputs(args, laws)
@@ -114,10 +110,9 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_plant_vs_model(args: argparse.Namespace) -> int:
-    from controller.params import aircraft_dir
-
-    from .jsbsim_linearize import METHOD
-    from .plant_vs_model import summary, write_outputs
+    from controller.assumed.params import aircraft_dir
+    from fdm_bridge.plants.jsbsim_linearize import METHOD
+    from fdm_bridge.reports.plant_vs_model import summary, write_outputs
 
     aircraft_dir(args.aircraft)  # unknown aircraft: ParameterError, exit 2
     out = Path(args.out)
@@ -135,8 +130,8 @@ def _cmd_plant_vs_model(args: argparse.Namespace) -> int:
 
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
-    from .campaign import run_campaign
-    from .campaign_file import load_campaign
+    from fdm_bridge.campaigns.campaign import run_campaign
+    from fdm_bridge.campaigns.campaign_file import load_campaign
 
     if args.workers is not None and args.workers < 1:
         raise ParameterError(f"--workers {args.workers}: must be an integer >= 1")

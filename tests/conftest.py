@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from controller.config import load_design_config
-from controller.design import run_design
-from controller.params import load_params
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.phase import run_design
 
 
 @pytest.fixture(scope="session")

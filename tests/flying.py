@@ -1,6 +1,6 @@
 """Helper for tests that need the law object after a flight (not a test module)."""
 
-from fdm_bridge.loop import fly_scenario
+from fdm_bridge.flight.loop import fly_scenario
 
 
 def fly_law(scenario, law_name, design, plant_kind="model"):

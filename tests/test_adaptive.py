@@ -5,13 +5,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from controller.design import closed_loop_modes, design_point
-from controller.linearize import linearize
-from controller.modes import meets_table1
-from controller.trim import trim
-from fdm_bridge.scenario import load_scenario
 from flying import fly_law
+
+from controller.assumed.linearize import linearize
+from controller.assumed.modes import meets_table1
+from controller.assumed.trim import trim
+from controller.design.phase import closed_loop_modes, design_point
+from fdm_bridge.flight.scenario import load_scenario
 
 THESIS = Path(__file__).resolve().parent.parent / "scenarios" / "thesis"
 

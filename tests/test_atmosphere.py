@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from controller.atmosphere import density_slugft3, pressure_psf, temperature_R
+from controller.assumed.atmosphere import density_slugft3, pressure_psf, temperature_R
 
 # (h_ft geometric, rho slug/ft^3, p lbf/ft^2, T Rankine) from the 1976 standard's table
 # (pressure as p/p0 = 1, 0.83205, 0.68783, 0.45991 times 2116.2 lbf/ft^2).

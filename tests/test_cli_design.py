@@ -9,10 +9,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from controller.params import load_params
+from controller.assumed.params import load_params
 from controller.errors import ParameterError
 from fdm_bridge.cli import main
-from fdm_bridge.design_report import OPERATING_POINT_COLUMNS
+from fdm_bridge.reports.design_report import OPERATING_POINT_COLUMNS
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +64,7 @@ def test_unknown_aircraft_is_a_clear_error(tmp_path):
     ],
 )
 def test_bad_parameter_file_names_file_and_key(tmp_path, edit, key):
-    from controller.params import aircraft_dir
+    from controller.assumed.params import aircraft_dir
 
     text = (aircraft_dir("bonanza") / "assumed_model.toml").read_text()
     bad = tmp_path / "assumed_model.toml"

@@ -6,11 +6,11 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from controller.laws import LAW_NAMES
+from controller.laws.registry import LAW_NAMES
 from fdm_bridge.cli import main
-from fdm_bridge.loop import LOG_COLUMNS
-from fdm_bridge.metrics import SUMMARY_KEYS
-from fdm_bridge.plots import FIGURES
+from fdm_bridge.flight.loop import LOG_COLUMNS
+from fdm_bridge.flight.metrics import SUMMARY_KEYS
+from fdm_bridge.flight.plots import FIGURES
 
 DESIGN_POINT = Path(__file__).resolve().parents[1] / "scenarios" / "thesis" / "design_point.toml"
 

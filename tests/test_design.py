@@ -4,9 +4,9 @@ import control
 import numpy as np
 import pytest
 
-from controller.design import ideal_model, run_design, set_point_matrices
-from controller.linear_loop import output_error, step_response
-from controller.modes import ZETA_PHUGOID_MIN, ZETA_SHORT_PERIOD_MAX, ZETA_SHORT_PERIOD_MIN, mode_of
+from controller.assumed.modes import ZETA_PHUGOID_MIN, ZETA_SHORT_PERIOD_MAX, ZETA_SHORT_PERIOD_MIN, mode_of
+from controller.design.linear_loop import output_error, step_response
+from controller.design.phase import ideal_model, run_design, set_point_matrices
 
 
 def _rel(a, b):
@@ -61,7 +61,7 @@ def test_open_loop_modes_are_those_of_the_eigenvalues(design):
 
 
 def test_ideal_model_has_the_requested_dampings(design):
-    from controller.design import T_ALPHA_TO_THETA
+    from controller.design.phase import T_ALPHA_TO_THETA
 
     fm_alpha = np.linalg.inv(T_ALPHA_TO_THETA) @ design.Fm @ T_ALPHA_TO_THETA
     la, lq, ma, mq, lv, tdv = fm_alpha[1, 3], fm_alpha[1, 2], fm_alpha[2, 3], fm_alpha[2, 2], fm_alpha[1, 0], fm_alpha[0, 0]

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from scipy.optimize import fsolve
 
-from controller.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
-from controller.pinn import initialise_networks
-from controller.prediction import AssumedModelPrediction, LinearPrediction
-from controller.schedule import MatrixSchedule
+from controller.design.schedule import MatrixSchedule
+from controller.networks.pinn import initialise_networks
+from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
+from controller.online.prediction import AssumedModelPrediction, LinearPrediction
 
 
 def _adapter(design, prediction, config=DHPConfig()):

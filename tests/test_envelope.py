@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from controller.envelope import (
+from controller.assumed.envelope import (
     max_level_speed_fps,
     max_speed_textbook_fps,
     min_thrust_speed_fps,
@@ -33,7 +33,7 @@ def test_max_speed_agrees_with_textbook_eq74(params, h_ft):
 
 
 def test_max_level_speed_is_where_throttle_saturates(params):
-    from controller.trim import trim
+    from controller.assumed.trim import trim
 
     v = max_level_speed_fps(3000.0, params)
     assert trim(v - 0.5, 3000.0, params).u0[0] == pytest.approx(1.0, abs=0.01)

@@ -4,11 +4,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from controller.identification import ID_PARAMETERS
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.scenario import load_scenario, parse_scenario
 from flying import fly_law
+
+from controller.online.identification import ID_PARAMETERS
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.scenario import load_scenario, parse_scenario
 
 FAILURES = Path(__file__).resolve().parent.parent / "scenarios" / "failures"
 THESIS = Path(__file__).resolve().parent.parent / "scenarios" / "thesis"

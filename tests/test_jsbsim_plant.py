@@ -1,6 +1,6 @@
 """The JSBSim Bonanza flown for real (no mocks): trim, free flight, each failure, the errors.
 
-Reference numbers are the assumed model's (controller.trim) or an unfailed JSBSim run of
+Reference numbers are the assumed model's (controller.assumed.trim) or an unfailed JSBSim run of
 the same manoeuvre; each failure must move the response in the direction physics says.
 """
 
@@ -12,13 +12,13 @@ import time
 import numpy as np
 import pytest
 
+from controller.assumed.envelope import max_level_speed_fps, min_thrust_speed_fps
+from controller.assumed.params import load_params
+from controller.assumed.trim import trim as trim_model
 from controller.errors import TrimError
-from controller.envelope import max_level_speed_fps, min_thrust_speed_fps
-from controller.params import load_params
-from controller.trim import trim as trim_model
 from fdm_bridge.errors import AircraftNotFoundError, FaultError, PlantError, PlantTrimError, UnknownPropertyError
-from fdm_bridge.jsbsim_plant import FRAME_DT_S, JSBSimPlant
-from fdm_bridge.plant import Plant
+from fdm_bridge.plants.jsbsim_plant import FRAME_DT_S, JSBSimPlant
+from fdm_bridge.plants.plant import Plant
 
 pytestmark = pytest.mark.jsbsim
 

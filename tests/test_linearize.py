@@ -1,16 +1,16 @@
 """Central-difference Jacobians against an analytic Jacobian of the same equations.
 
 The analytic Jacobian is built here with sympy from the model's equations written out
-independently (wind-axis form of eqs 143-149, controller/model.py docstring).
+independently (wind-axis form of eqs 143-149, controller/assumed/model.py docstring).
 """
 
 import numpy as np
 import pytest
 import sympy as sp
 
-from controller.atmosphere import density_slugft3, density_ratio
-from controller.linearize import jacobians, linearize
-from controller.trim import trim
+from controller.assumed.atmosphere import density_ratio, density_slugft3
+from controller.assumed.linearize import jacobians, linearize
+from controller.assumed.trim import trim
 
 
 def analytic_jacobians(p, h_ft, x0, u0):

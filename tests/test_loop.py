@@ -5,14 +5,14 @@ import math
 import numpy as np
 import pytest
 
-from controller.cost import CostMeter
-from controller.design import design_at
-from controller.setpoint import TrimSetPoint
-from controller.vectors import State
-from fdm_bridge.commands import ReferenceGenerator, profile
-from fdm_bridge.loop import EXTRA_COLUMNS, LOG_COLUMNS, fly, run_scenario
-from fdm_bridge.metrics import summarize
-from fdm_bridge.scenario import Command, parse_scenario
+from controller.assumed.vectors import State
+from controller.design.phase import design_at
+from controller.laws.setpoint import TrimSetPoint
+from controller.online.cost import CostMeter
+from fdm_bridge.flight.commands import ReferenceGenerator, profile
+from fdm_bridge.flight.loop import EXTRA_COLUMNS, LOG_COLUMNS, fly, run_scenario
+from fdm_bridge.flight.metrics import summarize
+from fdm_bridge.flight.scenario import Command, parse_scenario
 
 V0, H0 = 181.23, 3000.0
 

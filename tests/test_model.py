@@ -3,11 +3,18 @@
 import numpy as np
 import pytest
 
-from controller.model import (
-    cl_max, derivatives, derivatives_at, flight_factors, lift_static, rates_and_jacobian, stall_shape_rad,
-    stall_shape_slope, thrust_lbf,
+from controller.assumed.model import (
+    cl_max,
+    derivatives,
+    derivatives_at,
+    flight_factors,
+    lift_static,
+    rates_and_jacobian,
+    stall_shape_rad,
+    stall_shape_slope,
+    thrust_lbf,
 )
-from controller.params import ParameterError
+from controller.assumed.params import ParameterError
 
 
 def test_gliding_state_worked_by_hand(params):

@@ -7,12 +7,12 @@ import math
 import numpy as np
 import pytest
 
+from controller.assumed.model import thrust_lbf
+from controller.assumed.trim import trim as trim_model
 from controller.errors import TrimError
-from controller.model import thrust_lbf
-from controller.trim import trim as trim_model
 from fdm_bridge.errors import FaultError, PlantError
-from fdm_bridge.model_plant import ModelPlant
-from fdm_bridge.plant import Plant
+from fdm_bridge.plants.model_plant import ModelPlant
+from fdm_bridge.plants.plant import Plant
 
 V0_FPS, H0_FT = 181.23, 3000.0
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from controller.algebraic import train_network
-from controller.networks import STATE_SCALE, ScheduleNormaliser, combine
-from controller.pinn import initialise_networks
+from controller.networks.algebraic import train_network
+from controller.networks.pinn import initialise_networks
+from controller.networks.sigmoid import STATE_SCALE, ScheduleNormaliser, combine
 
 DEVIATION = np.array([3.0, np.radians(2.0), np.radians(3.0), np.radians(3.0)])  # issue 4's
 INTEGRALS = np.array([6.0, 0.05])  # typical: 3 ft/s for 2 s, 1.5 deg for 2 s (ft s, rad s)

@@ -11,16 +11,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from controller.linearize import linearize
-from controller.model import power_available_ftlbfps
-from controller.params import load_params
-from controller.trim import trim
-from controller.vectors import IELEVATOR, IQ, ITHETA, ITHROTTLE
-from fdm_bridge import properties as jp
+from controller.assumed.linearize import linearize
+from controller.assumed.model import power_available_ftlbfps
+from controller.assumed.params import load_params
+from controller.assumed.trim import trim
+from controller.assumed.vectors import IELEVATOR, IQ, ITHETA, ITHROTTLE
 from fdm_bridge.cli import main
-from fdm_bridge.jsbsim_linearize import linearize_jsbsim
-from fdm_bridge.jsbsim_plant import JSBSimPlant
-from fdm_bridge.plant_vs_model import COLUMNS, QUANTITIES, RESPONSE_POINTS, design_points
+from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.jsbsim_linearize import linearize_jsbsim
+from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
+from fdm_bridge.reports.plant_vs_model import COLUMNS, QUANTITIES, RESPONSE_POINTS, design_points
 
 pytestmark = pytest.mark.jsbsim
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from controller.model import derivatives
-from controller.prediction import AssumedModelPrediction
+from controller.assumed.model import derivatives
+from controller.online.prediction import AssumedModelPrediction
 
 
 def _state(op, rng):

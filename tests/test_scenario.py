@@ -7,7 +7,7 @@ import pytest
 
 from controller.errors import ParameterError
 from fdm_bridge.cli import main
-from fdm_bridge.scenario import ScenarioError, load_scenario
+from fdm_bridge.flight.scenario import ScenarioError, load_scenario
 
 BASE = """\
 name = "test-case"

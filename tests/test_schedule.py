@@ -4,7 +4,7 @@ nearest design point outside it (the ER)."""
 import numpy as np
 from scipy.spatial import Delaunay
 
-from controller.schedule import GainSchedule
+from controller.design.schedule import GainSchedule
 
 
 def _reference(design, V_fps, h_ft):

@@ -11,10 +11,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from controller.laws import LAW_NAMES
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.metrics import summarize
-from fdm_bridge.scenario import load_scenario
+from controller.laws.registry import LAW_NAMES
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.metrics import summarize
+from fdm_bridge.flight.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1] / "scenarios"
 # campaign files are another schema (tests/test_campaign.py); their base scenarios are scenarios

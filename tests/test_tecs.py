@@ -31,13 +31,13 @@ import math
 import numpy as np
 import pytest
 
+from controller.assumed.vectors import ITHROTTLE
 from controller.errors import ParameterError
-from controller.laws import LAW_NAMES, build_law
-from controller.tecs import TECSConfig, energy_weights, underspeed_ratio
-from controller.vectors import ITHROTTLE
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.metrics import summarize
-from fdm_bridge.scenario import parse_scenario
+from controller.laws.registry import LAW_NAMES, build_law
+from controller.laws.tecs import TECSConfig, energy_weights, underspeed_ratio
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.metrics import summarize
+from fdm_bridge.flight.scenario import parse_scenario
 
 PLANTS = [pytest.param("jsbsim", marks=pytest.mark.jsbsim), "model"]
 CRUISE = (181.23, 3000.0)

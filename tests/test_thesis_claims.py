@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.scenario import load_scenario
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.scenario import load_scenario
 
 THESIS = Path(__file__).resolve().parent.parent / "scenarios" / "thesis"
 COMMAND = {"V_fps": 3.0, "gamma_deg": 2.0}  # both scenarios: +3 ft/s and +2 deg

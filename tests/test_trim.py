@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
+from controller.assumed.trim import trim
 from controller.errors import TrimError
-from controller.trim import trim
 
 
 def test_trim_residual_below_1e8_at_every_design_point(design):

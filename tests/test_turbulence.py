@@ -10,9 +10,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.scenario import parse_scenario
-from fdm_bridge.turbulence import KNOT_FPS, LEVELS, DrydenGusts, dryden_scales
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.scenario import parse_scenario
+from fdm_bridge.plants.turbulence import KNOT_FPS, LEVELS, DrydenGusts, dryden_scales
 
 CASE1 = Path(__file__).resolve().parents[1] / "scenarios" / "thesis" / "case1_elevator.toml"
 

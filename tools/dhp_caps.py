@@ -2,7 +2,7 @@
 
 ``python tools/dhp_caps.py [--plant jsbsim|model]`` flies the four thesis failure cases with
 ``pinn`` and with ``adaptive`` at every pair of maximum steps in ``ACTION_CAPS`` x
-``CRITIC_CAPS`` (fractions of each weight's initial magnitude, ``controller.rprop``; the
+``CRITIC_CAPS`` (fractions of each weight's initial magnitude, ``controller.online.rprop``; the
 other settings at their defaults, the initial and minimum steps lowered to the cap where
 they would exceed it), set through the scenario's ``[law.dhp]`` as a user would, and prints
 the cost change against the PINN per case. method.md's prototype reported caps near 1e-6 to
@@ -14,12 +14,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from controller.config import load_design_config
-from controller.design import run_design
-from controller.dhp import DHPConfig
-from controller.params import load_params
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.scenario import DHPSettings, LawSection, load_scenario
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.phase import run_design
+from controller.online.dhp import DHPConfig
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.scenario import DHPSettings, LawSection, load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ("case1_elevator", "case2_thrust", "case3_cm", "case3_cdk")

@@ -15,11 +15,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from controller.config import load_design_config
-from controller.design import run_design
-from controller.params import load_params
-from fdm_bridge.flights import compare
-from fdm_bridge.scenario import load_scenario
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.phase import run_design
+from fdm_bridge.flight.flights import compare
+from fdm_bridge.flight.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 LAWS = ("tecs", "scheduled", "pinn", "adaptive")

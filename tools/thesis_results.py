@@ -16,12 +16,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from controller.config import load_design_config
-from controller.design import run_design
-from controller.laws import LAW_NAMES
-from controller.params import load_params
-from fdm_bridge.flights import compare
-from fdm_bridge.scenario import load_scenario
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.phase import run_design
+from controller.laws.registry import LAW_NAMES
+from fdm_bridge.flight.flights import compare
+from fdm_bridge.flight.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ("design_point", "interpolation_point", "case1_elevator", "case2_thrust", "case3_cm", "case3_cdk",

@@ -2,7 +2,7 @@
 
 The controller's ``throttle_norm`` (``fcs/throttle-cmd-norm``) is the fraction of the
 full-throttle shaft power available at the current altitude and governed rpm, as in the
-assumed model (``controller.model.power_available_ftlbfps``). JSBSim's throttle lever
+assumed model (``controller.assumed.model.power_available_ftlbfps``). JSBSim's throttle lever
 (``fcs/throttle-pos-norm``) sets the manifold pressure instead, and shaft power is far from
 linear in it (friction and pumping losses, and a windmilling propeller that drives the
 engine at small openings). This script measures the lever-to-power curve and prints the
@@ -33,8 +33,8 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 
-from controller.model import power_available_ftlbfps
-from controller.params import aircraft_dir, load_params
+from controller.assumed.model import power_available_ftlbfps
+from controller.assumed.params import aircraft_dir, load_params
 
 AIRCRAFT = "bonanza"
 THROTTLE_MAP = "fcs/throttle-map-norm"  # the FCS component this script derives (removed while measuring)

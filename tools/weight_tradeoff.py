@@ -21,13 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from controller.config import load_design_config
-from controller.design import Design, run_design
-from controller.linear_loop import output_error, step_response
-from controller.params import load_params
-from fdm_bridge.loop import run_scenario
-from fdm_bridge.metrics import summarize
-from fdm_bridge.scenario import load_scenario
+from controller.assumed.params import load_params
+from controller.design.config import load_design_config
+from controller.design.linear_loop import output_error, step_response
+from controller.design.phase import Design, run_design
+from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.metrics import summarize
+from fdm_bridge.flight.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 FAILURE_CASES = ("case1_elevator", "case2_thrust", "case3_cm", "case3_cdk")

@@ -1,0 +1,151 @@
+"""Flight envelope of the assumed model and the design-point grid (eqs 72-75, Figs 8-9).
+
+Lower speeds: the stall speed (eq 72) and the speed for minimum thrust (eq 75), which the
+thesis uses as the lower edge of the design region to stay off the back side of the power
+curve. Upper speed: the maximum level speed at full throttle. The textbook form of eq 74
+(parabolic polar, ``T V = P_A``) is kept for cross-checking; the envelope itself is computed
+from the model's own trim, so it includes the alpha dependence of lift and thrust.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.spatial import Delaunay
+
+from controller.assumed.atmosphere import density_slugft3
+from controller.assumed.model import cl_max, power_available_ftlbfps, thrust_lbf
+from controller.assumed.params import ModelParams
+from controller.assumed.trim import solve_level_trim
+
+SERVICE_CEILING_ROC_FPS = 100.0 / 60.0  # 100 ft/min, the service-ceiling definition
+_V_SEARCH_MAX_FPS = 600.0
+
+
+def stall_speed_fps(h_ft, p: ModelParams):
+    """Stall speed ``sqrt(2 W / (rho S CL_max))`` (eq 72), ft/s true airspeed."""
+    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2 * cl_max(p)))
+
+
+def min_thrust_speed_fps(h_ft, p: ModelParams):
+    """Speed for minimum thrust (minimum drag), ``sqrt(2W/(rho S) sqrt(CDk/CD0))`` (eq 75)."""
+    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2) * np.sqrt(p.cdk_scale * p.CDk / p.CD0))
+
+
+def max_speed_textbook_fps(h_ft: float, p: ModelParams) -> float:
+    """Largest real root of eq 74: ``CD0 rho S V^4 / 2 + 2 W^2 CDk / (rho S) = P_A V``.
+
+    ``P_A = eta P(h)`` at full throttle (constant-efficiency propeller). A cross-check of
+    :func:`max_level_speed_fps`, which uses the full model.
+    """
+    rho = density_slugft3(h_ft)
+    pa = p.thrust_scale * p.prop_efficiency * power_available_ftlbfps(h_ft, 1.0, p)
+    roots = np.roots([0.5 * p.CD0 * rho * p.S_ft2, 0.0, 0.0, -pa, 2.0 * p.W_lbf**2 * p.cdk_scale * p.CDk / (rho * p.S_ft2)])
+    real = roots[np.abs(roots.imag) < 1e-9].real
+    return float(real.max()) if real.size else float("nan")
+
+
+def _level_throttle(V_fps: float, h_ft: float, p: ModelParams) -> float:
+    z, res, _, _ = solve_level_trim(V_fps, h_ft, p)
+    return float(z[1]) if np.max(np.abs(res)) < 1e-8 else float("nan")
+
+
+def max_level_speed_fps(h_ft: float, p: ModelParams) -> float:
+    """Maximum level speed: where the trimmed throttle reaches 1 (model trim, eq 74's role).
+
+    Returns NaN above the absolute ceiling (no speed with trim throttle <= 1).
+    """
+    v_lo = float(min_thrust_speed_fps(h_ft, p))
+    if not _level_throttle(v_lo, h_ft, p) < 1.0:
+        return float("nan")
+    v_hi = v_lo
+    while _level_throttle(v_hi, h_ft, p) < 1.0:
+        v_hi += 25.0
+        if v_hi > _V_SEARCH_MAX_FPS:
+            return float("nan")
+    return float(brentq(lambda v: _level_throttle(v, h_ft, p) - 1.0, v_hi - 25.0, v_hi, xtol=1e-6))
+
+
+def max_rate_of_climb_fps(h_ft: float, p: ModelParams) -> float:
+    """Best rate of climb at full throttle, ``max_V (T V - D V) / W`` (eq 73).
+
+    Drag from the polar at the level-flight lift coefficient (small climb angles).
+    """
+    rho = density_slugft3(h_ft)
+    speeds = np.linspace(0.6 * min_thrust_speed_fps(h_ft, p), 1.6 * min_thrust_speed_fps(h_ft, p), 201)
+    speeds = speeds[speeds > stall_speed_fps(h_ft, p)]
+    qbar_S = 0.5 * rho * speeds**2 * p.S_ft2
+    drag = qbar_S * (p.CD0 + p.cdk_scale * p.CDk * (p.W_lbf / qbar_S) ** 2)
+    roc = (thrust_lbf(speeds, h_ft, 1.0, p) - drag) * speeds / p.W_lbf
+    return float(roc.max())
+
+
+def service_ceiling_ft(p: ModelParams) -> float:
+    """Altitude at which the best rate of climb falls to 100 ft/min."""
+    return float(brentq(lambda h: max_rate_of_climb_fps(h, p) - SERVICE_CEILING_ROC_FPS, 0.0, 36000.0, xtol=1.0))
+
+
+@dataclass(frozen=True)
+class Envelope:
+    """Envelope boundaries against altitude (all ft/s true airspeed)."""
+
+    h_ft: np.ndarray
+    stall_fps: np.ndarray
+    min_thrust_fps: np.ndarray
+    max_level_fps: np.ndarray
+    service_ceiling_ft: float
+
+
+def flight_envelope(p: ModelParams, h_max_ft: float | None = None, n: int = 41) -> Envelope:
+    """Tabulate stall, minimum-thrust and maximum level speed from sea level upward."""
+    ceiling = service_ceiling_ft(p)
+    h = np.linspace(0.0, h_max_ft if h_max_ft is not None else ceiling, n)
+    return Envelope(
+        h_ft=h,
+        stall_fps=stall_speed_fps(h, p),
+        min_thrust_fps=min_thrust_speed_fps(h, p),
+        max_level_fps=np.array([max_level_speed_fps(float(hh), p) for hh in h]),
+        service_ceiling_ft=ceiling,
+    )
+
+
+def design_grid(p: ModelParams, altitudes_ft, n_speeds: int, upper_margin_fps: float, extra_points=()) -> np.ndarray:
+    """Design points ``[(V_fps, h_ft), ...]`` on and inside the design region.
+
+    At each altitude, ``n_speeds`` speeds evenly spaced from the minimum-thrust speed (the
+    thesis's lower edge, eq 75) to the maximum level speed less ``upper_margin_fps`` (so that
+    the controller keeps some throttle in hand). ``extra_points`` (named design points, e.g.
+    the thesis's) are appended.
+    """
+    points = []
+    for h in altitudes_ft:
+        v_lo = float(min_thrust_speed_fps(h, p))
+        v_hi = max_level_speed_fps(float(h), p) - upper_margin_fps
+        if not v_hi > v_lo:
+            raise ValueError(f"no design band at h = {h} ft (min-thrust {v_lo:.1f} ft/s, max {v_hi:.1f} ft/s)")
+        points.extend((v, float(h)) for v in np.linspace(v_lo, v_hi, n_speeds))
+    points.extend((float(v), float(h)) for v, h in extra_points)
+    return np.array(points)
+
+
+class Regions:
+    """Operating (OP), interpolation (IR) and extrapolation (ER) regions (thesis ch. 4).
+
+    OP: a design point (within ``tol`` in normalised units). IR: inside the convex hull of the
+    design points in normalised (V, h). ER: anywhere else.
+    """
+
+    def __init__(self, points: np.ndarray, scale=(100.0, 10000.0), tol: float = 1e-6):
+        self.points = np.asarray(points, float)
+        self.scale = np.asarray(scale, float)
+        self.tol = tol
+        self._hull = Delaunay(self.points / self.scale)
+
+    def classify(self, V_fps: float, h_ft: float) -> str:
+        """Return ``"OP"``, ``"IR"`` or ``"ER"`` for a flight condition."""
+        a = np.array([V_fps, h_ft]) / self.scale
+        if np.min(np.linalg.norm(self.points / self.scale - a, axis=1)) < self.tol:
+            return "OP"
+        return "IR" if self._hull.find_simplex(a) >= 0 else "ER"

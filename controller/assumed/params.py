@@ -1,0 +1,195 @@
+"""Parameters of the assumed model, loaded from ``aircraft/<name>/assumed_model.toml``.
+
+Each entry of the file is a table ``{value, source}``; a missing source is an error, so every
+number the controller uses is traceable. Angles are stored in degrees in the file (the key
+says so) and converted to radians here, once.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from controller.errors import ParameterError
+
+# (section, key in file, field name, converter to internal units)
+_DEG = math.radians
+_HP_TO_FTLBFPS = 550.0  # 1 hp = 550 ft lbf / s (definition of the mechanical horsepower)
+_SCHEMA = (
+    ("geometry", "wing_area_ft2", "S_ft2", float),
+    ("geometry", "span_ft", "b_ft", float),
+    ("geometry", "mac_ft", "c_ft", float),
+    ("mass", "weight_lbf", "W_lbf", float),
+    ("mass", "Iyy_slugft2", "Iyy_slugft2", float),
+    ("lift", "CL0", "CL0", float),
+    ("lift", "CL_alpha_per_rad", "CL_alpha", float),
+    ("lift", "CL_alphadot_per_rad", "CL_alphadot", float),
+    ("lift", "CL_q_per_rad", "CL_q", float),
+    ("lift", "CL_de_per_rad", "CL_de", float),
+    ("lift", "alpha_stall_deg", "alpha_stall_rad", _DEG),
+    ("lift", "stall_rounding_deg", "stall_rounding_rad", _DEG),
+    ("lift", "post_stall_slope_ratio", "post_stall_slope_ratio", float),
+    ("drag", "CD0", "CD0", float),
+    ("drag", "CDk", "CDk", float),
+    ("pitch", "Cm0", "Cm0", float),
+    ("pitch", "Cm_alpha_per_rad", "Cm_alpha", float),
+    ("pitch", "Cm_alphadot_per_rad", "Cm_alphadot", float),
+    ("pitch", "Cm_q_per_rad", "Cm_q", float),
+    ("pitch", "Cm_de_per_rad", "Cm_de", float),
+    ("propulsion", "power_sl_hp", "power_sl_ftlbfps", lambda hp: hp * _HP_TO_FTLBFPS),
+    ("propulsion", "rated_rpm", "rated_rpm", float),
+    ("propulsion", "lapse_offset", "lapse_offset", float),
+    ("propulsion", "prop_efficiency", "prop_efficiency", float),
+    ("propulsion", "static_thrust_lbf", "static_thrust_lbf", float),
+    ("propulsion", "prop_diameter_ft", "prop_diameter_ft", float),
+    ("controls", "elevator_min_deg", "elevator_min_rad", _DEG),
+    ("controls", "elevator_max_deg", "elevator_max_rad", _DEG),
+    ("controls", "elevator_rate_dps", "elevator_rate_radps", _DEG),
+    ("environment", "g_fps2", "g_fps2", float),
+)
+
+_POSITIVE = (
+    "S_ft2", "b_ft", "c_ft", "W_lbf", "Iyy_slugft2", "CL_alpha", "CD0", "CDk", "power_sl_ftlbfps",
+    "rated_rpm", "prop_efficiency", "static_thrust_lbf", "prop_diameter_ft", "elevator_max_rad",
+    "elevator_rate_radps", "g_fps2", "alpha_stall_rad", "stall_rounding_rad",
+)
+
+
+@dataclass(frozen=True)
+class ModelParams:
+    """Parameters of the 3-DOF assumed model in internal units (ft, s, slug, lbf, rad).
+
+    Aerodynamic derivatives are per radian, rates non-dimensional with ``c / (2 V)``
+    (eqs 147-149). The ``*_scale`` fields are the failure multipliers of the fault catalogue
+    (interfaces.md), 1 for the unfailed aircraft.
+    """
+
+    S_ft2: float
+    b_ft: float
+    c_ft: float
+    W_lbf: float
+    Iyy_slugft2: float
+    CL0: float
+    CL_alpha: float
+    CL_alphadot: float
+    CL_q: float
+    CL_de: float
+    alpha_stall_rad: float
+    stall_rounding_rad: float
+    post_stall_slope_ratio: float
+    CD0: float
+    CDk: float
+    Cm0: float
+    Cm_alpha: float
+    Cm_alphadot: float
+    Cm_q: float
+    Cm_de: float
+    power_sl_ftlbfps: float
+    rated_rpm: float
+    lapse_offset: float
+    prop_efficiency: float
+    static_thrust_lbf: float
+    prop_diameter_ft: float
+    elevator_min_rad: float
+    elevator_max_rad: float
+    elevator_rate_radps: float
+    g_fps2: float
+    elevator_effectiveness: float = 1.0
+    thrust_scale: float = 1.0
+    cm_alpha_scale: float = 1.0
+    cm_q_scale: float = 1.0
+    cdk_scale: float = 1.0
+
+    @property
+    def mass_slug(self) -> float:
+        """Mass, W / g."""
+        return self.W_lbf / self.g_fps2
+
+    def with_faults(self, **scales: float) -> "ModelParams":
+        """Return a copy with failure multipliers or a stall angle set.
+
+        Accepted keywords: ``elevator_effectiveness``, ``thrust_scale``, ``cm_alpha_scale``,
+        ``cm_q_scale``, ``cdk_scale`` (each >= 0) and ``alpha_stall_rad`` (> 0).
+        """
+        allowed = {
+            "elevator_effectiveness", "thrust_scale", "cm_alpha_scale", "cm_q_scale",
+            "cdk_scale", "alpha_stall_rad",
+        }
+        unknown = set(scales) - allowed
+        if unknown:
+            raise ParameterError(f"unknown fault parameter(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+        for name, value in scales.items():
+            if not math.isfinite(value) or value < 0 or (name == "alpha_stall_rad" and value == 0):
+                raise ParameterError(f"fault parameter {name} = {value} must be finite and >= 0")
+        return replace(self, **scales)
+
+
+def aircraft_root() -> Path:
+    """Folder holding the shipped aircraft (``aircraft/`` of the distribution)."""
+    from importlib.resources import files
+
+    return Path(str(files("aircraft")))
+
+
+def aircraft_dir(name: str = "bonanza") -> Path:
+    """Folder of one shipped aircraft; raises ParameterError when it does not exist."""
+    folder = aircraft_root() / name
+    if not folder.is_dir():
+        known = sorted(p.name for p in aircraft_root().iterdir() if p.is_dir() and not p.name.startswith("_"))
+        raise ParameterError(f"aircraft '{name}' not found in {aircraft_root()}; known: {known}")
+    return folder
+
+
+def load_params(path: str | Path | None = None, aircraft: str = "bonanza") -> ModelParams:
+    """Load and validate an ``assumed_model.toml``.
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The file; default ``aircraft/<aircraft>/assumed_model.toml``.
+    aircraft : str
+        Name of the shipped aircraft used when ``path`` is not given.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the file, the key and what is allowed.
+    """
+    path = Path(path) if path is not None else aircraft_dir(aircraft) / "assumed_model.toml"
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise ParameterError(f"{path}: file not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{path}: not valid TOML ({exc})") from None
+
+    known = {(sec, key) for sec, key, _, _ in _SCHEMA}
+    for section, table in data.items():
+        if not isinstance(table, dict):
+            raise ParameterError(f"{path}: '{section}' must be a table")
+        for key in table:
+            if (section, key) not in known:
+                allowed = sorted(k for s, k, _, _ in _SCHEMA if s == section) or sorted({s for s, *_ in _SCHEMA})
+                raise ParameterError(f"{path}: unknown key '{section}.{key}'; allowed: {allowed}")
+
+    values = {}
+    for section, key, name, convert in _SCHEMA:
+        entry = data.get(section, {}).get(key)
+        where = f"{path}: '{section}.{key}'"
+        if entry is None:
+            raise ParameterError(f"{where} is missing")
+        if not isinstance(entry, dict) or set(entry) != {"value", "source"}:
+            raise ParameterError(f"{where} must be a table {{value = <number>, source = \"<text>\"}}")
+        value, source = entry["value"], entry["source"]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ParameterError(f"{where}.value must be a finite number, got {value!r}")
+        if not isinstance(source, str) or not source.strip():
+            raise ParameterError(f"{where}.source must name where the number comes from")
+        values[name] = convert(float(value))
+        if name in _POSITIVE and values[name] <= 0:
+            raise ParameterError(f"{where}.value must be > 0, got {value!r}")
+    if values["elevator_min_rad"] >= 0:
+        raise ParameterError(f"{path}: 'controls.elevator_min_deg' must be < 0 (trailing edge up)")
+    return ModelParams(**values)

@@ -1,0 +1,86 @@
+"""Design-phase settings (``aircraft/<name>/design.toml``), validated with pydantic."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+
+from controller.assumed.params import aircraft_dir
+from controller.errors import ParameterError
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class GridConfig(_Strict):
+    altitudes_ft: list[float] = Field(min_length=2)
+    speeds_per_altitude: int = Field(ge=2)
+    upper_margin_fps: float = Field(ge=0.0)
+    extra_points: list[tuple[float, float]] = []
+
+    @field_validator("altitudes_ft")
+    @classmethod
+    def _increasing(cls, v):
+        if any(b <= a for a, b in zip(v, v[1:])) or v[0] < 0:
+            raise ValueError("must be >= 0 and strictly increasing")
+        return v
+
+
+class IdealModelConfig(_Strict):
+    zeta_phugoid: float = Field(gt=0.0)
+    zeta_short_period: float = Field(gt=0.0)
+
+
+class WeightsConfig(_Strict):
+    Qm_diag: tuple[float, float, float, float]
+    R0_diag: tuple[float, float]
+    Qxi_diag: tuple[float, float]
+
+    @field_validator("Qm_diag", "R0_diag", "Qxi_diag")
+    @classmethod
+    def _positive(cls, v):
+        if any(x <= 0 for x in v):
+            raise ValueError("every entry must be > 0")
+        return v
+
+
+class LqrConfig(_Strict):
+    time: Literal["discrete", "continuous"]
+    dt_s: float = Field(gt=0.0)
+
+
+class CommandConfig(_Strict):
+    """Rate limits of the command shaper (``controller.laws.shaping``)."""
+
+    V_rate_fps2: float = Field(gt=0.0)
+    gamma_rate_dps: float = Field(gt=0.0)
+
+
+class DesignConfig(_Strict):
+    """All designer's choices of the linear design phase and of the laws built on it."""
+
+    grid: GridConfig
+    ideal_model: IdealModelConfig
+    weights: WeightsConfig
+    lqr: LqrConfig
+    command: CommandConfig
+
+
+def load_design_config(path: str | Path | None = None, aircraft: str = "bonanza") -> DesignConfig:
+    """Load ``design.toml``; raises ParameterError with one line naming file and key."""
+    path = Path(path) if path is not None else aircraft_dir(aircraft) / "design.toml"
+    try:
+        data = tomllib.loads(path.read_text())
+        return DesignConfig.model_validate(data)
+    except FileNotFoundError:
+        raise ParameterError(f"{path}: file not found") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{path}: not valid TOML ({exc})") from None
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        key = ".".join(str(k) for k in err["loc"])
+        raise ParameterError(f"{path}: '{key}': {err['msg']}") from None

@@ -1,0 +1,32 @@
+"""Command shaping: the pilot's command reaches the control law through rate limits.
+
+A step of the pilot's command ``yc`` becomes a ramp of the shaped command at no more than
+``V_rate_fps2`` and ``gamma_rate_radps``, set from what the aircraft can do (design.toml):
+about the deceleration of the Bonanza at idle power in level flight and the flight-path
+rate of a 0.2 g pull-up. The linear laws then act on errors they were designed for
+instead of saturating both controls on a large step (thesis case 4 asks for -40 ft/s at
+once). The shaped command starts from the flown outputs at the first step; the run's
+cost is still scored against the pilot's command (``controller.online.cost``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class CommandShaper:
+    """Rate-limited copy of a command ``[V_fps, gamma_rad]``."""
+
+    def __init__(self, V_rate_fps2: float, gamma_rate_radps: float, dt_s: float):
+        self.max_step = np.array([V_rate_fps2, gamma_rate_radps]) * dt_s
+        self.value = None
+
+    def reset(self) -> None:
+        self.value = None
+
+    def __call__(self, yc, y) -> np.ndarray:
+        """Next shaped command toward ``yc``; starts from the flown outputs ``y``."""
+        if self.value is None:
+            self.value = np.asarray(y, float).copy()
+        self.value = self.value + np.clip(np.asarray(yc, float) - self.value, -self.max_step, self.max_step)
+        return self.value.copy()

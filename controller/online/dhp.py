@@ -1,0 +1,239 @@
+"""Dual heuristic programming: the online step of the adaptive critic (thesis eqs 120,
+138-142; method.md section 7).
+
+At every control step, on the flown state:
+
+1. **Action target** (eq 138): the control deviation ``u~D`` that zeroes
+   ``g(u~) = dL/du~ + Gam' lambda(fD(xa, u~))``, by Newton's method warm-started from the
+   action network's output. ``fD`` is the discretised assumed model
+   (``controller.online.prediction``) and ``Gam`` its exact Jacobian; the Newton matrix
+   ``Ra + Gam' (dlambda/dxa) Gam`` drops the second derivative of ``fD`` (method.md allows
+   it). Every iterate is checked on the full ``g`` (a new RK4 prediction); an iterate that
+   does not reduce ``|g|`` ends the iteration, and if none did the network's own output is
+   the target, so the target is never worse than the network by this measure.
+2. **Action update**: one modified-Rprop step (``controller.online.rprop``) on
+   ``1/2 |u~ - u~D|^2``; skipped while the control is saturated (the target is not reachable
+   and would only wind the weights up).
+3. **Critic target** (eq 141), with ``K_a = du~/dxa`` of the updated action network:
+   ``lambdaD = dL/dxa + K_a' dL/du~ + (Phi + Gam K_a)' lambda(xa(k+1))``.
+4. **Critic update**: one modified-Rprop step on ``1/2 |lambda - lambdaD|^2``.
+
+Utility (eq 120) ``L = 1/2 (xa' Qa xa + 2 xa' Ma u~ + u~' Ra u~)`` with the design's
+weights at the flown condition (scheduled like the gains): the exactly sampled weights of
+the 20 Hz design, or ``dt`` times the continuous ones, so that ``V(k) = L(k) + V(k+1)`` is
+the recurrence whose solution initialised the critic. With the discrete design and the
+linear model this is an exact fixed point: the targets equal the initialised networks'
+outputs and no weight moves (tested). The scheduling input ``a`` is held over the step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from controller.design.schedule import MatrixSchedule
+from controller.networks.pinn import PinnNetworks
+from controller.networks.sigmoid import HiddenLayer, MirroredNetwork
+from controller.online.rprop import ModifiedRprop
+
+NEWTON_TOLERANCE = 1e-7  # |g| relative to the size of its terms at which Newton stops
+
+
+@dataclass(frozen=True)
+class DHPConfig:
+    """Learning rates and bounds of the online phase (all steps and bounds are fractions of
+    each weight's initial magnitude; see ``controller.online.rprop``).
+
+    Attributes
+    ----------
+    action_step_init, action_step_min, action_step_max : float
+        Rprop steps of the action network's weights.
+    critic_step_init, critic_step_min, critic_step_max : float
+        Rprop steps of the critic's weights.
+    bound : float
+        Largest distance of any weight from its initial value.
+    newton_iterations : int
+        Most Newton iterations for the action target.
+    target_tolerance : float
+        Dead band: a network is not updated when its output is within this fraction of its
+        target (relative to the output, or to 1e-3 of its response to a typical deviation
+        when the output is ~0). Rprop's steps depend on the gradient's sign only, so without
+        a dead band rounding noise would move the weights at the fixed point.
+    """
+
+    action_step_init: float = 1e-4
+    action_step_min: float = 1e-6
+    action_step_max: float = 1e-3
+    critic_step_init: float = 1e-4
+    critic_step_min: float = 1e-6
+    critic_step_max: float = 1e-4
+    bound: float = 0.02
+    newton_iterations: int = 4
+    target_tolerance: float = 1e-6
+
+    def __post_init__(self):
+        for name in ("action", "critic"):
+            lo, init, hi = (getattr(self, f"{name}_step_{k}") for k in ("min", "init", "max"))
+            if not (0 < lo <= init <= hi):
+                raise ValueError(f"DHPConfig: need 0 < {name}_step_min <= {name}_step_init <= {name}_step_max")
+        if not self.bound > 0 or self.newton_iterations < 0 or not self.target_tolerance >= 0:
+            raise ValueError("DHPConfig: bound must be > 0, newton_iterations >= 0, target_tolerance >= 0")
+
+
+def _typical_output(net: MirroredNetwork) -> float:
+    """Size of a network's response to a typical deviation, at the schedule's centre."""
+    centre = net.schedule.offset
+    return float(np.linalg.norm(net.jacobian(np.zeros(net.Wp.shape[1]), centre) * net.p_scale))
+
+
+class _NetworkTrainer:
+    """Modified Rprop on a network's adaptable layers: output weights and deviation inputs
+    (their non-zero entries, ``controller.online.rprop`` point 4), updated in place."""
+
+    def __init__(self, net: MirroredNetwork, step_init, step_min, step_max, bound, typical_output: float):
+        self.net = net
+        self.typical_output = typical_output
+        self.opt_V = ModifiedRprop(net.V, step_init, step_min, step_max, bound)
+        self.opt_Wp = ModifiedRprop(net.Wp, step_init, step_min, step_max, bound)
+
+    def train(self, layer: HiddenLayer, err, output, tolerance: float) -> bool:
+        """One step of ``E = 1/2 |z - target|^2`` with ``err = z - target`` at the evaluated
+        hidden layer; returns False (no step) inside the dead band."""
+        if _norm(err) <= tolerance * max(_norm(output), 1e-3 * self.typical_output):
+            return False
+        back = (self.net.V.T @ err) * layer.slope  # error at the node inputs (before V moves)
+        self.opt_V.update(self.net.V, err, layer.s - layer.s0)  # dE/dV = err (s - s0)'
+        self.opt_Wp.update(self.net.Wp, back, layer.p_normalised)  # dE/dWp = back p_normalised'
+        return True
+
+    def distance(self) -> float:
+        """Largest weight change since initialisation, as a fraction of the bound."""
+        return max(self.opt_V.distance, self.opt_Wp.distance)
+
+
+#: The design matrices a DHP step reads at the flown condition: the utility's weights and,
+#: for the learning diagnostics, the LQR gains ``[CB, CI]`` and the Riccati matrix.
+DHP_MATRICES = ("Qa", "Ma", "Ra", "gains", "Pa")
+
+
+class DHPAdapter:
+    """Adapts a controller's action and critic networks online (see module docstring).
+
+    Parameters
+    ----------
+    networks : PinnNetworks
+        The initialised networks; adapted in place.
+    prediction : object
+        ``step(x, xi, u, yc, h)`` and ``step_with_jacobians(...)`` (``controller.online.prediction``).
+    matrices : MatrixSchedule
+        The design's :data:`DHP_MATRICES` at a flight condition.
+    weight_scale : float
+        1 for a discrete design's weights, ``dt`` for a continuous one's.
+    config : DHPConfig
+    u_limits : (ndarray, ndarray), optional
+        Control limits ``(u_min, u_max)``: while the network's control is outside them the
+        action network is not updated. None: never saturated.
+    """
+
+    def __init__(self, networks: PinnNetworks, prediction, matrices: MatrixSchedule, weight_scale: float,
+                 config: DHPConfig = DHPConfig(), u_limits=None):
+        self.nets = networks
+        self.prediction = prediction
+        self.matrices, self.weight_scale = matrices, weight_scale
+        self.config = config
+        self.u_limits = u_limits
+        c = config
+        self.action = _NetworkTrainer(networks.action, c.action_step_init, c.action_step_min, c.action_step_max, c.bound,
+                                      _typical_output(networks.action))
+        self.critic = _NetworkTrainer(networks.critic, c.critic_step_init, c.critic_step_min, c.critic_step_max, c.bound,
+                                      _typical_output(networks.critic))
+        self.diagnostics = {}
+
+    def action_target(self, xa, u0, x, xi, xc, uc, yc, h_ft, a, Ma, Ra):
+        """Newton solution ``u~D`` of eq 138, with ``(xa(k+1), Phi, Gam, |g0|, |g|)``.
+
+        ``xa(k+1), Phi, Gam`` are those at the network's output ``u0``.
+        """
+        xn, xin, Phi, Gam = self.prediction.step_with_jacobians(x, xi, uc + u0, yc, h_ft)
+        xa_next = np.concatenate([xn - xc, xin])
+        dL_du_fixed = Ma.T @ xa
+        critic = self.nets.critic
+        layer = critic.hidden(xa_next, a)
+        u = u0
+        g = dL_du_fixed + Ra @ u + Gam.T @ critic.output(layer)
+        g0 = g_norm = _norm(g)
+        H = Ra + Gam.T @ critic.jacobian_times(layer, Gam)
+        converged = NEWTON_TOLERANCE * (_norm(Ra @ u0) + _norm(dL_du_fixed) + g0)
+        for _ in range(self.config.newton_iterations):
+            if g_norm <= converged:
+                break
+            step = -_solve(H, g)
+            u_try = u + step
+            xn, xin = self.prediction.step(x, xi, uc + u_try, yc, h_ft)
+            g_try = dL_du_fixed + Ra @ u_try + Gam.T @ critic(np.concatenate([xn - xc, xin]), a)
+            g_try_norm = _norm(g_try)
+            if not g_try_norm < g_norm:
+                break
+            # Broyden's update restores the dropped d(Gam)/du~ term: superlinear convergence
+            H = H + np.outer(g_try - g - H @ step, step) / (step @ step)
+            u, g, g_norm = u_try, g_try, g_try_norm
+        return u, xa_next, Phi, Gam, g0, g_norm
+
+    def step(self, x, xi, xc, uc, yc, h_ft: float, a) -> np.ndarray:
+        """One DHP adaptation at the flown state (updates the networks in place).
+
+        Returns the adapted action network's output ``u~`` at the flown state.
+        """
+        Qa, Ma, Ra, gains, Pa = self.matrices(*a)
+        if self.weight_scale != 1.0:
+            Qa, Ma, Ra = (m * self.weight_scale for m in (Qa, Ma, Ra))
+        action, critic = self.nets.action, self.nets.critic
+        xa = np.concatenate([np.asarray(x, float) - xc, xi])
+        layer = action.hidden(xa, a)
+        u0 = action.output(layer)
+        saturated = self.u_limits is not None and bool(
+            np.any(uc + u0 > self.u_limits[1]) or np.any(uc + u0 < self.u_limits[0]))
+        uD, xa_next, Phi, Gam, g0, g = self.action_target(xa, u0, x, xi, xc, uc, yc, h_ft, a, Ma, Ra)
+        tol = self.config.target_tolerance
+        action_moved = False if saturated else self.action.train(layer, u0 - uD, u0, tol)
+        if action_moved:
+            layer = action.hidden(xa, a)
+        u_new, K_a = action.output(layer), action.jacobian_at(layer)
+        lam_next = critic(xa_next + Gam @ (u_new - u0), a)
+        # eq 141: dL/dxa + K_a' dL/du~ + (Phi + Gam K_a)' lambda(k+1)
+        lamD = Qa @ xa + Ma @ u_new + Phi.T @ lam_next + K_a.T @ (Ma.T @ xa + Ra @ u_new + Gam.T @ lam_next)
+        critic_layer = critic.hidden(xa, a)
+        lam = critic.output(critic_layer)
+        critic_moved = self.critic.train(critic_layer, lam - lamD, lam, tol)
+        self.diagnostics = {
+            "action_target_residual_rel": g / g0 if g0 > 0 else 0.0,
+            "action_target_gap_norm": _norm(u0 - uD),
+            "critic_target_gap_norm": _norm(lam - lamD),
+            "action_updated": float(action_moved),
+            "critic_updated": float(critic_moved),
+            "action_weight_change_frac": self.action.distance(),
+            "critic_weight_change_frac": self.critic.distance(),
+            "action_jacobian_error_rel": _norm(K_a + gains) / _norm(gains),
+            "critic_lambda_error_rel": _norm(lam - Pa @ xa) / max(_norm(Pa @ xa), 1e-300),
+        }
+        return u_new
+
+
+def _solve(H: np.ndarray, g: np.ndarray) -> np.ndarray:
+    """``H^-1 g``; in closed form for the two controls of this model (``np.linalg.solve``'s
+    overhead is most of a 2x2 solve)."""
+    if H.shape != (2, 2):
+        return np.linalg.solve(H, g)
+    (a, b), (c, d) = H.tolist()
+    det = a * d - b * c
+    if det == 0.0:
+        raise np.linalg.LinAlgError("singular Newton matrix")
+    g0, g1 = g.tolist()
+    return np.array([(d * g0 - b * g1) / det, (a * g1 - c * g0) / det])
+
+
+def _norm(v: np.ndarray) -> float:
+    """Euclidean (Frobenius) norm of a small array, without ``np.linalg.norm``'s overhead."""
+    return math.sqrt(float(np.vdot(v, v)))

@@ -1,0 +1,361 @@
+"""Campaign files: many runs of one base scenario with sampled quantities (TOML, validated).
+
+A campaign flies a base scenario (``fdm_bridge.flight.scenario``) ``runs`` times with each law of
+``laws``, each run with its own values of the quantities under ``[[vary]]``. Every value of
+every run is drawn up front from ``seed`` (numpy ``Generator``), so the same file gives the
+same runs whoever flies them and in whatever order.
+
+Schema::
+
+    name = "case1-elevator-sweep"         # [a-z0-9-]+, names the output folder
+    description = "..."                   # optional
+    scenario = "../thesis/case1_elevator.toml"   # base scenario, relative to this file
+    laws = ["pinn", "adaptive"]           # controller.laws.registry.LAW_NAMES
+    plant = "jsbsim"                      # optional: jsbsim | model (default: the base's [plant] kind)
+    runs = 200                            # number of runs (each flown by every law)
+    seed = 1                              # integer >= 0
+    duration_s = 60.0                     # optional: replaces the base scenario's duration
+
+    [[vary]]                              # any number
+    key = "fault[0].scale"                # what to vary (below)
+    distribution = "uniform"              # uniform | normal | choice | grid
+    low = 0.3                             # uniform: low, high
+    high = 1.0
+    # normal: mean, std, optional low / high (values outside are drawn again)
+    # choice: values = [...]  (each run draws one, equally likely)
+    # grid:   values = [...], or low, high and n (n values from low to high, both included)
+
+Keys that can vary (the scenario key paths of ``fdm_bridge.flight.scenario``; the indexed command
+or fault must exist in the base scenario):
+
+* ``initial.V_fps``, ``initial.h_ft``, ``initial.gamma_deg``
+* ``command[i].delta``, ``command[i].t_s`` (command sizes and times)
+* ``fault[i].scale``, ``fault[i].deg``, ``fault[i].t_s`` (failure sizes and start times)
+* ``plant.turbulence`` (choice or grid of ``none | light | moderate | severe``) and
+  ``plant.seed`` (choice or grid of integers).
+
+Rules (decisions written down here):
+
+* grids combine as a full factorial in the order given (the last one fastest), and run ``i``
+  takes combination ``i mod n`` of the ``n`` combinations: with ``runs`` a multiple of ``n``
+  every combination is flown ``runs / n`` times;
+* random quantities are drawn in the order given, ``runs`` values each;
+* when the runs can be turbulent (the base scenario or a ``plant.turbulence`` value is not
+  ``none``) and ``plant.seed`` is not varied, each run gets its own turbulence seed, drawn
+  after the quantities (the same for every law of that run, so the laws fly the same gusts);
+* every run's scenario is validated before anything is flown: a value the scenario rules
+  reject is an error of the campaign file naming the run and the key.
+
+Errors are :class:`CampaignError`, one line naming the file and the key (``vary[1].low``).
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import re
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from controller.assumed.params import ModelParams, load_params
+from controller.errors import ParameterError
+from controller.laws.registry import LAW_NAMES
+from fdm_bridge.flight.scenario import PLANT_KINDS, Scenario, ScenarioError, load_scenario, parse_scenario
+from fdm_bridge.flight.tomlio import read_toml
+from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
+
+DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
+SEED_LIMIT = 2**31  # scenario seeds are in 0 .. 2**31 - 1
+_MAX_REDRAWS = 1000
+
+_SECTION_KEY = re.compile(r"^(initial|plant)\.(\w+)$")
+_ITEM_KEY = re.compile(r"^(command|fault)\[(\d+)\]\.(\w+)$")
+_NUMERIC_LEAVES = {"initial": ("V_fps", "h_ft", "gamma_deg"), "command": ("delta", "t_s"),
+                   "fault": ("scale", "deg", "t_s")}
+ALLOWED_KEYS = ("initial.V_fps", "initial.h_ft", "initial.gamma_deg", "command[i].delta", "command[i].t_s",
+                "fault[i].scale", "fault[i].deg", "fault[i].t_s", "plant.turbulence", "plant.seed")
+
+
+class CampaignError(ParameterError):
+    """A campaign file that cannot be read or is invalid (a ``ValueError``)."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
+
+
+class Vary(_Strict):
+    """One quantity that changes from run to run, and how."""
+
+    key: str
+    distribution: Literal[DISTRIBUTIONS]
+    low: float | None = None
+    high: float | None = None
+    mean: float | None = None
+    std: Annotated[float, Field(gt=0)] | None = None
+    n: Annotated[int, Field(ge=1)] | None = None
+    values: Annotated[list[float | int | str], Field(min_length=1)] | None = None
+
+    @field_validator("key")
+    @classmethod
+    def _known_key(cls, v: str) -> str:
+        section = _SECTION_KEY.match(v)
+        item = _ITEM_KEY.match(v)
+        ok = (section is not None and (section[2] in _NUMERIC_LEAVES.get(section[1], ())
+                                       or (section[1] == "plant" and section[2] in ("turbulence", "seed"))))
+        ok = ok or (item is not None and item[3] in _NUMERIC_LEAVES[item[1]])
+        if not ok:
+            raise ValueError(f"'{v}' cannot vary; allowed: {', '.join(ALLOWED_KEYS)}")
+        return v
+
+    @model_validator(mode="after")
+    def _parameters_of_the_distribution(self):
+        d = self.distribution
+        needs = {"uniform": ("low", "high"), "normal": ("mean", "std"), "choice": ("values",)}.get(d)
+        if d == "grid":
+            needs = ("values",) if self.values is not None else ("low", "high", "n")
+        optional = ("low", "high") if d == "normal" else ()
+        for name in ("low", "high", "mean", "std", "n", "values"):
+            given = getattr(self, name) is not None
+            if name in needs and not given:
+                raise ValueError(f"distribution '{d}' needs '{name}'")
+            if given and name not in needs and name not in optional:
+                raise ValueError(f"distribution '{d}' takes {', '.join(needs + optional)}, not '{name}'")
+        if self.low is not None and self.high is not None and not self.low < self.high:
+            raise ValueError(f"needs low < high, got low = {self.low}, high = {self.high}")
+        if self.is_text and (d in ("uniform", "normal") or self.values is None):
+            raise ValueError(f"'{self.key}' takes a choice or a grid of values, not '{d}'")
+        if self.values is not None:
+            want = str if self.key == "plant.turbulence" else (int if self.key == "plant.seed" else (int, float))
+            bad = [v for v in self.values if not isinstance(v, want) or isinstance(v, bool)]
+            if self.key == "plant.turbulence":
+                bad += [v for v in self.values if isinstance(v, str) and v not in TURBULENCE_NAMES]
+            if bad:
+                allowed = {"plant.turbulence": ", ".join(TURBULENCE_NAMES), "plant.seed": "integers"}.get(
+                    self.key, "numbers")
+                raise ValueError(f"value {bad[0]!r} is not allowed for '{self.key}'; allowed: {allowed}")
+        return self
+
+    @property
+    def is_text(self) -> bool:
+        """Whether the quantity takes names or integers rather than real numbers."""
+        return self.key in ("plant.turbulence", "plant.seed")
+
+    def _typed(self, value):
+        return value if self.is_text else float(value)
+
+    def grid_values(self) -> list:
+        """The grid's values, in order."""
+        if self.values is not None:
+            return [self._typed(v) for v in self.values]
+        return [float(v) for v in np.linspace(self.low, self.high, self.n)]
+
+    def draw(self, rng: np.random.Generator, runs: int) -> list:
+        """``runs`` random values (not for grids)."""
+        if self.distribution == "uniform":
+            return [float(v) for v in rng.uniform(self.low, self.high, runs)]
+        if self.distribution == "choice":
+            return [self._typed(self.values[i]) for i in rng.integers(0, len(self.values), runs)]
+        values = rng.normal(self.mean, self.std, runs)
+        lo = -np.inf if self.low is None else self.low
+        hi = np.inf if self.high is None else self.high
+        for _ in range(_MAX_REDRAWS):
+            outside = (values < lo) | (values > hi)
+            if not outside.any():
+                return [float(v) for v in values]
+            values[outside] = rng.normal(self.mean, self.std, int(outside.sum()))
+        raise ValueError(f"'{self.key}': a normal({self.mean}, {self.std}) almost never falls in [{lo}, {hi}]")
+
+
+class CampaignFile(_Strict):
+    """The validated top level of a campaign file."""
+
+    name: Annotated[str, Field(pattern=r"^[a-z0-9-]+$")]
+    description: str = ""
+    scenario: str
+    laws: Annotated[list[str], Field(min_length=1)]
+    plant: Literal[PLANT_KINDS] | None = None
+    runs: Annotated[int, Field(ge=1)]
+    seed: Annotated[int, Field(ge=0)]
+    duration_s: Annotated[float, Field(gt=0)] | None = None
+    vary: list[Vary] = []
+
+    @field_validator("laws")
+    @classmethod
+    def _known_laws(cls, v: list[str]) -> list[str]:
+        for law in v:
+            if law not in LAW_NAMES:
+                raise ValueError(f"unknown law '{law}'; allowed: {', '.join(LAW_NAMES)}")
+        if len(set(v)) != len(v):
+            raise ValueError(f"a law is listed twice: {v}")
+        return v
+
+    @field_validator("vary")
+    @classmethod
+    def _each_key_once(cls, v: list[Vary]) -> list[Vary]:
+        keys = [item.key for item in v]
+        for key in keys:
+            if keys.count(key) > 1:
+                raise ValueError(f"'{key}' varies twice; give each key one [[vary]]")
+        return v
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a campaign: its index, the values drawn for it and its scenario."""
+
+    index: int
+    values: dict
+    scenario: Scenario
+
+
+@dataclass(frozen=True)
+class Campaign:
+    """A validated campaign with every run drawn and validated.
+
+    Attributes
+    ----------
+    source : Path
+        The campaign file.
+    spec : CampaignFile
+        Its contents.
+    plant : str
+        The plant every run flies.
+    runs : list of Run
+        The runs, index 0 .. ``spec.runs - 1``.
+    keys : list of str
+        The varied keys, in the order of ``runs[i].values`` (a derived ``plant.seed`` last).
+    """
+
+    source: Path
+    spec: CampaignFile
+    plant: str
+    runs: list[Run]
+    keys: list[str]
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+    @property
+    def laws(self) -> list[str]:
+        return list(self.spec.laws)
+
+
+def _key_path(loc) -> str:
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _set_value(data: dict, key: str, value) -> None:
+    """Write ``value`` at the scenario key path ``key`` of the scenario dict ``data``."""
+    section = _SECTION_KEY.match(key)
+    if section is not None:
+        data.setdefault(section[1], {})[section[2]] = value
+        return
+    item = _ITEM_KEY.match(key)
+    data[item[1]][int(item[2])][item[3]] = value
+
+
+def _missing_items(spec: CampaignFile, base: dict):
+    """``(key, message)`` for each varied command or fault that the base scenario lacks."""
+    for i, v in enumerate(spec.vary):
+        item = _ITEM_KEY.match(v.key)
+        n = len(base.get(item[1], [])) if item is not None else 0
+        if item is not None and int(item[2]) >= n:
+            has = f"indices 0..{n - 1}" if n else "none"
+            yield f"vary[{i}].key", f"'{v.key}': the base scenario has {n} [[{item[1]}]] ({has})"
+
+
+def _draw(spec: CampaignFile, turbulent: bool) -> tuple[list[str], list[dict]]:
+    """The varied keys and each run's values (module docstring: order of the draws)."""
+    rng = np.random.default_rng(spec.seed)
+    grids = [v for v in spec.vary if v.distribution == "grid"]
+    cells = list(itertools.product(*(g.grid_values() for g in grids)))
+    columns = {}
+    for v in spec.vary:
+        if v.distribution == "grid":
+            k = grids.index(v)
+            columns[v.key] = [cells[i % len(cells)][k] for i in range(spec.runs)]
+        else:
+            columns[v.key] = v.draw(rng, spec.runs)
+    if turbulent and "plant.seed" not in columns:
+        columns["plant.seed"] = [int(s) for s in rng.integers(0, SEED_LIMIT, spec.runs)]
+    keys = [v.key for v in spec.vary] + [k for k in columns if k not in {v.key for v in spec.vary}]
+    return keys, [{k: columns[k][i] for k in keys} for i in range(spec.runs)]
+
+
+def parse_campaign(data: dict, source: Path, params: ModelParams | None = None) -> Campaign:
+    """Validate a campaign given as a dict (the parsed TOML) read from ``source``.
+
+    Raises
+    ------
+    CampaignError
+        One line: ``<source>: '<key>': <what is wrong and what is allowed>``.
+    """
+    source = Path(source)
+    try:
+        spec = CampaignFile.model_validate(data)
+    except ValidationError as exc:
+        err = exc.errors()[0]
+        key = _key_path(err["loc"])
+        if err["type"] == "extra_forbidden":
+            parent = CampaignFile if len(err["loc"]) == 1 else Vary
+            msg = f"unknown key; allowed keys here: {', '.join(parent.model_fields)}"
+        elif err["type"] == "missing":
+            msg = "required key is missing"
+        elif err["type"] == "value_error":
+            msg = err["msg"].removeprefix("Value error, ")
+        else:
+            msg = f"{err['msg']}, got {err['input']!r}"
+        raise CampaignError(f"{source}: '{key}': {msg}") from None
+    params = params if params is not None else load_params()
+    base_path = (source.parent / spec.scenario).resolve()
+    try:
+        load_scenario(base_path, params)
+        base = tomllib.loads(base_path.read_text())
+    except ScenarioError as exc:
+        raise CampaignError(f"{source}: 'scenario': the base scenario is invalid: {exc}") from None
+    if spec.duration_s is not None:
+        base["duration_s"] = spec.duration_s
+    for key, msg in _missing_items(spec, base):
+        raise CampaignError(f"{source}: '{key}': {msg}")
+    plant = spec.plant or base.get("plant", {}).get("kind", "jsbsim")
+    turbulence_values = next((v.values for v in spec.vary if v.key == "plant.turbulence"), None)
+    turbulent = any(t != "none" for t in (turbulence_values or [base.get("plant", {}).get("turbulence", "none")]))
+    try:
+        keys, values = _draw(spec, turbulent)
+    except ValueError as exc:
+        raise CampaignError(f"{source}: 'vary': {exc}") from None
+    runs = []
+    for i, run_values in enumerate(values):
+        data_i = copy.deepcopy(base)
+        data_i.setdefault("plant", {})["kind"] = plant
+        for key, value in run_values.items():
+            _set_value(data_i, key, value)
+        try:
+            scenario = parse_scenario(data_i, f"{source} run {i}", params)
+        except ScenarioError as exc:
+            raise CampaignError(str(exc)) from None
+        runs.append(Run(i, run_values, scenario))
+    return Campaign(source, spec, plant, runs, keys)
+
+
+def load_campaign(path: str | Path, params: ModelParams | None = None) -> Campaign:
+    """Read, validate and draw a campaign file.
+
+    Raises
+    ------
+    CampaignError
+        When the file is missing, not TOML, or invalid (one line naming the file and key).
+    """
+    path = Path(path)
+    data = read_toml(path, CampaignError, "campaign")
+    return parse_campaign(data, path, params)

@@ -1,0 +1,76 @@
+"""Flight logs, run summaries and comparison tables on disk, each written atomically.
+
+A file is written to a temporary name in its destination folder and renamed into place
+(``os.replace``, atomic on POSIX and Windows), so a crash never leaves a half-written log or
+a summary that does not match its log.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+from fdm_bridge.flight.metrics import SUMMARY_KEYS
+
+
+def atomic_write_text(path: Path, text: str) -> Path:
+    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def run_stem(law: str, plant: str) -> str:
+    """``<law>-<plant>``: the file stem of a run's log and summary (interfaces.md)."""
+    return f"{law}-{plant}"
+
+
+def write_log(log: pd.DataFrame, path: Path) -> Path:
+    """Write a flight log as CSV (full float precision, one row per control step)."""
+    return atomic_write_text(path, log.to_csv(index=False, float_format="%.9g", lineterminator="\n"))
+
+
+def write_summary(summary: dict, path: Path) -> Path:
+    """Write a run summary as JSON (the required keys first, in the contract's order)."""
+    ordered = {k: summary[k] for k in SUMMARY_KEYS} | {k: v for k, v in summary.items() if k not in SUMMARY_KEYS}
+    return atomic_write_text(path, json.dumps(ordered, indent=2, allow_nan=False) + "\n")
+
+
+GAP_FLOOR = 0.01  # a gap below 1 % of the PINN's cost is not a gap
+
+
+def gap_closed(costs: dict) -> dict:
+    """``(J_pinn - J_law) / (J_pinn - J_oracle)`` per law (issue 8), when both are flown.
+
+    1 means the law does as well as the oracle, 0 as well as the PINN; NaN where either was
+    not flown or the two costs are within ``GAP_FLOOR`` of the PINN's of each other (no gap
+    to close: the ratio would be noise).
+    """
+    if "pinn" not in costs or "oracle" not in costs or abs(costs["pinn"] - costs["oracle"]) < GAP_FLOOR * abs(costs["pinn"]):
+        return {law: float("nan") for law in costs}
+    gap = costs["pinn"] - costs["oracle"]
+    return {law: (costs["pinn"] - J) / gap for law, J in costs.items()}
+
+
+def write_comparison(summaries: list[dict], path: Path) -> pd.DataFrame:
+    """Write ``comparison.csv``: one row per law, the summary keys as columns (in the order
+    of the contract), then ``gap_closed`` (issue 8), then any further keys."""
+    table = pd.DataFrame(summaries)
+    keys = [*SUMMARY_KEYS, *(c for c in table.columns if c not in SUMMARY_KEYS)]
+    table = table[keys]
+    gaps = gap_closed(dict(zip(table["law"], table["cost_total"])))
+    table.insert(len(SUMMARY_KEYS), "gap_closed", [gaps[law] for law in table["law"]])
+    atomic_write_text(path, table.to_csv(index=False, float_format="%.9g", lineterminator="\n"))
+    return table

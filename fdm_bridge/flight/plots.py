@@ -1,0 +1,70 @@
+"""Thesis-style figures of one or more flights of a scenario (thesis Figs 14-15, 22-42).
+
+Each figure overlays every law's response with the command: velocity and throttle,
+flight-path angle and elevator, angle of attack and pitch attitude, altitude, and the
+incremental cost J. matplotlib (Agg backend) is imported inside :func:`write_figures`, so
+the closed loop's import path stays light.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+#: figure name -> panels, each (column, axis label, command column or None)
+FIGURES = {
+    "velocity-throttle": (("V_fps", "V [ft/s]", "V_cmd_fps"), ("throttle_norm", "throttle [0..1]", None)),
+    "gamma-elevator": (("gamma_deg", "gamma [deg]", "gamma_cmd_deg"), ("elevator_deg", "elevator [deg]", None)),
+    "alpha-theta": (("alpha_deg", "alpha [deg]", None), ("theta_deg", "theta [deg]", None)),
+    "altitude": (("h_ft", "h [ft]", None),),
+    "cost": (("cost", "incremental cost J", None),),
+}
+
+
+def write_figures(flights: dict[str, pd.DataFrame], out_dir: Path, prefix: str, title: str) -> list[Path]:
+    """Write the figures of ``FIGURES`` as ``<prefix>-<figure>.png`` in ``out_dir``.
+
+    Parameters
+    ----------
+    flights : dict
+        Legend label (the law) -> flight log (``fdm_bridge.flight.loop.LOG_COLUMNS`` and extras).
+    out_dir : Path
+        Destination folder (exists).
+    prefix : str
+        File-name prefix, e.g. ``jsbsim`` for a comparison or ``lqr-jsbsim`` for one run.
+    title : str
+        Figure title (scenario and plant).
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    longest = max(flights.values(), key=len)
+    paths = []
+    for name, panels in FIGURES.items():
+        fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(7.0, 2.6 * len(panels) + 0.6), squeeze=False)
+        for ax, (column, label, command) in zip(axes[:, 0], panels):
+            for law, log in flights.items():
+                ax.plot(log["time_s"], log[column], label=law, linewidth=1.4)
+            if command is not None:
+                ax.plot(longest["time_s"], longest[command], "k--", linewidth=1.0, label="command")
+            if column == "alpha_deg" and "fault_alpha_stall_deg" in longest:
+                ax.plot(longest["time_s"], longest["alpha_stall_deg"], "r:", linewidth=1.0, label="stall angle")
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+        axes[0, 0].legend(loc="best", fontsize=8)
+        axes[-1, 0].set_xlabel("time [s]")
+        fig.suptitle(title, fontsize=10)
+        fig.tight_layout()
+        path = Path(out_dir) / f"{prefix}-{name}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths

@@ -1,0 +1,307 @@
+"""Scenario files (interfaces.md, "Scenario file"): TOML, validated, unknown keys rejected.
+
+A scenario is an initial trimmed condition, any number of commands (``fdm_bridge.flight.commands``)
+and any number of failures (``fdm_bridge.plants.faults``), each at its own time. Every error is a
+:class:`ScenarioError` whose message is one line naming the file, the key (``fault[1].scale``)
+and what is allowed.
+
+Rules beyond the types (decisions written down here):
+
+* times (``t_s``) are >= 0 and **before** ``duration_s``: an event at or after the end could
+  never act, so it is taken for a mistake;
+* the commanded speed, trim speed plus the sum of the speed commands at every control step,
+  stays between the clean stall speed (eq 72) and the maximum level speed of the assumed
+  model at the initial altitude (``controller.assumed.envelope``), and so does the initial speed;
+* the commanded flight-path angle stays within the loop's envelope limit
+  (``fdm_bridge.flight.limits.GAMMA_LIMIT_DEG``);
+* fault values obey the catalogue (``scale >= 0``, ``alpha_stall`` needs ``deg > 0``,
+  ``elevator_stuck`` takes ``deg`` or nothing); each fault carries only its kind's key;
+* ``[plant] turbulence`` is ``none``, ``light``, ``moderate`` or ``severe``
+  (MIL-F-8785C, ``fdm_bridge.plants.turbulence``) and ``[plant] seed`` (an integer >= 0, default
+  0) seeds it: the same seed flies the same gusts.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
+from controller.assumed.params import ModelParams, load_params
+from controller.errors import ParameterError
+from controller.laws.registry import LAW_NAMES
+from controller.online.dhp import DHPConfig
+from fdm_bridge.flight.commands import CHANNELS, SHAPES, ReferenceGenerator
+from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
+from fdm_bridge.flight.tomlio import read_toml
+from fdm_bridge.plants.faults import FAULTS
+from fdm_bridge.plants.plant import CONTROL_DT_S
+from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
+
+PLANT_KINDS = ("jsbsim", "model")
+
+_NAME_PATTERN = r"^[a-z0-9-]+$"
+
+
+class ScenarioError(ParameterError):
+    """A scenario file that cannot be read or is invalid (a ``ValueError``)."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
+
+
+Time = Annotated[float, Field(ge=0.0)]
+Positive = Annotated[float, Field(gt=0.0)]
+
+
+class Initial(_Strict):
+    """Trimmed, wings-level initial condition."""
+
+    V_fps: Positive
+    h_ft: Time
+    gamma_deg: float = 0.0
+
+
+class PlantSection(_Strict):
+    """Which plant flies the scenario (``--plant`` overrides)."""
+
+    kind: Literal[PLANT_KINDS] = "jsbsim"
+    turbulence: Literal[TURBULENCE_NAMES] = "none"
+    seed: Annotated[int, Field(ge=0, lt=2**31)] = 0
+
+
+def _one_of(value: str, allowed, what: str) -> str:
+    """``value`` if it is one of ``allowed``; else the schema's one-line error."""
+    if value not in allowed:
+        raise ValueError(f"unknown {what} '{value}'; allowed: {', '.join(allowed)}")
+    return value
+
+
+class DHPSettings(_Strict):
+    """Optional settings of the adaptive law's online phase (``controller.online.dhp.DHPConfig``);
+    any key left out keeps its documented default."""
+
+    action_step_init: float | None = Field(default=None, gt=0)
+    action_step_min: float | None = Field(default=None, gt=0)
+    action_step_max: float | None = Field(default=None, gt=0)
+    critic_step_init: float | None = Field(default=None, gt=0)
+    critic_step_min: float | None = Field(default=None, gt=0)
+    critic_step_max: float | None = Field(default=None, gt=0)
+    bound: float | None = Field(default=None, gt=0)
+    newton_iterations: int | None = Field(default=None, ge=0, le=50)
+    target_tolerance: float | None = Field(default=None, ge=0)
+
+    @model_validator(mode="after")
+    def _consistent(self):
+        self.config()  # raises ValueError (min <= init <= max) for an inconsistent set
+        return self
+
+    def config(self) -> DHPConfig:
+        """The DHPConfig with these settings over the defaults."""
+        return DHPConfig(**{k: v for k, v in self.model_dump().items() if v is not None})
+
+
+class LawSection(_Strict):
+    """Which law flies the scenario (``--law`` overrides), and the adaptive law's settings."""
+
+    kind: str
+    dhp: DHPSettings | None = None
+
+    @field_validator("kind")
+    @classmethod
+    def _known_law(cls, v: str) -> str:
+        return _one_of(v, LAW_NAMES, "law")
+
+
+class Command(_Strict):
+    """One pilot command; adds its profile to the trim value of its channel."""
+
+    channel: Literal[CHANNELS]
+    shape: Literal[SHAPES]
+    t_s: Time = 0.0
+    delta: float
+    duration_s: Positive | None = None
+    period_s: Positive | None = None
+
+
+class Fault(_Strict):
+    """One failure of the catalogue, acting from ``t_s`` to the end of the run."""
+
+    t_s: Time = 0.0
+    kind: str
+    scale: float | None = None
+    deg: float | None = None
+
+    @field_validator("kind")
+    @classmethod
+    def _known_fault(cls, v: str) -> str:
+        return _one_of(v, FAULTS, "fault kind")
+
+    @property
+    def value(self) -> float | None:
+        """The fault's value in the catalogue's unit (scale, or deg)."""
+        return self.scale if FAULTS[self.kind].parameter == "scale" else self.deg
+
+
+class Scenario(_Strict):
+    """A validated scenario file."""
+
+    name: Annotated[str, Field(pattern=_NAME_PATTERN)]
+    description: str = ""
+    duration_s: Positive
+    initial: Initial
+    plant: PlantSection = PlantSection()
+    law: LawSection | None = None
+    command: list[Command] = []
+    fault: list[Fault] = []
+
+    def reference(self) -> ReferenceGenerator:
+        """The command generator ``t -> yc = [V_fps, gamma_rad]``."""
+        return ReferenceGenerator(self.initial.V_fps, self.initial.gamma_deg, self.command)
+
+    def step_times_s(self, dt_s: float = CONTROL_DT_S) -> np.ndarray:
+        """Times of the logged control steps, ``0, dt, ..., duration_s``."""
+        return np.arange(self.n_steps(dt_s) + 1) * dt_s
+
+    def n_steps(self, dt_s: float = CONTROL_DT_S) -> int:
+        """Number of control steps of the run (the duration rounded to whole steps)."""
+        return max(1, round(self.duration_s / dt_s))
+
+
+_SECTIONS: dict[tuple, type[BaseModel]] = {
+    (): Scenario,
+    ("initial",): Initial,
+    ("plant",): PlantSection,
+    ("law",): LawSection,
+    ("law", "dhp"): DHPSettings,
+    ("command", "#"): Command,
+    ("fault", "#"): Fault,
+}
+
+
+def _key_path(loc) -> str:
+    """``('fault', 1, 'scale') -> 'fault[1].scale'``."""
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _allowed_keys(parent_loc) -> str:
+    model = _SECTIONS.get(tuple("#" if isinstance(p, int) else p for p in parent_loc))
+    return ", ".join(model.model_fields) if model is not None else "none"
+
+
+def _pydantic_message(err: dict) -> tuple[str, str]:
+    loc = err["loc"]
+    if err["type"] == "extra_forbidden":
+        return _key_path(loc), f"unknown key; allowed keys here: {_allowed_keys(loc[:-1])}"
+    if err["type"] == "missing":
+        return _key_path(loc), "required key is missing"
+    if err["type"] == "value_error":  # our validators' messages already quote the value
+        return _key_path(loc), err["msg"].removeprefix("Value error, ")
+    if err["type"] == "finite_number":
+        return _key_path(loc), f"must be a finite number (no nan or inf), got {err['input']!r}"
+    return _key_path(loc), f"{err['msg']}, got {err['input']!r}"
+
+
+def _semantic_errors(s: Scenario, params: ModelParams):
+    """Cross-field rules of the module docstring, as ``(key, message)`` pairs."""
+    for section, items in (("command", s.command), ("fault", s.fault)):
+        for i, item in enumerate(items):
+            if item.t_s >= s.duration_s:
+                yield f"{section}[{i}].t_s", f"{item.t_s} s must be before duration_s = {s.duration_s} s"
+    for i, c in enumerate(s.command):
+        needs = {"ramp": "duration_s", "doublet": "duration_s", "sine": "period_s"}.get(c.shape)
+        for key in ("duration_s", "period_s"):
+            given = getattr(c, key) is not None
+            if key == needs and not given:
+                yield f"command[{i}].{key}", f"required for shape '{c.shape}' (a number > 0)"
+            elif key != needs and given:
+                yield f"command[{i}].{key}", f"not used by shape '{c.shape}'; " + (
+                    f"allowed: {needs}" if needs else "a step takes t_s and delta only")
+    for i, f in enumerate(s.fault):
+        parameter = FAULTS[f.kind].parameter
+        other = "deg" if parameter == "scale" else "scale"
+        if getattr(f, other) is not None:
+            yield f"fault[{i}].{other}", f"fault '{f.kind}' takes '{parameter}', not '{other}'"
+        value = f.value
+        if value is None and f.kind != "elevator_stuck":
+            yield f"fault[{i}].{parameter}", f"required for fault '{f.kind}'"
+        elif parameter == "scale" and value < 0:
+            yield f"fault[{i}].scale", f"must be >= 0 (a multiplier of the unfailed value), got {value}"
+        elif f.kind == "alpha_stall" and value <= 0:
+            yield f"fault[{i}].deg", f"must be > 0 deg, got {value}"
+        elif f.kind == "elevator_stuck" and value is not None and not (
+            math.degrees(params.elevator_min_rad) <= value <= math.degrees(params.elevator_max_rad)):
+            yield f"fault[{i}].deg", (f"must be within the elevator travel {math.degrees(params.elevator_min_rad):g}"
+                                      f"..{math.degrees(params.elevator_max_rad):g} deg, got {value}")
+    yield from _envelope_errors(s, params)
+
+
+def _envelope_errors(s: Scenario, params: ModelParams):
+    h0 = s.initial.h_ft
+    v_stall = float(stall_speed_fps(h0, params))
+    v_max = max_level_speed_fps(h0, params)
+    if not math.isfinite(v_max):
+        yield "initial.h_ft", f"{h0} ft is above the assumed model's absolute ceiling (no level flight)"
+        return
+    allowed = f"allowed {v_stall:.1f}..{v_max:.1f} ft/s (clean stall to maximum level speed at {h0:g} ft)"
+    if not v_stall <= s.initial.V_fps <= v_max:
+        yield "initial.V_fps", f"{s.initial.V_fps} ft/s is outside the envelope; {allowed}"
+    times = s.step_times_s()
+    ref = s.reference()
+    V_cmd = ref.channel("V_fps", times)
+    for i, c in enumerate(s.command):
+        if c.channel == "V_fps" and (V_cmd.min() < v_stall or V_cmd.max() > v_max):
+            yield f"command[{i}].delta", (f"commanded speed reaches {V_cmd.min() if V_cmd.min() < v_stall else V_cmd.max():.1f}"
+                                          f" ft/s; {allowed}")
+            break
+    gamma_cmd = ref.channel("gamma_deg", times)
+    if np.max(np.abs(gamma_cmd)) > GAMMA_LIMIT_DEG:
+        key = "initial.gamma_deg" if abs(s.initial.gamma_deg) > GAMMA_LIMIT_DEG else next(
+            f"command[{i}].delta" for i, c in enumerate(s.command) if c.channel == "gamma_deg")
+        yield key, f"commanded flight-path angle reaches {np.max(np.abs(gamma_cmd)):.1f} deg; allowed |gamma| <= {GAMMA_LIMIT_DEG:g} deg"
+
+
+def parse_scenario(data: dict, source: str, params: ModelParams | None = None) -> Scenario:
+    """Validate a scenario given as a dict (the parsed TOML); ``source`` names it in errors.
+
+    Raises
+    ------
+    ScenarioError
+        One line: ``<source>: '<key>': <what is wrong and what is allowed>``.
+    """
+    try:
+        scenario = Scenario.model_validate(data)
+    except ValidationError as exc:
+        key, msg = _pydantic_message(exc.errors()[0])
+        raise ScenarioError(f"{source}: '{key}': {msg}") from None
+    for key, msg in _semantic_errors(scenario, params if params is not None else load_params()):
+        raise ScenarioError(f"{source}: '{key}': {msg}")
+    return scenario
+
+
+def load_scenario(path: str | Path, params: ModelParams | None = None) -> Scenario:
+    """Read and validate a scenario file.
+
+    Parameters
+    ----------
+    path : path-like
+        The TOML file.
+    params : ModelParams, optional
+        Assumed model for the envelope checks; default the shipped Bonanza.
+
+    Raises
+    ------
+    ScenarioError
+        When the file is missing, not TOML, or invalid (one line naming file and key).
+    """
+    path = Path(path)
+    data = read_toml(path, ScenarioError, "scenario")
+    return parse_scenario(data, str(path), params)

@@ -1,0 +1,7 @@
+"""The plants (thesis ch. 6): what the controller flies, behind one ``Plant`` protocol.
+
+The JSBSim aircraft (``jsbsim_plant``, its property catalogue ``properties`` and its
+linearisation ``jsbsim_linearize``), the assumed model integrated as a plant
+(``model_plant``), the failures a plant applies (``faults``), Dryden turbulence
+(``turbulence``) and the true equilibrium the cost is scored against (``reference``).
+"""
