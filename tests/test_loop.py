@@ -50,6 +50,9 @@ class FakePlant:
     def apply_fault(self, kind, value=None):
         self.faults.append((round(self.t, 9), kind, value))
 
+    def failures_in_force(self):
+        return {kind: value for _, kind, value in self.faults}
+
     def state(self):
         return self._state_at(self.t)
 

@@ -77,7 +77,7 @@ def _after(kind, value, duration_s=5.0, elevator_delta_rad=0.0, fault_at_s=0.0):
 
 def test_thrust_fault_scales_thrust_and_decays_speed(params):
     plant = _after("thrust", 0.8, duration_s=0.0)
-    assert plant.params.thrust_scale == 0.8
+    assert plant.params.failures.thrust_scale == 0.8
     assert thrust_lbf(V0_FPS, H0_FT, 0.5, plant.params) == pytest.approx(0.8 * thrust_lbf(V0_FPS, H0_FT, 0.5, params))
     assert _after("thrust", 0.8).V_fps < V0_FPS - 0.5
 
@@ -85,7 +85,7 @@ def test_thrust_fault_scales_thrust_and_decays_speed(params):
 @pytest.mark.parametrize("kind, field", [("cm_alpha", "cm_alpha_scale"), ("cm_q", "cm_q_scale"),
                                          ("cdk", "cdk_scale"), ("elevator_effectiveness", "elevator_effectiveness")])
 def test_scale_faults_set_their_parameter(kind, field):
-    assert getattr(_after(kind, 1.1, duration_s=0.0).params, field) == 1.1
+    assert getattr(_after(kind, 1.1, duration_s=0.0).params.failures, field) == 1.1
 
 
 def test_elevator_effectiveness_halves_the_pitch_response():

@@ -109,12 +109,14 @@
   </propulsion>
 
   <flight_control name="FCS: bonanza">
-    <!-- Failure multipliers and the stall angle (fdm_bridge/faults.py); defaults = unfailed -->
+    <!-- Failure multipliers and the stall angle (controller/assumed/failures.py,
+         fdm_bridge/plants/faults.py); defaults = unfailed -->
     <property value="1.0"> fault/elevator-effectiveness </property>
     <property value="1.0"> fault/thrust-scale </property>
     <property value="1.0"> fault/cm-alpha-scale </property>
     <property value="1.0"> fault/cm-q-scale </property>
     <property value="1.0"> fault/cdk-scale </property>
+    <property value="1.0"> fault/cl-alpha-scale </property>
     <property value="14.0"> fault/alpha-stall-deg </property>  <!-- toml lift.alpha_stall_deg -->
     <property value="0.0"> fault/elevator-stuck </property>     <!-- 1: elevator held at fault/elevator-stuck-rad -->
     <property value="0.0"> fault/elevator-stuck-rad </property>
@@ -357,7 +359,11 @@
       <description> total lift coefficient (used by lift and by the induced drag) </description>
       <sum>
         <value> 0.28 </value>  <!-- toml lift.CL0 -->
-        <product> <value> 4.84 </value> <property> aero/function/stall-phi-rad </property> </product>  <!-- toml lift.CL_alpha_per_rad -->
+        <!-- CL_alpha phi(alpha), toml lift.CL_alpha_per_rad; fault/cl-alpha-scale (lift-curve-slope loss,
+             controller/assumed/model.py failed_terms) multiplies the slope of the whole static curve about
+             CL0: CL = CL0 + s CL_alpha phi(alpha), so at a given alpha the lift above CL0 falls by (1 - s)
+             and CLmax = CL0 + s CL_alpha (alpha_stall - w/2), the stall angle unchanged -->
+        <product> <value> 4.84 </value> <property> fault/cl-alpha-scale </property> <property> aero/function/stall-phi-rad </property> </product>
         <product> <value> 1.5 </value> <property> aero/alphadot-rad_sec </property> <property> aero/ci2vel </property> </product>  <!-- toml lift.CL_alphadot_per_rad -->
         <product> <value> 3.5 </value> <property> velocities/q-aero-rad_sec </property> <property> aero/ci2vel </property> </product>  <!-- toml lift.CL_q_per_rad -->
         <product> <value> 0.38 </value> <property> fault/elevator-effectiveness </property> <property> fcs/elevator-pos-rad </property> </product>  <!-- toml lift.CL_de_per_rad -->

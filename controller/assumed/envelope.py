@@ -31,7 +31,7 @@ def stall_speed_fps(h_ft, p: ModelParams):
 
 def min_thrust_speed_fps(h_ft, p: ModelParams):
     """Speed for minimum thrust (minimum drag), ``sqrt(2W/(rho S) sqrt(CDk/CD0))`` (eq 75)."""
-    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2) * np.sqrt(p.cdk_scale * p.CDk / p.CD0))
+    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2) * np.sqrt(p.failures.cdk_scale * p.CDk / p.CD0))
 
 
 def max_speed_textbook_fps(h_ft: float, p: ModelParams) -> float:
@@ -41,8 +41,8 @@ def max_speed_textbook_fps(h_ft: float, p: ModelParams) -> float:
     :func:`max_level_speed_fps`, which uses the full model.
     """
     rho = density_slugft3(h_ft)
-    pa = p.thrust_scale * p.prop_efficiency * power_available_ftlbfps(h_ft, 1.0, p)
-    roots = np.roots([0.5 * p.CD0 * rho * p.S_ft2, 0.0, 0.0, -pa, 2.0 * p.W_lbf**2 * p.cdk_scale * p.CDk / (rho * p.S_ft2)])
+    pa = p.failures.thrust_scale * p.prop_efficiency * power_available_ftlbfps(h_ft, 1.0, p)
+    roots = np.roots([0.5 * p.CD0 * rho * p.S_ft2, 0.0, 0.0, -pa, 2.0 * p.W_lbf**2 * p.failures.cdk_scale * p.CDk / (rho * p.S_ft2)])
     real = roots[np.abs(roots.imag) < 1e-9].real
     return float(real.max()) if real.size else float("nan")
 
@@ -77,7 +77,7 @@ def max_rate_of_climb_fps(h_ft: float, p: ModelParams) -> float:
     speeds = np.linspace(0.6 * min_thrust_speed_fps(h_ft, p), 1.6 * min_thrust_speed_fps(h_ft, p), 201)
     speeds = speeds[speeds > stall_speed_fps(h_ft, p)]
     qbar_S = 0.5 * rho * speeds**2 * p.S_ft2
-    drag = qbar_S * (p.CD0 + p.cdk_scale * p.CDk * (p.W_lbf / qbar_S) ** 2)
+    drag = qbar_S * (p.CD0 + p.failures.cdk_scale * p.CDk * (p.W_lbf / qbar_S) ** 2)
     roc = (thrust_lbf(speeds, h_ft, 1.0, p) - drag) * speeds / p.W_lbf
     return float(roc.max())
 

@@ -83,9 +83,30 @@ def _stall_shape_py(alpha, alpha_stall, w, r):
 _stall_shape = compiled(_stall_shape_py)  # the kernel's copy of the same source
 
 
+def failed_terms(p: ModelParams) -> dict[str, float]:
+    """The model's coefficients that failure multipliers act on, with the multipliers applied.
+
+    The one place where each multiplier of ``p.failures`` (``controller.assumed.failures``)
+    enters the model: the kernel, the static lift curve and the trim's first guess read
+    these. ``cl_alpha_scale`` multiplies the whole lift curve about ``CL0`` (its post-stall
+    branch too) and leaves the stall angle where it is, so CLmax falls with it (as icing
+    lowers the slope and CLmax); a lower stall angle is the separate ``alpha_stall`` fault.
+    """
+    m = p.failures
+    return {
+        "CL_alpha": m.cl_alpha_scale * p.CL_alpha,
+        "CL_de": m.elevator_effectiveness * p.CL_de,
+        "Cm_alpha": m.cm_alpha_scale * p.Cm_alpha,
+        "Cm_q": m.cm_q_scale * p.Cm_q,
+        "Cm_de": m.elevator_effectiveness * p.Cm_de,
+        "CDk": m.cdk_scale * p.CDk,
+        "thrust_scale": m.thrust_scale,
+    }
+
+
 def lift_static(alpha_rad, p: ModelParams):
     """Static lift coefficient ``CL0 + CL_alpha phi(alpha)`` (no rate or elevator terms)."""
-    return p.CL0 + p.CL_alpha * stall_shape_rad(alpha_rad, p)
+    return p.CL0 + failed_terms(p)["CL_alpha"] * stall_shape_rad(alpha_rad, p)
 
 
 def cl_max(p: ModelParams) -> float:
@@ -116,7 +137,7 @@ def thrust_lbf(V_fps, h_ft, throttle_norm, p: ModelParams):
 
 def thrust_from_power(V_fps, eta_p_ftlbfps, p: ModelParams):
     """:func:`thrust_lbf` for a given thrust power ``eta P`` (ft lbf/s)."""
-    return p.thrust_scale * eta_p_ftlbfps * _thrust_per_power_py(V_fps, _thrust_speed_fps(p))
+    return p.failures.thrust_scale * eta_p_ftlbfps * _thrust_per_power_py(V_fps, _thrust_speed_fps(p))
 
 
 def _thrust_per_power_py(V_fps, v0_fps):
@@ -193,14 +214,15 @@ def _as_vector(v) -> np.ndarray:
 
 
 #: Fields of :class:`ModelParams` in the order :func:`packed_params` lays them out for the
-#: compiled kernel, then the derived thrust speed ``V0`` (:func:`thrust_lbf`) and mass.
+#: compiled kernel (those of :func:`failed_terms` with their failures applied), then the
+#: derived thrust speed ``V0`` (:func:`thrust_lbf`) and mass.
 _PACKED = (
     "CL0", "CL_alpha", "CL_q", "CL_alphadot", "CL_de", "Cm0", "Cm_alpha", "Cm_q", "Cm_alphadot", "Cm_de",
     "CD0", "CDk", "c_ft", "Iyy_slugft2", "W_lbf", "g_fps2", "alpha_stall_rad", "stall_rounding_rad",
-    "post_stall_slope_ratio", "elevator_effectiveness", "thrust_scale", "cm_alpha_scale", "cm_q_scale", "cdk_scale",
+    "post_stall_slope_ratio", "thrust_scale",
 )
 (_CL0, _CLA, _CLQ, _CLAD, _CLDE, _CM0, _CMA, _CMQ, _CMAD, _CMDE, _CD0, _CDK, _C, _IYY, _W, _G, _ASTALL, _WSTALL,
- _RSTALL, _EE, _TS, _CMAS, _CMQS, _CDKS) = range(len(_PACKED))
+ _RSTALL, _TS) = range(len(_PACKED))
 _V0, _MASS = len(_PACKED), len(_PACKED) + 1
 _NO_JACOBIAN = np.empty((0, N_STATE + N_CONTROL))
 
@@ -208,7 +230,9 @@ _NO_JACOBIAN = np.empty((0, N_STATE + N_CONTROL))
 @lru_cache(maxsize=256)
 def packed_params(p: ModelParams) -> np.ndarray:
     """The parameters :func:`model_kernel` reads, as one float vector (cached per model)."""
-    values = [getattr(p, name) for name in _PACKED] + [_thrust_speed_fps(p), p.mass_slug]
+    failed = failed_terms(p)
+    values = [failed[name] if name in failed else getattr(p, name) for name in _PACKED]
+    values += [_thrust_speed_fps(p), p.mass_slug]
     packed = np.array(values, dtype=np.float64)
     packed.setflags(write=False)
     return packed
@@ -228,10 +252,10 @@ def model_kernel(x, u, pv, half_rho_S, eta_p_full, out, jac):
     V, gamma, q, theta = x[IV], x[IGAMMA], x[IQ], x[ITHETA]
     throttle, de = u[ITHROTTLE], u[IELEVATOR]
     alpha = theta - gamma
-    m, W, ee = pv[_MASS], pv[_W], pv[_EE]
-    CL_alpha, CL_q, CL_ad, CL_de = pv[_CLA], pv[_CLQ], pv[_CLAD], ee * pv[_CLDE]
-    Cm_alpha, Cm_q, Cm_ad, Cm_de = pv[_CMAS] * pv[_CMA], pv[_CMQS] * pv[_CMQ], pv[_CMAD], ee * pv[_CMDE]
-    k_drag = pv[_CDKS] * pv[_CDK]
+    m, W = pv[_MASS], pv[_W]
+    CL_alpha, CL_q, CL_ad, CL_de = pv[_CLA], pv[_CLQ], pv[_CLAD], pv[_CLDE]
+    Cm_alpha, Cm_q, Cm_ad, Cm_de = pv[_CMA], pv[_CMQ], pv[_CMAD], pv[_CMDE]
+    k_drag = pv[_CDK]
     sin_a, cos_a, sin_g, cos_g = math.sin(alpha), math.cos(alpha), math.sin(gamma), math.cos(gamma)
     qbar_S = half_rho_S * V * V
     c_2v = pv[_C] / (2.0 * V)

@@ -12,6 +12,7 @@ import tomllib
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from controller.assumed.failures import MULTIPLIERS, FailureMultipliers
 from controller.errors import ParameterError
 
 # (section, key in file, field name, converter to internal units)
@@ -62,8 +63,9 @@ class ModelParams:
     """Parameters of the 3-DOF assumed model in internal units (ft, s, slug, lbf, rad).
 
     Aerodynamic derivatives are per radian, rates non-dimensional with ``c / (2 V)``
-    (eqs 147-149). The ``*_scale`` fields are the failure multipliers of the fault catalogue
-    (interfaces.md), 1 for the unfailed aircraft.
+    (eqs 147-149). ``failures`` holds the failure multipliers of the fault catalogue
+    (``controller.assumed.failures``), 1 for the unfailed aircraft; ``alpha_stall_rad`` is the
+    stall angle in force (a fault may move it).
     """
 
     S_ft2: float
@@ -96,34 +98,29 @@ class ModelParams:
     elevator_max_rad: float
     elevator_rate_radps: float
     g_fps2: float
-    elevator_effectiveness: float = 1.0
-    thrust_scale: float = 1.0
-    cm_alpha_scale: float = 1.0
-    cm_q_scale: float = 1.0
-    cdk_scale: float = 1.0
+    failures: FailureMultipliers = FailureMultipliers()
 
     @property
     def mass_slug(self) -> float:
         """Mass, W / g."""
         return self.W_lbf / self.g_fps2
 
-    def with_faults(self, **scales: float) -> "ModelParams":
+    def with_faults(self, **changes: float) -> "ModelParams":
         """Return a copy with failure multipliers or a stall angle set.
 
-        Accepted keywords: ``elevator_effectiveness``, ``thrust_scale``, ``cm_alpha_scale``,
-        ``cm_q_scale``, ``cdk_scale`` (each >= 0) and ``alpha_stall_rad`` (> 0).
+        Accepted keywords: the fields of ``FailureMultipliers`` (each >= 0) and
+        ``alpha_stall_rad`` (> 0).
         """
-        allowed = {
-            "elevator_effectiveness", "thrust_scale", "cm_alpha_scale", "cm_q_scale",
-            "cdk_scale", "alpha_stall_rad",
-        }
-        unknown = set(scales) - allowed
+        allowed = {*MULTIPLIERS, "alpha_stall_rad"}
+        unknown = set(changes) - allowed
         if unknown:
             raise ParameterError(f"unknown fault parameter(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
-        for name, value in scales.items():
+        for name, value in changes.items():
             if not math.isfinite(value) or value < 0 or (name == "alpha_stall_rad" and value == 0):
                 raise ParameterError(f"fault parameter {name} = {value} must be finite and >= 0")
-        return replace(self, **scales)
+        multipliers = {k: v for k, v in changes.items() if k in MULTIPLIERS}
+        stall = {k: v for k, v in changes.items() if k not in MULTIPLIERS}
+        return replace(self, failures=replace(self.failures, **multipliers), **stall)
 
 
 def aircraft_root() -> Path:

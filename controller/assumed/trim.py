@@ -13,7 +13,7 @@ import numpy as np
 from scipy.optimize import root
 
 from controller.assumed.atmosphere import density_slugft3
-from controller.assumed.model import cl_max, derivatives, power_available_ftlbfps
+from controller.assumed.model import cl_max, derivatives, failed_terms, power_available_ftlbfps
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 from controller.errors import TrimError
@@ -71,10 +71,11 @@ def _unpack(z, V_fps, gamma_rad):
 def _initial_guess(V_fps, h_ft, gamma_rad, p: ModelParams):
     qbar_S = 0.5 * density_slugft3(h_ft) * V_fps**2 * p.S_ft2
     cl = p.W_lbf * np.cos(gamma_rad) / qbar_S
-    alpha = (cl - p.CL0) / p.CL_alpha
-    de = -(p.Cm0 + p.cm_alpha_scale * p.Cm_alpha * alpha) / (p.elevator_effectiveness * p.Cm_de or 1.0)
-    required = (qbar_S * (p.CD0 + p.cdk_scale * p.CDk * cl**2) + p.W_lbf * np.sin(gamma_rad)) * V_fps
-    available = p.thrust_scale * p.prop_efficiency * power_available_ftlbfps(h_ft, 1.0, p)
+    failed = failed_terms(p)
+    alpha = (cl - p.CL0) / failed["CL_alpha"]
+    de = -(p.Cm0 + failed["Cm_alpha"] * alpha) / (failed["Cm_de"] or 1.0)
+    required = (qbar_S * (p.CD0 + failed["CDk"] * cl**2) + p.W_lbf * np.sin(gamma_rad)) * V_fps
+    available = failed["thrust_scale"] * p.prop_efficiency * power_available_ftlbfps(h_ft, 1.0, p)
     return np.array([alpha, required / max(available, 1e-9), de])
 
 

@@ -1,8 +1,8 @@
 """Online identification of the assumed model's failure parameters (for ``adaptive-id``).
 
-Choice: estimate the assumed model's own parameters, the five multipliers of the fault
-catalogue ``theta = [elevator_effectiveness, thrust_scale, cm_alpha_scale, cm_q_scale,
-cdk_scale]`` (1 when unfailed), rather than an incremental model by recursive least
+Choice: estimate the assumed model's own parameters, the multipliers of the fault catalogue
+that it marks identifiable (``controller.assumed.failures``), ``theta = [elevator_effectiveness,
+thrust_scale, cm_alpha_scale, cm_q_scale, cdk_scale]`` (1 when unfailed), rather than an incremental model by recursive least
 squares (Zhou, van Kampen and Chu 2018). Reasons: five physically meaningful numbers
 instead of 24 matrix entries, so a few seconds of ordinary flight determine them; a model
 that stays a flight-mechanics model, whose trim at the command (the set point) and whose
@@ -38,15 +38,17 @@ identification fail in practice, and what is done about it:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
+from controller.assumed.failures import FAILURES
 from controller.assumed.model import derivatives_at, flight_factors
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, IV
 
-ID_PARAMETERS = ("elevator_effectiveness", "thrust_scale", "cm_alpha_scale", "cm_q_scale", "cdk_scale")
+#: The multipliers estimated: those the fault catalogue marks identifiable, in its order.
+ID_PARAMETERS = tuple(f.model_parameter for f in FAILURES.values() if f.identifiable)
 _ROWS = [IV, IGAMMA, IQ]
 
 
@@ -91,7 +93,7 @@ class ParameterEstimator:
         self.dt_s = dt_s
         self.config = config
         n = len(ID_PARAMETERS)
-        self.theta = np.array([getattr(nominal, name) for name in ID_PARAMETERS], dtype=float)
+        self.theta = np.array([getattr(nominal.failures, name) for name in ID_PARAMETERS], dtype=float)
         self.theta_nominal = self.theta.copy()
         self.P = np.eye(n) * config.prior_std**2
         self._noise = np.asarray(config.noise, float)
@@ -100,7 +102,7 @@ class ParameterEstimator:
 
     def params(self) -> ModelParams:
         """The assumed model with the current estimate."""
-        return replace(self.nominal, **dict(zip(ID_PARAMETERS, map(float, self.theta))))
+        return self.nominal.with_faults(**dict(zip(ID_PARAMETERS, map(float, self.theta))))
 
     def _predict(self, p: ModelParams, x, u, h_ft):
         f = flight_factors(h_ft, p)
@@ -121,7 +123,7 @@ class ParameterEstimator:
         H = np.empty((len(_ROWS), len(ID_PARAMETERS)))
         for j, name in enumerate(ID_PARAMETERS):
             delta = 1e-4
-            shifted = replace(p, **{name: float(self.theta[j] + delta)})
+            shifted = p.with_faults(**{name: float(self.theta[j] + delta)})
             H[:, j] = (derivatives_at(x_prev, u_prev, shifted, f)[_ROWS] - base) * self.dt_s / delta
         H = H / self._noise[:, None]
         # the pseudo-measurements of the nominal values (module docstring)

@@ -1,43 +1,57 @@
-"""The scenario's failures in time order: applied to the plant when due, values in force logged."""
+"""The scenario's failures in time order: applied to the plant when due, values in force logged.
+
+The schedule keeps no copy of what is in force: it asks the plant
+(``Plant.failures_in_force``) and derives the assumed model in force from the catalogue
+(``controller.assumed.failures.apply_failures``), which is where the stall angle in force lives.
+"""
 
 from __future__ import annotations
 
-import math
-
+from controller.assumed.failures import FAILURES, apply_failures
 from controller.assumed.params import ModelParams
 from fdm_bridge.flight.commands import TIME_TOLERANCE_S
 from fdm_bridge.flight.scenario import Fault
-from fdm_bridge.plants.faults import FAULTS
 
 
 def fault_column(f: Fault) -> str:
     """The log column of a fault's value in force: ``fault_<kind>_<scale|deg>``."""
-    return f"fault_{f.kind}_{FAULTS[f.kind].parameter}"
+    return f"fault_{f.kind}_{FAILURES[f.kind].unit}"
 
 
 class FaultSchedule:
-    """The scenario's faults in time order; applies those due and tracks the values in force."""
+    """The scenario's faults in time order; applies those due.
+
+    Attributes
+    ----------
+    params : ModelParams
+        The assumed model with the failures in force on the plant (the stall angle and stall
+        speed in force).
+    columns : dict
+        Log column -> failure kind, for the scenario's kinds.
+    """
 
     def __init__(self, faults, params: ModelParams):
         self.pending = sorted(faults, key=lambda f: f.t_s)
-        self.alpha_stall_rad = params.alpha_stall_rad
+        self.clean = params
         self.params = params
-        self.in_force = {}  # column -> value in force: 1 (scale), the clean stall angle, NaN (not stuck)
-        for f in faults:
-            if f.kind == "alpha_stall":
-                self.in_force[fault_column(f)] = math.degrees(params.alpha_stall_rad)
-            else:
-                self.in_force[fault_column(f)] = 1.0 if FAULTS[f.kind].parameter == "scale" else math.nan
+        self.columns = {fault_column(f): FAILURES[f.kind] for f in faults}
+
+    @property
+    def alpha_stall_rad(self) -> float:
+        """The stall angle in force (rad)."""
+        return self.params.alpha_stall_rad
 
     def apply_due(self, plant, t_s: float) -> None:
         """Apply the faults due by ``t_s`` to ``plant`` (a ``LoggedPlant``)."""
+        applied = False
         while self.pending and self.pending[0].t_s <= t_s + TIME_TOLERANCE_S:
             f = self.pending.pop(0)
-            if f.kind == "elevator_stuck" and f.value is None:
-                self.in_force[fault_column(f)] = math.degrees(plant.elevator_rad)
-            else:
-                self.in_force[fault_column(f)] = f.value
             plant.apply_fault(f.kind, f.value)
-            if f.kind == "alpha_stall":
-                self.alpha_stall_rad = math.radians(f.value)
-                self.params = self.params.with_faults(alpha_stall_rad=self.alpha_stall_rad)
+            applied = True
+        if applied:
+            self.params = apply_failures(self.clean, plant.failures_in_force())
+
+    def values_in_force(self, plant) -> list[float]:
+        """The value in force of each of :attr:`columns` (the clean value before its onset)."""
+        in_force = plant.failures_in_force()
+        return [in_force.get(fk.kind, fk.clean_value(self.clean)) for fk in self.columns.values()]

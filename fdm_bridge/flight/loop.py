@@ -23,6 +23,7 @@ import numpy as np
 import pandas as pd
 
 from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
+from controller.assumed.failures import FAILURES
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, OUTPUT_STATE_INDEX
 from controller.design.phase import Design, design_at
@@ -34,7 +35,6 @@ from fdm_bridge.flight import limits
 from fdm_bridge.flight.commands import TIME_TOLERANCE_S
 from fdm_bridge.flight.failure_schedule import FaultSchedule
 from fdm_bridge.flight.scenario import PLANT_KINDS, Scenario
-from fdm_bridge.plants.faults import fault_kind
 from fdm_bridge.plants.plant import CONTROL_DT_S, Plant
 from fdm_bridge.plants.reference import PlantEquilibrium
 
@@ -144,7 +144,7 @@ def fly(scenario: Scenario, law: ControlLaw, plant: LoggedPlant, meter: CostMete
     """
     reference = scenario.reference()
     faults = FaultSchedule(scenario.fault, params)
-    fault_columns = list(faults.in_force)
+    fault_columns = list(faults.columns)
     alpha_watch, speed_watch = _StallWatch(), _StallWatch()
     V_over = limits.OVERSPEED_FACTOR * max_level_speed_fps(scenario.initial.h_ft, params)
     law.reset()
@@ -176,7 +176,7 @@ def fly(scenario: Scenario, law: ControlLaw, plant: LoggedPlant, meter: CostMete
                     math.degrees(alpha), h, u[ITHROTTLE], math.degrees(u[IELEVATOR]), yc[0],
                     math.degrees(yc[1]), J, math.degrees(plant.elevator_rad),
                     xi[OUTPUT_STATE_INDEX.index(IV)], math.degrees(xi[OUTPUT_STATE_INDEX.index(IGAMMA)]),
-                    math.degrees(faults.alpha_stall_rad), *(faults.in_force[c] for c in fault_columns),
+                    math.degrees(faults.alpha_stall_rad), *faults.values_in_force(plant),
                     *(diag.get(c, math.nan) for c in diag_columns),
                 ])
                 reason = _stop_reason(x, h, alpha, t, faults, alpha_watch, speed_watch, V_over)
@@ -209,17 +209,10 @@ def make_plant(kind: str) -> LoggedPlant:
 
 
 def known_failures(scenario: Scenario) -> list[KnownFailure]:
-    """The scenario's failures as model-parameter changes (what the oracle is told).
-
-    A stuck elevator has no model parameter: the oracle is not told of it.
-    """
-    out = []
-    for f in scenario.fault:
-        fk = fault_kind(f.kind)
-        if fk.model_parameter is not None:
-            value = math.radians(f.value) if fk.parameter == "deg" else float(f.value)
-            out.append(KnownFailure(f.t_s, {fk.model_parameter: value}))
-    return out
+    """The scenario's failures as model-parameter changes, those the catalogue says the
+    oracle is told (``FailureKind.told_to_oracle``; not a stuck elevator)."""
+    return [KnownFailure(f.t_s, fk.model_changes(f.value))
+            for f in scenario.fault if (fk := FAILURES[f.kind]).told_to_oracle]
 
 
 def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Design,

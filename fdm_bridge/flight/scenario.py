@@ -1,7 +1,7 @@
 """Scenario files (interfaces.md, "Scenario file"): TOML, validated, unknown keys rejected.
 
 A scenario is an initial trimmed condition, any number of commands (``fdm_bridge.flight.commands``)
-and any number of failures (``fdm_bridge.plants.faults``), each at its own time. Every error is a
+and any number of failures (``controller.assumed.failures``), each at its own time. Every error is a
 :class:`ScenarioError` whose message is one line naming the file, the key (``fault[1].scale``)
 and what is allowed.
 
@@ -14,8 +14,9 @@ Rules beyond the types (decisions written down here):
   model at the initial altitude (``controller.assumed.envelope``), and so does the initial speed;
 * the commanded flight-path angle stays within the loop's envelope limit
   (``fdm_bridge.flight.limits.GAMMA_LIMIT_DEG``);
-* fault values obey the catalogue (``scale >= 0``, ``alpha_stall`` needs ``deg > 0``,
-  ``elevator_stuck`` takes ``deg`` or nothing); each fault carries only its kind's key;
+* fault values obey the catalogue (``FailureKind.value_error``: ``scale >= 0``, ``cl_alpha``
+  needs ``0 < scale <= 2``, ``alpha_stall`` needs ``deg > 0``, ``elevator_stuck`` takes ``deg``
+  within the elevator travel or nothing); each fault carries only its kind's key;
 * ``[plant] turbulence`` is ``none``, ``light``, ``moderate`` or ``severe``
   (MIL-F-8785C, ``fdm_bridge.plants.turbulence``) and ``[plant] seed`` (an integer >= 0, default
   0) seeds it: the same seed flies the same gusts.
@@ -31,6 +32,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
+from controller.assumed.failures import FAILURES
 from controller.assumed.params import ModelParams, load_params
 from controller.errors import ParameterError
 from controller.laws.registry import LAW_NAMES
@@ -38,7 +40,6 @@ from controller.online.dhp import DHPConfig
 from fdm_bridge.flight.commands import CHANNELS, SHAPES, ReferenceGenerator
 from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
 from fdm_bridge.flight.tomlio import read_toml
-from fdm_bridge.plants.faults import FAULTS
 from fdm_bridge.plants.plant import CONTROL_DT_S
 from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
 
@@ -140,12 +141,12 @@ class Fault(_Strict):
     @field_validator("kind")
     @classmethod
     def _known_fault(cls, v: str) -> str:
-        return _one_of(v, FAULTS, "fault kind")
+        return _one_of(v, FAILURES, "fault kind")
 
     @property
     def value(self) -> float | None:
         """The fault's value in the catalogue's unit (scale, or deg)."""
-        return self.scale if FAULTS[self.kind].parameter == "scale" else self.deg
+        return self.scale if FAILURES[self.kind].unit == "scale" else self.deg
 
 
 class Scenario(_Strict):
@@ -226,21 +227,13 @@ def _semantic_errors(s: Scenario, params: ModelParams):
                 yield f"command[{i}].{key}", f"not used by shape '{c.shape}'; " + (
                     f"allowed: {needs}" if needs else "a step takes t_s and delta only")
     for i, f in enumerate(s.fault):
-        parameter = FAULTS[f.kind].parameter
-        other = "deg" if parameter == "scale" else "scale"
+        fk = FAILURES[f.kind]
+        other = "deg" if fk.unit == "scale" else "scale"
         if getattr(f, other) is not None:
-            yield f"fault[{i}].{other}", f"fault '{f.kind}' takes '{parameter}', not '{other}'"
-        value = f.value
-        if value is None and f.kind != "elevator_stuck":
-            yield f"fault[{i}].{parameter}", f"required for fault '{f.kind}'"
-        elif parameter == "scale" and value < 0:
-            yield f"fault[{i}].scale", f"must be >= 0 (a multiplier of the unfailed value), got {value}"
-        elif f.kind == "alpha_stall" and value <= 0:
-            yield f"fault[{i}].deg", f"must be > 0 deg, got {value}"
-        elif f.kind == "elevator_stuck" and value is not None and not (
-            math.degrees(params.elevator_min_rad) <= value <= math.degrees(params.elevator_max_rad)):
-            yield f"fault[{i}].deg", (f"must be within the elevator travel {math.degrees(params.elevator_min_rad):g}"
-                                      f"..{math.degrees(params.elevator_max_rad):g} deg, got {value}")
+            yield f"fault[{i}].{other}", f"fault '{f.kind}' takes '{fk.unit}', not '{other}'"
+        message = fk.value_error(f.value, params)
+        if message is not None:
+            yield f"fault[{i}].{fk.unit}", message
     yield from _envelope_errors(s, params)
 
 

@@ -44,12 +44,13 @@ from pathlib import Path
 
 import jsbsim
 
+from controller.assumed.failures import apply_failures
 from controller.assumed.params import ModelParams, aircraft_dir, load_params
 from controller.assumed.vectors import State
 from controller.errors import ParameterError
-from fdm_bridge.errors import AircraftNotFoundError, FaultError, PlantError, PlantTrimError, UnknownPropertyError
+from fdm_bridge.errors import AircraftNotFoundError, PlantError, PlantTrimError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.faults import validate
+from fdm_bridge.plants.faults import jsbsim_writes, validate, value_in_force
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
 from fdm_bridge.plants.turbulence import LEVELS, turbulence_setting
 
@@ -119,6 +120,7 @@ class JSBSimPlant:
         self.params: ModelParams = load_params(aircraft=aircraft)
         self._pitch_limits_deg = _propeller_pitch_limits_deg(self._folder, aircraft)
         self._faults: dict[str, float] = {}  # property -> value, re-applied on every trim
+        self._in_force: dict[str, float] = {}  # kind -> value (failures_in_force)
         self._turbulence: tuple[str, int] | None = None  # (level, seed), switched on after every trim
         self._fdm = None
         self._nodes: dict[str, object] = {}
@@ -205,7 +207,7 @@ class JSBSimPlant:
             if not self._fdm.run_ic():
                 raise PlantError(f"{where}: JSBSim run_ic failed")
             self._set(jp.FUEL_FREEZE, 1.0)
-            self._set(jp.ALPHA_MAX, math.radians(self._get(jp.FAULT_ALPHA_STALL)))
+            self._set(jp.ALPHA_MAX, self._alpha_stall_rad())
             self._set(jp.CONSTANT_SPEED, 0.0)
             self._set(jp.BLADE_ANGLE, blade_deg)
             self._set(jp.SET_RUNNING, -1.0)
@@ -228,7 +230,7 @@ class JSBSimPlant:
             self._set(jp.TURB_SEVERITY, level.exceedance_index)
         info = TrimInfo(self.V_fps, self.h_ft, self.gamma_rad, self.alpha_rad, self.theta_rad,
                         self._get(jp.THROTTLE_CMD), elevator_rad)
-        if info.alpha_rad > math.radians(self._get(jp.FAULT_ALPHA_STALL)) + 1e-6:
+        if info.alpha_rad > self._alpha_stall_rad() + 1e-6:
             raise PlantTrimError(f"{where}: needs alpha {math.degrees(info.alpha_rad):.1f} deg, past the stall")
         self._trimmed = True
         return info
@@ -322,22 +324,22 @@ class JSBSimPlant:
         ``value`` is the scale, or an angle in deg for ``alpha_stall`` and ``elevator_stuck``
         (``None``: stuck at the current deflection). Faults persist across re-trims.
         """
-        fk = validate(kind, value)
-        if fk.kind == "elevator_stuck":
-            if value is None:
-                if not self._trimmed:
-                    raise PlantError("elevator_stuck at its current deflection needs a trimmed plant")
-                stuck_rad = self._get(jp.ELEVATOR_POS)
-            else:
-                stuck_rad = math.radians(value)
-                if not self.params.elevator_min_rad <= stuck_rad <= self.params.elevator_max_rad:
-                    raise FaultError(f"fault 'elevator_stuck': {value} deg is beyond the elevator travel")
-            updates = {jp.FAULT_ELEVATOR_STUCK_RAD.name: stuck_rad, jp.FAULT_ELEVATOR_STUCK.name: 1.0}
-        else:
-            updates = {fk.jsbsim_property.name: float(value)}
-        for name, v in updates.items():
-            self.set_property(name, v)
-            self._faults[name] = v
+        fk = validate(kind, value, self.params)
+        if fk.kind == "elevator_stuck" and value is None and not self._trimmed:
+            raise PlantError("elevator_stuck at its current deflection needs a trimmed plant")
+        elevator_rad = self._get(jp.ELEVATOR_POS)
+        for prop, v in jsbsim_writes(fk, value, elevator_rad).items():
+            self.set_property(prop.name, v)
+            self._faults[prop.name] = v
+        self._in_force[kind] = value_in_force(fk, value, elevator_rad)
+
+    def failures_in_force(self) -> dict[str, float]:
+        """``{kind: value}`` of the failures applied so far (the last value of each kind)."""
+        return dict(self._in_force)
+
+    def _alpha_stall_rad(self) -> float:
+        """The stall angle in force (the assumed model's, moved by an ``alpha_stall`` fault)."""
+        return apply_failures(self.params, self._in_force).alpha_stall_rad
 
     # --- state ------------------------------------------------------------------------------
     @property

@@ -4,7 +4,7 @@ Same interface as ``JSBSimPlant``. The controls are conditioned like the JSBSim 
 throttle clipped to 0..1, elevator command clipped to its travel and reached at the
 actuator's rate limit (the ramp is resolved inside the RK4 step). Altitude is integrated
 with the state (``dh/dt = V sin gamma``). Failures change the parameters through
-``ModelParams.with_faults``.
+``ModelParams.with_faults`` (``FailureKind.model_changes``); a stuck elevator is held here.
 
 Turbulence (:meth:`ModelPlant.set_turbulence`, ``fdm_bridge.plants.turbulence``): Dryden gusts
 ``u_g`` (horizontal, positive with the motion) and ``w_g`` (positive down), held over each
@@ -27,8 +27,8 @@ from controller.assumed.model import altitude_rate_fps, derivatives
 from controller.assumed.params import ModelParams, load_params
 from controller.assumed.trim import trim as trim_model
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE, State
-from fdm_bridge.errors import FaultError, PlantError
-from fdm_bridge.plants.faults import validate
+from fdm_bridge.errors import PlantError
+from fdm_bridge.plants.faults import stuck_elevator_rad, validate, value_in_force
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo
 from fdm_bridge.plants.turbulence import LEVELS, DrydenGusts, turbulence_setting
 
@@ -54,6 +54,7 @@ class ModelPlant:
         self._y = None  # [V, gamma, q, theta, h]
         self._elevator_rad = 0.0
         self._stuck_rad: float | None = None
+        self._in_force: dict[str, float] = {}  # kind -> value (failures_in_force)
         self._time_s = 0.0
         self._turbulence: tuple[str, int] | None = None
         self._gusts: DrydenGusts | None = None
@@ -154,17 +155,20 @@ class ModelPlant:
         """Apply a failure of the fault catalogue from the next step on.
 
         ``value``: the scale, or an angle in deg for ``alpha_stall`` and ``elevator_stuck``
-        (``None``: stuck at the current deflection).
+        (``None``: stuck at the current deflection). A failure with a model parameter sets
+        it; the stuck elevator, which has none, is held by the plant.
         """
-        fk = validate(kind, value)
-        if fk.kind == "elevator_stuck":
-            stuck = self._elevator_rad if value is None else math.radians(value)
-            if not self.params.elevator_min_rad <= stuck <= self.params.elevator_max_rad:
-                raise FaultError(f"fault 'elevator_stuck': {value} deg is beyond the elevator travel")
-            self._stuck_rad = stuck
-            return
-        model_value = math.radians(value) if fk.parameter == "deg" else float(value)
-        self.params = self.params.with_faults(**{fk.model_parameter: model_value})
+        fk = validate(kind, value, self.params)
+        changes = fk.model_changes(value)
+        if changes:
+            self.params = self.params.with_faults(**changes)
+        else:
+            self._stuck_rad = stuck_elevator_rad(value, self._elevator_rad)
+        self._in_force[kind] = value_in_force(fk, value, self._elevator_rad)
+
+    def failures_in_force(self) -> dict[str, float]:
+        """``{kind: value}`` of the failures applied so far (the last value of each kind)."""
+        return dict(self._in_force)
 
     @property
     def V_fps(self) -> float:

@@ -63,6 +63,11 @@ class Plant(Protocol):
         """Apply a failure of the fault catalogue from now on (``fdm_bridge.plants.faults``)."""
         ...
 
+    def failures_in_force(self) -> dict[str, float]:
+        """``{kind: value}`` of the failures applied so far, in the catalogue's units (a stuck
+        elevator: its deflection in deg)."""
+        ...
+
     @property
     def V_fps(self) -> float: ...
 

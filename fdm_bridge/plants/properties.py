@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from controller.assumed.failures import FAILURES, MULTIPLIERS
+
 
 @dataclass(frozen=True)
 class JSBSimProperty:
@@ -102,15 +104,17 @@ TURB_NORTH = JSBSimProperty("atmosphere/turb-north-fps", "ft/s", "turbulence vel
 TURB_DOWN = JSBSimProperty("atmosphere/turb-down-fps", "ft/s", "turbulence velocity downward")
 
 # --- failures (bonanza.xml; fdm_bridge/plants/faults.py) -------------------------------------------
-FAULT_ELEVATOR_EFFECTIVENESS = JSBSimProperty("fault/elevator-effectiveness", "1", "multiplies CL_de and Cm_de", True)
-FAULT_THRUST_SCALE = JSBSimProperty("fault/thrust-scale", "1", "multiplies the propeller thrust", True)
-FAULT_CM_ALPHA_SCALE = JSBSimProperty("fault/cm-alpha-scale", "1", "multiplies Cm_alpha", True)
-FAULT_CM_Q_SCALE = JSBSimProperty("fault/cm-q-scale", "1", "multiplies Cm_q", True)
-FAULT_CDK_SCALE = JSBSimProperty("fault/cdk-scale", "1", "multiplies the induced-drag factor CDk", True)
+#: One property per failure multiplier of ``controller.assumed.failures``, named after its
+#: field (``cl_alpha_scale`` -> ``fault/cl-alpha-scale``), multiplying the same term in bonanza.xml.
+FAULT_MULTIPLIERS: dict[str, JSBSimProperty] = {
+    f.model_parameter: JSBSimProperty(f"fault/{f.model_parameter.replace('_', '-')}", "1", f.meaning, True)
+    for f in FAILURES.values() if f.model_parameter in MULTIPLIERS
+}
+FAULT_THRUST_SCALE = FAULT_MULTIPLIERS["thrust_scale"]
 FAULT_ALPHA_STALL = JSBSimProperty("fault/alpha-stall-deg", "deg", "angle of attack of the lift peak", True)
 FAULT_ELEVATOR_STUCK = JSBSimProperty("fault/elevator-stuck", "1", "1: elevator held at fault/elevator-stuck-rad", True)
 FAULT_ELEVATOR_STUCK_RAD = JSBSimProperty("fault/elevator-stuck-rad", "rad", "deflection of a stuck elevator", True)
 
 CATALOGUE: dict[str, JSBSimProperty] = {
-    p.name: p for p in globals().copy().values() if isinstance(p, JSBSimProperty)
+    p.name: p for p in [*globals().copy().values(), *FAULT_MULTIPLIERS.values()] if isinstance(p, JSBSimProperty)
 }
