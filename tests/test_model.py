@@ -116,7 +116,7 @@ def test_analytic_jacobian_equals_differences(params, seed):
         p = params.with_faults(
             elevator_effectiveness=rng.uniform(0.5, 1.2), thrust_scale=rng.uniform(0.5, 1.2),
             cm_alpha_scale=rng.uniform(0.5, 1.5), cm_q_scale=rng.uniform(0.5, 1.5), cdk_scale=rng.uniform(0.5, 1.5),
-            alpha_stall_rad=np.radians(rng.uniform(9.0, 16.0)),
+            cl_alpha_scale=rng.uniform(0.5, 1.2), alpha_stall_rad=np.radians(rng.uniform(9.0, 16.0)),
         )
         factors = flight_factors(rng.uniform(0.0, 15000.0), p)
         gamma = rng.uniform(-0.2, 0.2)
