@@ -97,7 +97,7 @@ def _sink_after_onset(plant_factory, duration_s=8.0):
         plant = plant_factory()
         info = plant.trim(V0_FPS, H0_FT)
         log = []
-        for k in range(int(round(duration_s / plant.dt_s))):
+        for k in range(round(duration_s / plant.dt_s)):
             if failed and k * plant.dt_s >= ONSET_S - 1e-9 and "cl_alpha" not in plant.failures_in_force():
                 plant.apply_fault("cl_alpha", 0.8)
             log.append((k * plant.dt_s, plant.gamma_rad, plant.h_ft))

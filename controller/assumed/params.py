@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from controller.assumed.failures import MULTIPLIERS, FailureMultipliers
@@ -98,7 +98,7 @@ class ModelParams:
     elevator_max_rad: float
     elevator_rate_radps: float
     g_fps2: float
-    failures: FailureMultipliers = FailureMultipliers()
+    failures: FailureMultipliers = field(default_factory=FailureMultipliers)
 
     @property
     def mass_slug(self) -> float:
