@@ -1,0 +1,57 @@
+"""The scenario's failures in time order: applied to the plant when due, values in force logged.
+
+The schedule keeps no copy of what is in force: it asks the plant
+(``Plant.failures_in_force``) and derives the assumed model in force from the catalogue
+(``controller.assumed.failures.apply_failures``), which is where the stall angle in force lives.
+"""
+
+from __future__ import annotations
+
+from controller.assumed.failures import FAILURES, apply_failures
+from controller.assumed.params import ModelParams
+from fdm_bridge.flight.commands import TIME_TOLERANCE_S
+from fdm_bridge.flight.scenario import Fault
+
+
+def fault_column(f: Fault) -> str:
+    """The log column of a fault's value in force: ``fault_<kind>_<scale|deg>``."""
+    return f"fault_{f.kind}_{FAILURES[f.kind].unit}"
+
+
+class FaultSchedule:
+    """The scenario's faults in time order; applies those due.
+
+    Attributes
+    ----------
+    params : ModelParams
+        The assumed model with the failures in force on the plant (the stall angle and stall
+        speed in force).
+    columns : dict
+        Log column -> failure kind, for the scenario's kinds.
+    """
+
+    def __init__(self, faults, params: ModelParams):
+        self.pending = sorted(faults, key=lambda f: f.t_s)
+        self.clean = params
+        self.params = params
+        self.columns = {fault_column(f): FAILURES[f.kind] for f in faults}
+
+    @property
+    def alpha_stall_rad(self) -> float:
+        """The stall angle in force (rad)."""
+        return self.params.alpha_stall_rad
+
+    def apply_due(self, plant, t_s: float) -> None:
+        """Apply the faults due by ``t_s`` to ``plant`` (a ``LoggedPlant``)."""
+        applied = False
+        while self.pending and self.pending[0].t_s <= t_s + TIME_TOLERANCE_S:
+            f = self.pending.pop(0)
+            plant.apply_fault(f.kind, f.value)
+            applied = True
+        if applied:
+            self.params = apply_failures(self.clean, plant.failures_in_force())
+
+    def values_in_force(self, plant) -> list[float]:
+        """The value in force of each of :attr:`columns` (the clean value before its onset)."""
+        in_force = plant.failures_in_force()
+        return [in_force.get(fk.kind, fk.clean_value(self.clean)) for fk in self.columns.values()]
