@@ -32,8 +32,9 @@ from controller.online.cost import CostMeter
 from fdm_bridge.errors import PlantError
 from fdm_bridge.flight import limits
 from fdm_bridge.flight.commands import TIME_TOLERANCE_S
-from fdm_bridge.flight.scenario import PLANT_KINDS, Fault, Scenario
-from fdm_bridge.plants.faults import FAULTS, fault_kind
+from fdm_bridge.flight.failure_schedule import FaultSchedule
+from fdm_bridge.flight.scenario import PLANT_KINDS, Scenario
+from fdm_bridge.plants.faults import fault_kind
 from fdm_bridge.plants.plant import CONTROL_DT_S, Plant
 from fdm_bridge.plants.reference import PlantEquilibrium
 
@@ -98,38 +99,7 @@ class _StallWatch:
         return t_s - self.since_s
 
 
-def _fault_column(f: Fault) -> str:
-    return f"fault_{f.kind}_{FAULTS[f.kind].parameter}"
-
-
-class _FaultSchedule:
-    """The scenario's faults in time order; applies those due and tracks the values in force."""
-
-    def __init__(self, faults, params: ModelParams):
-        self.pending = sorted(faults, key=lambda f: f.t_s)
-        self.alpha_stall_rad = params.alpha_stall_rad
-        self.params = params
-        self.in_force = {}  # column -> value in force: 1 (scale), the clean stall angle, NaN (not stuck)
-        for f in faults:
-            if f.kind == "alpha_stall":
-                self.in_force[_fault_column(f)] = math.degrees(params.alpha_stall_rad)
-            else:
-                self.in_force[_fault_column(f)] = 1.0 if FAULTS[f.kind].parameter == "scale" else math.nan
-
-    def apply_due(self, plant: LoggedPlant, t_s: float) -> None:
-        while self.pending and self.pending[0].t_s <= t_s + TIME_TOLERANCE_S:
-            f = self.pending.pop(0)
-            if f.kind == "elevator_stuck" and f.value is None:
-                self.in_force[_fault_column(f)] = math.degrees(plant.elevator_rad)
-            else:
-                self.in_force[_fault_column(f)] = f.value
-            plant.apply_fault(f.kind, f.value)
-            if f.kind == "alpha_stall":
-                self.alpha_stall_rad = math.radians(f.value)
-                self.params = self.params.with_faults(alpha_stall_rad=self.alpha_stall_rad)
-
-
-def _stop_reason(x, h_ft: float, alpha_rad: float, t_s: float, faults: _FaultSchedule,
+def _stop_reason(x, h_ft: float, alpha_rad: float, t_s: float, faults: FaultSchedule,
                  alpha_watch: _StallWatch, speed_watch: _StallWatch, V_over_fps: float) -> str | None:
     """The first stop rule of ``fdm_bridge.flight.limits`` that this step breaks, or None."""
     alpha_s = faults.alpha_stall_rad
@@ -173,7 +143,7 @@ def fly(scenario: Scenario, law: ControlLaw, plant: LoggedPlant, meter: CostMete
         Control step (s).
     """
     reference = scenario.reference()
-    faults = _FaultSchedule(scenario.fault, params)
+    faults = FaultSchedule(scenario.fault, params)
     fault_columns = list(faults.in_force)
     alpha_watch, speed_watch = _StallWatch(), _StallWatch()
     V_over = limits.OVERSPEED_FACTOR * max_level_speed_fps(scenario.initial.h_ft, params)
