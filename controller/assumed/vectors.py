@@ -19,6 +19,8 @@ IV, IGAMMA, IQ, ITHETA = (STATE_FIELDS.index(n) for n in STATE_FIELDS)
 ITHROTTLE, IELEVATOR = (CONTROL_FIELDS.index(n) for n in CONTROL_FIELDS)
 N_STATE, N_CONTROL, N_OUTPUT = len(STATE_FIELDS), len(CONTROL_FIELDS), len(OUTPUT_FIELDS)
 N_AUGMENTED = N_STATE + N_OUTPUT
+#: Positions in the output ``y`` (and in a command ``yc``, which has its layout).
+IY_V, IY_GAMMA = (OUTPUT_FIELDS.index(n) for n in OUTPUT_FIELDS)
 
 #: Rows of the state that are the outputs (H_x of eq 107 is the selection of these rows).
 OUTPUT_STATE_INDEX = tuple(STATE_FIELDS.index(n) for n in OUTPUT_FIELDS)

@@ -21,7 +21,7 @@ import numpy as np
 from controller.assumed.linearize import LinearModel
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import RESIDUAL_TOL, equilibrium, solve_level_trim
-from controller.assumed.vectors import OUTPUT_STATE_INDEX
+from controller.assumed.vectors import IY_GAMMA, IY_V, OUTPUT_STATE_INDEX
 from controller.design.phase import set_point_matrices
 from controller.errors import TrimError
 
@@ -62,7 +62,7 @@ class TrimSetPoint:
         self._value = None
 
     def __call__(self, yc, h_ft: float):
-        Vc, gc = float(yc[0]), float(yc[1])
+        Vc, gc = float(yc[IY_V]), float(yc[IY_GAMMA])
         key = (Vc, gc, round(h_ft / self.h_quantum_ft))
         if key != self._key:
             h = key[2] * self.h_quantum_ft

@@ -66,7 +66,7 @@ import numpy as np
 from controller.assumed.envelope import stall_speed_fps
 from controller.assumed.model import flight_factors
 from controller.assumed.params import ModelParams
-from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, OUTPUT_STATE_INDEX
+from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, IY_GAMMA, IY_V, N_CONTROL, OUTPUT_STATE_INDEX
 from controller.errors import ParameterError
 from controller.laws.setpoint import TrimSetPoint
 from controller.laws.shaping import CommandShaper
@@ -223,7 +223,7 @@ class TECSLaw:
         self._V_prev_fps = V_fps
         return self._Vdot_fps2
 
-    def step(self, x, h_ft: float, yc) -> np.ndarray:
+    def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
         """Controls ``[throttle, elevator_rad]`` (saturated) for measured ``x`` and command ``yc``."""
         c, p = self.config, self.params
         x = np.asarray(x, float)
@@ -231,8 +231,8 @@ class TECSLaw:
         g = p.g_fps2
         V_min = c.min_speed_factor * float(stall_speed_fps(max(h_ft, 0.0), p))
         yc = self.shaper(yc, x[list(OUTPUT_STATE_INDEX)])
-        Vc = max(float(yc[0]), V_min)
-        gc = float(yc[1])
+        Vc = max(float(yc[IY_V]), V_min)
+        gc = float(yc[IY_GAMMA])
         xc, uc = self.set_point(np.array([Vc, gc]), h_ft)
         alpha_trim = xc[ITHETA] - xc[IGAMMA]
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
+from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, IY_GAMMA, IY_V, N_CONTROL, N_STATE
 from fdm_bridge.errors import PlantError
 
 H_QUANTUM_FT = 20.0  # altitude band of the cached trims (density changes 0.06 % per 20 ft)
@@ -37,7 +37,7 @@ class PlantEquilibrium:
         self._cache = {}
 
     def __call__(self, yc, h_ft: float):
-        Vc, gc = float(yc[0]), float(yc[1])
+        Vc, gc = float(yc[IY_V]), float(yc[IY_GAMMA])
         key = (Vc, gc, round(h_ft / H_QUANTUM_FT))
         if key not in self._cache:
             try:

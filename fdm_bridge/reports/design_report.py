@@ -9,6 +9,7 @@ import numpy as np
 import pandas as pd
 
 from controller.assumed.envelope import Envelope
+from controller.assumed.vectors import IELEVATOR, ITHROTTLE
 from controller.design.phase import Design
 
 OPERATING_POINT_COLUMNS = (
@@ -30,8 +31,8 @@ def operating_points_table(design: Design) -> pd.DataFrame:
                 "h_ft": op.h_ft,
                 "region": pt.region,
                 "alpha_trim_deg": np.degrees(op.alpha_rad),
-                "throttle_trim_norm": op.u0[0],
-                "elevator_trim_deg": np.degrees(op.u0[1]),
+                "throttle_trim_norm": op.u0[ITHROTTLE],
+                "elevator_trim_deg": np.degrees(op.u0[IELEVATOR]),
                 "zeta_sp_open": pt.short_open.zeta,
                 "wn_sp_open_radps": pt.short_open.wn_radps,
                 "zeta_p_open": pt.phugoid_open.zeta,

@@ -27,7 +27,7 @@ from controller.assumed.linearize import CONTROL_UNITS, STATE_UNITS, linearize
 from controller.assumed.modes import longitudinal_modes
 from controller.assumed.params import ModelParams, aircraft_dir, load_params
 from controller.assumed.trim import trim
-from controller.assumed.vectors import CONTROL_FIELDS, IQ, IV, N_STATE, STATE_FIELDS
+from controller.assumed.vectors import CONTROL_FIELDS, IELEVATOR, IQ, ITHROTTLE, IV, N_STATE, STATE_FIELDS
 from controller.design.config import load_design_config
 from controller.design.phase import MODE_SCALE
 from fdm_bridge.errors import PlantTrimError
@@ -69,8 +69,8 @@ def compare_point(V_fps: float, h_ft: float, params: ModelParams, plant: JSBSimP
     not raised: the table is meant to show where the plants differ.
     """
     lm = linearize(trim(V_fps, h_ft, params), params)
-    model = {"alpha_trim_deg": math.degrees(lm.op.alpha_rad), "throttle_trim_norm": float(lm.op.u0[0]),
-             "elevator_trim_deg": math.degrees(lm.op.u0[1]), **_modes(lm.F)}
+    model = {"alpha_trim_deg": math.degrees(lm.op.alpha_rad), "throttle_trim_norm": float(lm.op.u0[ITHROTTLE]),
+             "elevator_trim_deg": math.degrees(lm.op.u0[IELEVATOR]), **_modes(lm.F)}
     row = {"V_fps": V_fps, "h_ft": h_ft, "jsbsim_trim_error": ""}
     F_j = G_j = None
     try:
