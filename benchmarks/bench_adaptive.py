@@ -14,14 +14,10 @@ from pathlib import Path
 
 import numpy as np
 
-from controller.assumed.params import load_params
-from controller.design.config import load_design_config
-from controller.design.phase import design_at, run_design
-from controller.laws.registry import build_law
-from controller.laws.setpoint import TrimSetPoint
-from controller.online.cost import CostMeter
-from fdm_bridge.flight.loop import fly, make_plant
+from controller.design.aircraft import aircraft_design
+from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.scenario import load_scenario
+from fdm_bridge.flight.setup import set_up_flight
 
 SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "thesis" / "case1_elevator.toml"
 
@@ -35,24 +31,21 @@ class _TimedLaw:
     def __getattr__(self, name):
         return getattr(self.law, name)
 
-    def step(self, x, h_ft, yc):
+    def step(self, t_s, x, h_ft, yc):
         start = time.perf_counter()
-        u = self.law.step(x, h_ft, yc)
+        u = self.law.step(t_s, x, h_ft, yc)
         self.times.append(time.perf_counter() - start)
         return u
 
 
 def main() -> None:
-    design = run_design(load_params(), load_design_config())
+    design = aircraft_design()
     scenario = load_scenario(SCENARIO, design.params)
-    init = scenario.initial
     for law_name in ("pinn", "adaptive"):
-        plant = make_plant("jsbsim")
-        plant.trim(init.V_fps, init.h_ft, np.radians(init.gamma_deg))
-        law = _TimedLaw(build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s))
-        meter = CostMeter(design_at(design, init.V_fps, init.h_ft), TrimSetPoint(design.params), plant.dt_s)
+        setup = set_up_flight(scenario, law_name, "jsbsim", design)
+        law = setup.law = _TimedLaw(setup.law)
         start = time.perf_counter()
-        flight = fly(scenario, law, plant, meter, design.params, plant.dt_s)
+        flight = fly(setup)
         wall = time.perf_counter() - start
         steps = np.array(law.times) * 1e3
         print(f"{law_name:9s} on jsbsim, {scenario.name}: law step median {np.median(steps):.3f} ms, "

@@ -20,9 +20,7 @@ import time
 import tomllib
 from pathlib import Path
 
-from controller.assumed.params import load_params
-from controller.design.config import load_design_config
-from controller.design.phase import run_design
+from controller.design.aircraft import aircraft_design
 from controller.laws.registry import LAW_NAMES
 from fdm_bridge.campaigns.campaign import run_campaign
 from fdm_bridge.campaigns.campaign_file import parse_campaign
@@ -75,7 +73,7 @@ def main() -> None:
         print(f"campaign, {args.runs} runs x {DURATION_S:g} s, {args.law} on {args.plant}, {workers} worker(s): "
               f"{rates[workers]:.2f} runs/s ({wall:.1f} s)")
     print(f"speed-up with 2 workers: {rates[2] / rates[1]:.2f}x")
-    law_speeds(run_design(load_params(), load_design_config()))
+    law_speeds(aircraft_design())
 
 
 if __name__ == "__main__":

@@ -19,17 +19,13 @@ EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 
 
 def _cmd_design(args: argparse.Namespace) -> int:
     from controller.assumed.envelope import flight_envelope
-    from controller.assumed.params import aircraft_dir, load_params
-    from controller.design.config import load_design_config
-    from controller.design.phase import run_design
+    from controller.design.aircraft import aircraft_design
     from fdm_bridge.reports.design_report import write_design_outputs
 
-    folder = aircraft_dir(args.aircraft)
-    params = load_params(folder / "assumed_model.toml")
-    cfg = load_design_config(folder / "design.toml")
     start = time.perf_counter()
-    design = run_design(params, cfg)
+    design = aircraft_design(args.aircraft)
     elapsed = time.perf_counter() - start
+    params, cfg = design.params, design.config
     envelope = flight_envelope(params)
     out = Path(args.out)
     table = write_design_outputs(design, envelope, out)
@@ -57,8 +53,7 @@ _TABLE_COLUMNS = (
 def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
     """Check the options and the scenario (before any output), then build the design."""
     from controller.assumed.params import load_params
-    from controller.design.config import load_design_config
-    from controller.design.phase import run_design
+    from controller.design.aircraft import aircraft_design
     from controller.laws.registry import LAW_NAMES
     from fdm_bridge.flight.flights import check_choice
     from fdm_bridge.flight.scenario import PLANT_KINDS, load_scenario
@@ -67,9 +62,8 @@ def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
         check_choice("--law", law, LAW_NAMES)
     if args.plant is not None:
         check_choice("--plant", args.plant, PLANT_KINDS)
-    params = load_params()
-    scenario = load_scenario(args.scenario, params)
-    return scenario, args.plant or scenario.plant.kind, run_design(params, load_design_config())
+    scenario = load_scenario(args.scenario, load_params())
+    return scenario, args.plant or scenario.plant.kind, aircraft_design()
 
 
 def _print_table(table, folder: Path) -> None:

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from controller.assumed.params import load_params
+from controller.design.aircraft import aircraft_design
 from controller.design.config import load_design_config
-from controller.design.phase import run_design
 
 
 @pytest.fixture(scope="session")
@@ -20,5 +20,5 @@ def design_config():
 
 
 @pytest.fixture(scope="session")
-def design(params, design_config):
-    return run_design(params, design_config)
+def design():
+    return aircraft_design()

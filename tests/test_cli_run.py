@@ -8,7 +8,7 @@ import pytest
 
 from controller.laws.registry import LAW_NAMES
 from fdm_bridge.cli import main
-from fdm_bridge.flight.loop import LOG_COLUMNS
+from fdm_bridge.flight.flight_log import LOG_COLUMNS
 from fdm_bridge.flight.metrics import SUMMARY_KEYS
 from fdm_bridge.flight.plots import FIGURES
 

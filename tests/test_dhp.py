@@ -6,7 +6,7 @@ from scipy.optimize import fsolve
 
 from controller.design.schedule import MatrixSchedule
 from controller.networks.pinn import initialise_networks
-from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
+from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig, FlownStep
 from controller.online.prediction import AssumedModelPrediction, LinearPrediction
 
 
@@ -23,9 +23,8 @@ def test_fixed_point_on_the_linear_model(design, index):
     before = (nets.action.V.copy(), nets.action.Wp.copy(), nets.critic.V.copy(), nets.critic.Wp.copy())
     xa = 1e-4 * np.array([3.0, 0.035, 0.05, 0.05, 6.0, 0.05])  # small: the networks are linear there
     u0 = nets.action(xa, a)
-    uD, xa_next, Phi, Gam, g0, g = dhp.action_target(
-        xa, u0, xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a, pt.Ma, pt.Ra
-    )
+    flown = FlownStep(xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a)
+    uD, xa_next, Phi, Gam, g0, g = dhp.action_target(flown, u0, pt.Ma, pt.Ra)
     assert np.linalg.norm(uD - u0) <= 1e-6 * np.linalg.norm(u0)
     assert np.allclose(uD, -pt.gains @ xa, rtol=1e-6)
     dhp.step(xa[:4], xa[4:], np.zeros(4), np.zeros(2), np.zeros(2), a[1], a)
@@ -45,7 +44,7 @@ def test_newton_target_matches_fsolve_reference(design, params):
     xa = np.concatenate([x - op.x0, xi])
     u0 = nets.action(xa, a)
     yc = op.x0[:2]
-    uD, *_ = dhp.action_target(xa, u0, x, xi, op.x0, op.u0, yc, op.h_ft, a, pt.Ma, pt.Ra)
+    uD, *_ = dhp.action_target(FlownStep(x, xi, op.x0, op.u0, yc, op.h_ft, a), u0, pt.Ma, pt.Ra)
 
     def g(u):  # eq 138 in full, as the thesis solved it with fsolve: Gam at u
         xn, xin, _, Gam = dhp.prediction.step_with_jacobians(x, xi, op.u0 + u, yc, op.h_ft)

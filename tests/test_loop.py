@@ -10,9 +10,11 @@ from controller.design.phase import design_at
 from controller.laws.setpoint import TrimSetPoint
 from controller.online.cost import CostMeter
 from fdm_bridge.flight.commands import ReferenceGenerator, profile
-from fdm_bridge.flight.loop import EXTRA_COLUMNS, LOG_COLUMNS, fly, run_scenario
+from fdm_bridge.flight.flight_log import EXTRA_COLUMNS, LOG_COLUMNS
+from fdm_bridge.flight.loop import fly, run_scenario
 from fdm_bridge.flight.metrics import summarize
 from fdm_bridge.flight.scenario import Command, parse_scenario
+from fdm_bridge.flight.setup import FlightSetup
 
 V0, H0 = 181.23, 3000.0
 
@@ -72,15 +74,13 @@ class FakeLaw:
     name = "fake"
 
     def __init__(self, u_at=None):
-        self.k = -1
         self._u_at = u_at or (lambda t: np.array([0.4, 0.0]))
 
     def reset(self):
-        self.k = -1
+        pass
 
-    def step(self, x, h_ft, yc):
-        self.k += 1
-        return self._u_at(self.k * 0.05)
+    def step(self, t_s, x, h_ft, yc):
+        return self._u_at(t_s)
 
     def diagnostics(self):
         return {}
@@ -93,7 +93,7 @@ def meter_factory(design):
 
 
 def fly_fake(s, meter_factory, params, plant=None, law=None):
-    return fly(s, law or FakeLaw(), plant or FakePlant(), meter_factory(), params)
+    return fly(FlightSetup.assemble(s, law or FakeLaw(), plant or FakePlant(), meter_factory(), params))
 
 
 # --- command shapes -------------------------------------------------------------------------

@@ -104,7 +104,7 @@ def test_underspeed_protection_gives_full_throttle_and_pitches_for_speed(design)
     law = build_law("tecs", design, *CRUISE, 0.05)
     law.reset()
     x_slow = np.array([115.0, 0.0, 0.0, math.radians(10.0)])
-    u = law.step(x_slow, CRUISE[1], np.array([181.23, 0.0]))
+    u = law.step(0.0, x_slow, CRUISE[1], np.array([181.23, 0.0]))
     assert law.diagnostics()["tecs_underspeed_ratio"] == 1.0
     assert u[ITHROTTLE] == 1.0
     # speed-only balance with a 19 ft/s deficit below the minimum airspeed: nose down to the limit
@@ -116,8 +116,8 @@ def test_integrators_do_not_wind_up_while_saturated(design):
     law = build_law("tecs", design, *CRUISE, 0.05)
     law.reset()
     x = np.array([181.23, 0.0, 0.0, math.radians(2.88)])
-    for _ in range(400):
-        u = law.step(x, CRUISE[1], np.array([181.23, math.radians(15.0)]))
+    for k in range(400):
+        u = law.step(k * 0.05, x, CRUISE[1], np.array([181.23, math.radians(15.0)]))
     assert u[ITHROTTLE] == 1.0
     assert law.diagnostics()["tecs_throttle_integ_norm"] <= TECSConfig().throttle_integ_limit_norm + 1e-12
     assert abs(law.diagnostics()["tecs_pitch_integ_deg"]) <= math.degrees(TECSConfig().pitch_integ_limit_rad) + 1e-9

@@ -14,9 +14,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from controller.assumed.params import load_params
-from controller.design.config import load_design_config
-from controller.design.phase import run_design
+from controller.design.aircraft import aircraft_design
 from controller.online.dhp import DHPConfig
 from fdm_bridge.flight.loop import run_scenario
 from fdm_bridge.flight.scenario import DHPSettings, LawSection, load_scenario
@@ -40,7 +38,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--plant", default="jsbsim", choices=("jsbsim", "model"))
     args = parser.parse_args()
-    design = run_design(load_params(), load_design_config())
+    design = aircraft_design()
     scenarios = {c: load_scenario(ROOT / "scenarios" / "thesis" / f"{c}.toml", design.params) for c in CASES}
     pinn = {c: run_scenario(s, "pinn", args.plant, design).log["cost"].iloc[-1] for c, s in scenarios.items()}
     print(f"`adaptive` against `pinn` on `{args.plant}`, cost change per case\n")

@@ -15,9 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from controller.assumed.params import load_params
-from controller.design.config import load_design_config
-from controller.design.phase import run_design
+from controller.design.aircraft import aircraft_design
 from fdm_bridge.flight.flights import compare
 from fdm_bridge.flight.scenario import load_scenario
 
@@ -57,7 +55,7 @@ def markdown_table(table: pd.DataFrame) -> str:
 
 
 def main(out: Path) -> None:
-    design = run_design(load_params(), load_design_config())
+    design = aircraft_design()
     tables = []
     for path in scenario_paths():
         scenario = load_scenario(path, design.params)

@@ -16,9 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from controller.assumed.params import load_params
-from controller.design.config import load_design_config
-from controller.design.phase import run_design
+from controller.design.aircraft import aircraft_design
 from controller.laws.registry import LAW_NAMES
 from fdm_bridge.flight.flights import compare
 from fdm_bridge.flight.scenario import load_scenario
@@ -45,7 +43,7 @@ FAILURE_LAWS = ("pinn", "adaptive", "adaptive-id", "oracle")
 
 def failures(out: Path) -> None:
     """The issue-8 table: cost and gap closed per law, JSBSim."""
-    design = run_design(load_params(), load_design_config())
+    design = aircraft_design()
     paths = [ROOT / "scenarios" / "thesis" / f"{n}.toml" for n in SCENARIOS if n.startswith("case")]
     paths += sorted((ROOT / "scenarios" / "failures").glob("*.toml"))
     print("| scenario | " + " | ".join(f"J {law}" for law in FAILURE_LAWS) + " | oracle vs pinn | "
@@ -62,7 +60,7 @@ def failures(out: Path) -> None:
 
 
 def main(out: Path) -> None:
-    design = run_design(load_params(), load_design_config())
+    design = aircraft_design()
     tables = []
     for plant in ("jsbsim", "model"):
         for name in SCENARIOS:

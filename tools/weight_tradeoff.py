@@ -21,8 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from controller.assumed.params import load_params
-from controller.design.config import load_design_config
+from controller.design.aircraft import aircraft_design
 from controller.design.linear_loop import output_error, step_response
 from controller.design.phase import Design, run_design
 from fdm_bridge.flight.loop import run_scenario
@@ -88,8 +87,8 @@ def main() -> None:
     parser.add_argument("--law", default="pinn")
     parser.add_argument("--plant", default="jsbsim", choices=("jsbsim", "model"))
     args = parser.parse_args()
-    params, shipped_config = load_params(), load_design_config()
-    shipped = run_design(params, shipped_config)
+    shipped = aircraft_design()
+    params, shipped_config = shipped.params, shipped.config
     sets = {"shipped": shipped}
     for label, (qm, r0, qxi) in CANDIDATES.items():
         weights = shipped_config.weights.model_copy(update={"Qm_diag": qm, "R0_diag": r0, "Qxi_diag": qxi})

@@ -12,6 +12,8 @@ law that finds the failed aircraft's trim is not charged for leaving the nominal
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from controller.assumed.vectors import OUTPUT_STATE_INDEX
@@ -21,6 +23,14 @@ from controller.design.phase import PointDesign
 def utility(xa, u_tilde, Qa, Ma, Ra) -> float:
     """``L(xa, u~) = 1/2 (xa' Qa xa + 2 xa' Ma u~ + u~' Ra u~)`` (eq 120)."""
     return 0.5 * float(xa @ Qa @ xa + 2.0 * xa @ Ma @ u_tilde + u_tilde @ Ra @ u_tilde)
+
+
+class CostStep(NamedTuple):
+    """The meter after one step: ``J`` so far and the command-error integrals ``xi``
+    (``[V_ft, gamma_rad_s]``, eq 108) it will score the next step with."""
+
+    J: float
+    xi: np.ndarray
 
 
 class CostMeter:
@@ -42,19 +52,16 @@ class CostMeter:
         self.Qa, self.Ma, self.Ra = point.Qa * scale, point.Ma * scale, point.Ra * scale
         self.phases = list(set_points) if isinstance(set_points, (list, tuple)) else [(0.0, set_points)]
         self.dt_s = dt_s
-        self.k = 0
         self.xi = np.zeros(len(OUTPUT_STATE_INDEX))
         self.total = 0.0
 
-    def step(self, x, h_ft: float, yc, u) -> float:
-        """Add the step's utility; returns J so far. ``x, u`` flown, ``yc`` commanded."""
-        t = self.k * self.dt_s
-        self.k += 1
-        set_point = [sp for t0, sp in self.phases if t0 <= t + 1e-9][-1]
+    def step(self, t_s: float, x, h_ft: float, yc, u) -> CostStep:
+        """Add the utility of the step at time ``t_s``; ``x, u`` flown, ``yc`` commanded."""
+        set_point = [sp for t0, sp in self.phases if t0 <= t_s + 1e-9][-1]
         xc, uc = set_point(yc, h_ft)
         xa = np.concatenate([np.asarray(x, float) - xc, self.xi])
         self.total += utility(xa, np.asarray(u, float) - uc, self.Qa, self.Ma, self.Ra)
         self.xi = self.xi + self.dt_s * (np.asarray(x, float)[list(OUTPUT_STATE_INDEX)] - np.asarray(yc, float))
-        return self.total
+        return CostStep(self.total, self.xi)
 
 

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -80,6 +81,40 @@ class DHPConfig:
                 raise ValueError(f"DHPConfig: need 0 < {name}_step_min <= {name}_step_init <= {name}_step_max")
         if not self.bound > 0 or self.newton_iterations < 0 or not self.target_tolerance >= 0:
             raise ValueError("DHPConfig: bound must be > 0, newton_iterations >= 0, target_tolerance >= 0")
+
+
+@dataclass(frozen=True)
+class FlownStep:
+    """What one DHP step is computed at.
+
+    Attributes
+    ----------
+    x : ndarray
+        Flown state ``[V, gamma, q, theta]``.
+    xi : ndarray
+        Integral states of the law (eq 108).
+    xc, uc : ndarray
+        Set point: commanded state and control.
+    yc : ndarray
+        The law's (shaped) command.
+    h_ft : float
+        Flown altitude.
+    a : array_like
+        Scheduling input ``[V, h]``, held over the step.
+    """
+
+    x: np.ndarray
+    xi: np.ndarray
+    xc: np.ndarray
+    uc: np.ndarray
+    yc: np.ndarray
+    h_ft: float
+    a: tuple
+
+    @cached_property
+    def xa(self) -> np.ndarray:
+        """Augmented state ``[x - xc, xi]``."""
+        return np.concatenate([np.asarray(self.x, float) - self.xc, self.xi])
 
 
 def _typical_output(net: MirroredNetwork) -> float:
@@ -151,11 +186,13 @@ class DHPAdapter:
                                       _typical_output(networks.critic))
         self.diagnostics = {}
 
-    def action_target(self, xa, u0, x, xi, xc, uc, yc, h_ft, a, Ma, Ra):
-        """Newton solution ``u~D`` of eq 138, with ``(xa(k+1), Phi, Gam, |g0|, |g|)``.
+    def action_target(self, flown: FlownStep, u0, Ma, Ra):
+        """Newton solution ``u~D`` of eq 138 at ``flown``, with ``(xa(k+1), Phi, Gam, |g0|, |g|)``.
 
-        ``xa(k+1), Phi, Gam`` are those at the network's output ``u0``.
+        ``u0`` is the action network's output; ``xa(k+1), Phi, Gam`` are those at it.
+        ``Ma, Ra`` are the utility's weights (eq 120).
         """
+        xa, x, xi, xc, uc, yc, h_ft, a = flown.xa, flown.x, flown.xi, flown.xc, flown.uc, flown.yc, flown.h_ft, flown.a
         xn, xin, Phi, Gam = self.prediction.step_with_jacobians(x, xi, uc + u0, yc, h_ft)
         xa_next = np.concatenate([xn - xc, xin])
         dL_du_fixed = Ma.T @ xa
@@ -190,12 +227,13 @@ class DHPAdapter:
         if self.weight_scale != 1.0:
             Qa, Ma, Ra = (m * self.weight_scale for m in (Qa, Ma, Ra))
         action, critic = self.nets.action, self.nets.critic
-        xa = np.concatenate([np.asarray(x, float) - xc, xi])
+        flown = FlownStep(x, xi, xc, uc, yc, h_ft, a)
+        xa = flown.xa
         layer = action.hidden(xa, a)
         u0 = action.output(layer)
         saturated = self.u_limits is not None and bool(
             np.any(uc + u0 > self.u_limits[1]) or np.any(uc + u0 < self.u_limits[0]))
-        uD, xa_next, Phi, Gam, g0, g = self.action_target(xa, u0, x, xi, xc, uc, yc, h_ft, a, Ma, Ra)
+        uD, xa_next, Phi, Gam, g0, g = self.action_target(flown, u0, Ma, Ra)
         tol = self.config.target_tolerance
         action_moved = False if saturated else self.action.train(layer, u0 - uD, u0, tol)
         if action_moved:

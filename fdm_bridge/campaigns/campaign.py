@@ -84,11 +84,9 @@ class Task:
 @functools.cache
 def _design():
     """The design of the shipped aircraft, built once per worker process."""
-    from controller.assumed.params import load_params
-    from controller.design.config import load_design_config
-    from controller.design.phase import run_design
+    from controller.design.aircraft import aircraft_design
 
-    return run_design(load_params(), load_design_config())
+    return aircraft_design()
 
 
 def fly_task(scenario, law: str, plant: str) -> dict:

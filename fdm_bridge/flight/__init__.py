@@ -1,7 +1,9 @@
 """One flight (thesis ch. 6): a scenario flown by one law on one plant.
 
 The scenario file and its validation (``scenario``, ``tomlio``), command profiles
-(``commands``), the 20 Hz loop (``loop``) and its stop rules (``limits``), metrics
-(``metrics``), flight logs and summaries (``logs``), figures (``plots``) and the ``run`` /
-``compare`` jobs (``flights``). Built on ``fdm_bridge.plants``.
+(``commands``), a flight's set-up (``setup``: the failure schedule ``failure_schedule``, the
+cost's yardstick ``yardstick``, the stop rules ``stop_rules`` of the ``limits``, the log's named
+columns ``flight_log``), the 20 Hz loop that steps it (``loop``), metrics (``metrics``),
+flight logs and summaries (``logs``), figures (``plots``) and the ``run`` / ``compare`` jobs
+(``flights``). Built on ``fdm_bridge.plants``.
 """

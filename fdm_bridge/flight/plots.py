@@ -28,7 +28,7 @@ def write_figures(flights: dict[str, pd.DataFrame], out_dir: Path, prefix: str, 
     Parameters
     ----------
     flights : dict
-        Legend label (the law) -> flight log (``fdm_bridge.flight.loop.LOG_COLUMNS`` and extras).
+        Legend label (the law) -> flight log (``fdm_bridge.flight.flight_log.LOG_COLUMNS`` and extras).
     out_dir : Path
         Destination folder (exists).
     prefix : str

@@ -38,11 +38,10 @@ from controller.online.dhp import DHPConfig
 from fdm_bridge.flight.commands import CHANNELS, SHAPES, ReferenceGenerator
 from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
 from fdm_bridge.flight.tomlio import read_toml
+from fdm_bridge.plants.factory import PLANT_KINDS
 from fdm_bridge.plants.faults import FAULTS
 from fdm_bridge.plants.plant import CONTROL_DT_S
 from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
-
-PLANT_KINDS = ("jsbsim", "model")
 
 _NAME_PATTERN = r"^[a-z0-9-]+$"
 

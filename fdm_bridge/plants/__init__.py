@@ -3,5 +3,6 @@
 The JSBSim aircraft (``jsbsim_plant``, its property catalogue ``properties`` and its
 linearisation ``jsbsim_linearize``), the assumed model integrated as a plant
 (``model_plant``), the failures a plant applies (``faults``), Dryden turbulence
-(``turbulence``) and the true equilibrium the cost is scored against (``reference``).
+(``turbulence``), the true equilibrium the cost is scored against (``reference``) and the
+plants by name (``factory``).
 """

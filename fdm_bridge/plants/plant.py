@@ -63,6 +63,11 @@ class Plant(Protocol):
         """Apply a failure of the fault catalogue from now on (``fdm_bridge.plants.faults``)."""
         ...
 
+    def set_turbulence(self, level: str, seed: int) -> None:
+        """Fly in Dryden turbulence of ``level`` drawn with ``seed`` from the next trim
+        (``fdm_bridge.plants.turbulence``; ``"none"`` for still air)."""
+        ...
+
     @property
     def V_fps(self) -> float: ...
 
@@ -83,6 +88,11 @@ class Plant(Protocol):
 
     @property
     def time_s(self) -> float: ...
+
+    @property
+    def elevator_rad(self) -> float:
+        """The actual (actuator) elevator deflection."""
+        ...
 
     def state(self) -> State:
         """The controller's state ``[V, gamma, q, theta]``."""

@@ -1,0 +1,41 @@
+"""The design of a shipped aircraft: its ``assumed_model.toml`` and ``design.toml`` loaded and
+the design phase run on them, once per aircraft and content of those files."""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+
+from controller.assumed.params import aircraft_dir, load_params
+from controller.design.config import load_design_config
+from controller.design.phase import Design, run_design
+
+#: The files of ``aircraft/<name>/`` that a design is made from.
+DESIGN_FILES = ("assumed_model.toml", "design.toml")
+
+
+def aircraft_design(aircraft: str = "bonanza") -> Design:
+    """The design phase's result for the shipped ``aircraft`` (``controller.design.phase.run_design``).
+
+    Memoised on the aircraft's name and a digest of its :data:`DESIGN_FILES`: an edited file
+    is designed again, an unchanged one is not.
+
+    Raises
+    ------
+    ParameterError
+        When the aircraft does not exist or one of its files is invalid (one line naming the
+        file and the key).
+    """
+    folder = aircraft_dir(aircraft)
+    digest = hashlib.sha256()
+    for name in DESIGN_FILES:
+        path = folder / name
+        digest.update(path.read_bytes() if path.is_file() else b"")  # a missing file: load_* names it
+    return _design(aircraft, digest.hexdigest())
+
+
+@functools.lru_cache(maxsize=8)
+def _design(aircraft: str, digest: str) -> Design:
+    """The design of ``aircraft`` whose files have the content ``digest`` (the cache key)."""
+    folder = aircraft_dir(aircraft)
+    return run_design(load_params(folder / DESIGN_FILES[0]), load_design_config(folder / DESIGN_FILES[1]))

@@ -1,0 +1,90 @@
+"""A flight's set-up, built once before its first step: plant, law, cost meter, failure
+schedule, stop rules and log, assembled in that order from a scenario and a design.
+
+The plant is trimmed at the scenario's initial condition on the unfailed aircraft, in the
+scenario's turbulence (``[plant] turbulence`` and ``seed``) from the end of its still-air trim;
+the law is built there (the oracle told the scenario's failures) and reset; the cost is scored
+on the yardstick's weights (``fdm_bridge.flight.yardstick``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from controller.assumed.params import ModelParams
+from controller.design.phase import Design
+from controller.laws.registry import ControlLaw, build_law
+from controller.online.cost import CostMeter
+from fdm_bridge.flight.commands import ReferenceGenerator
+from fdm_bridge.flight.failure_schedule import FaultSchedule
+from fdm_bridge.flight.flight_log import FlightLog
+from fdm_bridge.flight.scenario import Scenario
+from fdm_bridge.flight.stop_rules import StopRules
+from fdm_bridge.flight.yardstick import cost_meter, known_failures
+from fdm_bridge.plants.factory import make_plant
+from fdm_bridge.plants.plant import Plant
+
+
+@dataclass
+class FlightSetup:
+    """Everything one flight steps, built before its first step.
+
+    Attributes
+    ----------
+    plant : Plant
+        Trimmed at the scenario's initial condition.
+    law : ControlLaw
+        Reset.
+    meter : CostMeter
+        The cost's yardstick.
+    reference : ReferenceGenerator
+        The pilot's command ``yc(t)``.
+    faults : FaultSchedule
+        The scenario's failures, applied when due.
+    stops : StopRules
+        When the flight stops early.
+    log : FlightLog
+        Room for every step's row.
+    n_steps : int
+        Control steps to the scenario's end time.
+    dt_s : float
+        Control step (the plant's).
+    """
+
+    plant: Plant
+    law: ControlLaw
+    meter: CostMeter
+    reference: ReferenceGenerator
+    faults: FaultSchedule
+    stops: StopRules
+    log: FlightLog
+    n_steps: int
+    dt_s: float
+
+    @classmethod
+    def assemble(cls, scenario: Scenario, law: ControlLaw, plant: Plant, meter: CostMeter,
+                 params: ModelParams) -> FlightSetup:
+        """Add a scenario's command, failures, stop rules and log to a trimmed plant, a law
+        and a meter; resets the law. ``params``: the assumed model (the stall angle and
+        stall speed in force, the overspeed limit)."""
+        faults = FaultSchedule(scenario.fault, params)
+        n_steps = scenario.n_steps(plant.dt_s)
+        law.reset()
+        return cls(plant, law, meter, scenario.reference(), faults, StopRules.for_flight(scenario.initial.h_ft, params),
+                   FlightLog(n_steps + 1, list(faults.in_force)), n_steps, plant.dt_s)
+
+
+def set_up_flight(scenario: Scenario, law_name: str, plant_kind: str, design: Design,
+                  yardstick: Design | None = None) -> FlightSetup:
+    """The set-up of ``scenario`` flown by the law ``law_name`` of ``design`` on ``plant_kind``
+    (see the module docstring); the cost is scored with ``yardstick``'s weights (default
+    ``design``'s)."""
+    init = scenario.initial
+    plant = make_plant(plant_kind, design.params)
+    plant.set_turbulence(scenario.plant.turbulence, scenario.plant.seed)
+    plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
+    dhp = scenario.law.dhp.config() if scenario.law is not None and scenario.law.dhp is not None else None
+    law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp, known_failures(scenario))
+    meter = cost_meter(scenario, design, yardstick or design, plant_kind, plant.dt_s)
+    return FlightSetup.assemble(scenario, law, plant, meter, design.params)

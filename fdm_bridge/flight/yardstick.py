@@ -1,0 +1,68 @@
+"""The cost's yardstick of a flight: the design whose weights score it and the true set points.
+
+Every law is scored with the weights of a PI-LQR designed at the initial condition
+(``controller.online.cost``) against the equilibrium of the aircraft as it is from each
+failure's onset (``fdm_bridge.plants.reference``).
+"""
+
+from __future__ import annotations
+
+import math
+
+from controller.assumed.params import ModelParams
+from controller.design.phase import Design, design_at
+from controller.laws.oracle import KnownFailure
+from controller.laws.setpoint import TrimSetPoint
+from controller.online.cost import CostMeter
+from fdm_bridge.flight.scenario import Scenario
+from fdm_bridge.plants.factory import make_plant
+from fdm_bridge.plants.faults import fault_kind
+from fdm_bridge.plants.reference import PlantEquilibrium
+
+
+def known_failures(scenario: Scenario) -> list[KnownFailure]:
+    """The scenario's failures as model-parameter changes (what the oracle is told).
+
+    A stuck elevator has no model parameter: the oracle is not told of it.
+    """
+    out = []
+    for f in scenario.fault:
+        fk = fault_kind(f.kind)
+        if fk.model_parameter is not None:
+            value = math.radians(f.value) if fk.parameter == "deg" else float(f.value)
+            out.append(KnownFailure(f.t_s, {fk.model_parameter: value}))
+    return out
+
+
+def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) -> list:
+    """``(t_s, set point)`` of the aircraft as it is from each failure's onset: the cost's
+    yardstick (``controller.online.cost``, ``fdm_bridge.plants.reference``).
+
+    The assumed model with the failures so far applied; on JSBSim, JSBSim's own trim with
+    those failures set, the assumed model's equilibrium standing in where JSBSim has none.
+    """
+    faults = sorted(scenario.fault, key=lambda f: f.t_s)
+    phases = []
+    for t_s in [0.0] + sorted({f.t_s for f in faults if f.t_s > 0.0}):
+        in_force = [f for f in faults if f.t_s <= t_s]
+        for failure in known_failures(scenario):
+            if failure.t_s <= t_s and (not phases or failure.t_s > phases[-1][0]):
+                params = params.with_faults(**failure.changes)
+        model = TrimSetPoint(params, fallback=phases[-1][1] if phases else None)
+        if plant_kind == "jsbsim":
+            reference = make_plant(plant_kind, params)
+            for f in in_force:
+                reference.apply_fault(f.kind, f.value)
+            phases.append((t_s, PlantEquilibrium(reference, model)))
+        else:
+            phases.append((t_s, model))
+    return phases
+
+
+def cost_meter(scenario: Scenario, design: Design, yardstick: Design, plant_kind: str, dt_s: float) -> CostMeter:
+    """The meter of a flight of ``design``'s laws: ``yardstick``'s weights at the initial
+    condition (another design's, to compare laws designed with other weights on one scale)
+    and the true set points of ``design``'s aircraft on ``plant_kind``."""
+    init = scenario.initial
+    return CostMeter(design_at(yardstick, init.V_fps, init.h_ft), true_set_points(scenario, design.params, plant_kind),
+                     dt_s)
