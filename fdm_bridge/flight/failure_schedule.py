@@ -42,7 +42,7 @@ class FaultSchedule:
         return self.params.alpha_stall_rad
 
     def apply_due(self, plant, t_s: float) -> None:
-        """Apply the faults due by ``t_s`` to ``plant`` (a ``LoggedPlant``)."""
+        """Apply the faults due by ``t_s`` to ``plant``."""
         applied = False
         while self.pending and self.pending[0].t_s <= t_s + TIME_TOLERANCE_S:
             f = self.pending.pop(0)

@@ -68,6 +68,11 @@ class Plant(Protocol):
         elevator: its deflection in deg)."""
         ...
 
+    def set_turbulence(self, level: str, seed: int) -> None:
+        """Fly in Dryden turbulence of ``level`` drawn with ``seed`` from the next trim
+        (``fdm_bridge.plants.turbulence``; ``"none"`` for still air)."""
+        ...
+
     @property
     def V_fps(self) -> float: ...
 
@@ -88,6 +93,11 @@ class Plant(Protocol):
 
     @property
     def time_s(self) -> float: ...
+
+    @property
+    def elevator_rad(self) -> float:
+        """The actual (actuator) elevator deflection."""
+        ...
 
     def state(self) -> State:
         """The controller's state ``[V, gamma, q, theta]``."""
