@@ -11,6 +11,7 @@ import sys
 import time
 from pathlib import Path
 
+from controller.assumed.params import DEFAULT_AIRCRAFT
 from controller.errors import ParameterError
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
@@ -157,7 +158,7 @@ def build_parser() -> argparse.ArgumentParser:
     def command(name, help_text, func, aircraft=False):
         p = sub.add_parser(name, help=help_text)
         if aircraft:
-            p.add_argument("--aircraft", default="bonanza", help="folder under aircraft/ (default bonanza)")
+            p.add_argument("--aircraft", default=DEFAULT_AIRCRAFT, help=f"folder under aircraft/ (default {DEFAULT_AIRCRAFT})")
         p.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")
         p.set_defaults(func=func)
         return p

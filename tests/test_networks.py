@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
+from controller.assumed.vectors import INTEGRAL_SCALE, STATE_SCALE
 from controller.networks.algebraic import train_network
 from controller.networks.pinn import initialise_networks
-from controller.networks.sigmoid import STATE_SCALE, ScheduleNormaliser, combine
+from controller.networks.sigmoid import ScheduleNormaliser, combine
 
 DEVIATION = np.array([3.0, np.radians(2.0), np.radians(3.0), np.radians(3.0)])  # issue 4's
 INTEGRALS = np.array([6.0, 0.05])  # typical: 3 ft/s for 2 s, 1.5 deg for 2 s (ft s, rad s)
@@ -68,7 +69,7 @@ def test_combining_changes_no_output(design, nets):
     # the combined action network is the sum of its feedback and integral parts
     rng = np.random.default_rng(1)
     for a in _between_points(design, 10):
-        xt, xi = rng.normal(size=4) * STATE_SCALE, rng.normal(size=2) * np.array([20.0, 0.2])
+        xt, xi = rng.normal(size=4) * STATE_SCALE, rng.normal(size=2) * INTEGRAL_SCALE
         both = nets.action_parts(xt, xi, a)
         assert np.allclose(both, nets.action_parts(xt, np.zeros(2), a) + nets.action_parts(np.zeros(4), xi, a), rtol=1e-12)
 

@@ -34,9 +34,10 @@ import jsbsim
 import numpy as np
 
 from controller.assumed.model import power_available_ftlbfps
-from controller.assumed.params import aircraft_dir, load_params
+from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir, load_params
+from fdm_bridge.plants.jsbsim_plant import TERRAIN_FT  # below sea level: sea-level points are in free air
 
-AIRCRAFT = "bonanza"
+AIRCRAFT = DEFAULT_AIRCRAFT
 THROTTLE_MAP = "fcs/throttle-map-norm"  # the FCS component this script derives (removed while measuring)
 ALTITUDES_FT = (0.0, 3000.0, 6000.0, 9000.0, 12000.0, 15000.0, 18000.0)
 SPEED_FPS = 210.0  # middle of the design speeds; the fraction hardly depends on speed (printed)
@@ -45,7 +46,6 @@ HIGH_COMMAND = 0.35  # the design points' trims are above this
 LEVERS = np.round(np.linspace(0.0, 1.0, 51), 4)
 COMMANDS = np.round(np.linspace(0.0, 1.0, 21), 4)
 SETTLE_S = 3.0
-TERRAIN_FT = -1000.0  # below sea level, so that sea-level points are in free air
 
 
 def _unmapped_copy(workdir: Path) -> Path:

@@ -126,6 +126,10 @@ class ModelParams:
         return replace(self, **scales)
 
 
+#: The shipped aircraft every loader, plant and command defaults to.
+DEFAULT_AIRCRAFT = "bonanza"
+
+
 def aircraft_root() -> Path:
     """Folder holding the shipped aircraft (``aircraft/`` of the distribution)."""
     from importlib.resources import files
@@ -133,7 +137,7 @@ def aircraft_root() -> Path:
     return Path(str(files("aircraft")))
 
 
-def aircraft_dir(name: str = "bonanza") -> Path:
+def aircraft_dir(name: str = DEFAULT_AIRCRAFT) -> Path:
     """Folder of one shipped aircraft; raises ParameterError when it does not exist."""
     folder = aircraft_root() / name
     if not folder.is_dir():
@@ -142,7 +146,7 @@ def aircraft_dir(name: str = "bonanza") -> Path:
     return folder
 
 
-def load_params(path: str | Path | None = None, aircraft: str = "bonanza") -> ModelParams:
+def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT) -> ModelParams:
     """Load and validate an ``assumed_model.toml``.
 
     Parameters

@@ -20,6 +20,13 @@ ITHROTTLE, IELEVATOR = (CONTROL_FIELDS.index(n) for n in CONTROL_FIELDS)
 N_STATE, N_CONTROL, N_OUTPUT = len(STATE_FIELDS), len(CONTROL_FIELDS), len(OUTPUT_FIELDS)
 N_AUGMENTED = N_STATE + N_OUTPUT
 
+#: Typical flown amplitudes of the deviations (method.md section 8), used to normalise the
+#: networks' inputs and to compare eigenvectors in like units: [V ft/s, gamma rad, q rad/s,
+#: theta rad] and the output-error integrals [V ft s, gamma rad s].
+STATE_SCALE = np.array([10.0, 0.05, 0.05, 0.05])
+INTEGRAL_SCALE = np.array([20.0, 0.2])
+AUGMENTED_SCALE = np.concatenate([STATE_SCALE, INTEGRAL_SCALE])
+
 #: Rows of the state that are the outputs (H_x of eq 107 is the selection of these rows).
 OUTPUT_STATE_INDEX = tuple(STATE_FIELDS.index(n) for n in OUTPUT_FIELDS)
 
@@ -62,13 +69,4 @@ class State(_Packed):
         return self.theta_rad - self.gamma_rad
 
 
-@dataclass(frozen=True)
-class Control(_Packed):
-    """Controls: throttle 0..1 and elevator in rad, positive trailing edge down."""
-
-    throttle_norm: float
-    elevator_rad: float
-
-
 assert tuple(f.name for f in fields(State)) == STATE_FIELDS
-assert tuple(f.name for f in fields(Control)) == CONTROL_FIELDS

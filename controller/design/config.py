@@ -8,7 +8,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from controller.assumed.params import aircraft_dir
+from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir
 from controller.errors import ParameterError
 
 
@@ -70,7 +70,7 @@ class DesignConfig(_Strict):
     command: CommandConfig
 
 
-def load_design_config(path: str | Path | None = None, aircraft: str = "bonanza") -> DesignConfig:
+def load_design_config(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT) -> DesignConfig:
     """Load ``design.toml``; raises ParameterError with one line naming file and key."""
     path = Path(path) if path is not None else aircraft_dir(aircraft) / "design.toml"
     try:

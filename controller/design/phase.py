@@ -18,14 +18,12 @@ from controller.assumed.linearize import LinearModel, linearize
 from controller.assumed.modes import Mode, longitudinal_modes, meets_table1
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import trim
-from controller.assumed.vectors import IQ, IV, N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, output_matrix
+from controller.assumed.vectors import AUGMENTED_SCALE, IQ, IV, N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, output_matrix
 from controller.design.config import DesignConfig
 from controller.errors import DesignError
 
 #: theta = gamma + alpha (eq 92): maps [V, gamma, q, alpha] to [V, gamma, q, theta] (eq 93).
 T_ALPHA_TO_THETA = np.array([[1.0, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 1, 0, 1]])
-#: Typical amplitudes of [V, gamma, q, theta, xi_V, xi_gamma] for comparing eigenvectors.
-MODE_SCALE = np.array([10.0, 0.05, 0.05, 0.05, 20.0, 0.2])
 _SHORT_ROWS = (IQ,)
 _PHUGOID_ROWS = (IV,)
 
@@ -180,7 +178,7 @@ def design_point(lm: LinearModel, Fm, cfg: DesignConfig, region: str) -> PointDe
     CB, CI = K[:, :N_STATE], K[:, N_STATE:]
     B12, B22 = set_point_matrices(lm.F, lm.G)
     CF = B22 + CB @ B12  # eq 84
-    short_o, phug_o = longitudinal_modes(lm.F, MODE_SCALE[:N_STATE], _SHORT_ROWS, _PHUGOID_ROWS)
+    short_o, phug_o = longitudinal_modes(lm.F, AUGMENTED_SCALE[:N_STATE], _SHORT_ROWS, _PHUGOID_ROWS)
     short_c, phug_c = closed_loop_modes(Aa, Ba, K, dt)
     return PointDesign(lm, region, dt, Aa, Ba, Qa, Ma, Ra, Pa, CB, CI, CF, short_o, phug_o, short_c, phug_c)
 
@@ -196,7 +194,7 @@ def closed_loop_modes(Aa, Ba, gains, dt_s) -> tuple[Mode, Mode]:
         acl = Aa - Ba @ gains
     else:
         acl = np.real(_continuous_equivalent(Aa - Ba @ gains, dt_s))
-    return longitudinal_modes(acl, MODE_SCALE, _SHORT_ROWS, _PHUGOID_ROWS)
+    return longitudinal_modes(acl, AUGMENTED_SCALE, _SHORT_ROWS, _PHUGOID_ROWS)
 
 
 def _continuous_equivalent(phi_cl, dt_s):

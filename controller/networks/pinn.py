@@ -15,17 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_STATE
+from controller.assumed.vectors import AUGMENTED_SCALE, INTEGRAL_SCALE, N_AUGMENTED, N_CONTROL, N_STATE, STATE_SCALE
 from controller.design.phase import Design
 from controller.networks.algebraic import TrainingReport, train_network
-from controller.networks.sigmoid import (
-    AUGMENTED_SCALE,
-    INTEGRAL_SCALE,
-    STATE_SCALE,
-    MirroredNetwork,
-    ScheduleNormaliser,
-    combine,
-)
+from controller.networks.sigmoid import MirroredNetwork, ScheduleNormaliser, combine
 
 #: Hidden nodes per design point and input-to-node scale of the default construction: the
 #: min-norm construction with these values has cond(B) ~ 1e4 and stays within 0.1 % of

@@ -19,12 +19,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-#: Typical flown amplitudes of the deviation inputs (method.md section 8), used to normalise
-#: them: [V ft/s, gamma rad, q rad/s, theta rad] and the integrals [V ft s, gamma rad s].
-STATE_SCALE = np.array([10.0, 0.05, 0.05, 0.05])
-INTEGRAL_SCALE = np.array([20.0, 0.2])
-AUGMENTED_SCALE = np.concatenate([STATE_SCALE, INTEGRAL_SCALE])
-
 
 def sigmoid(n):
     """``s(n) = (e^n - 1)/(e^n + 1) = tanh(n/2)`` (thesis eq 50), bounded in (-1, 1)."""

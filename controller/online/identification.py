@@ -42,6 +42,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from controller.assumed.integrate import rk4_step
 from controller.assumed.model import derivatives_at, flight_factors
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, IV
@@ -104,12 +105,7 @@ class ParameterEstimator:
 
     def _predict(self, p: ModelParams, x, u, h_ft):
         f = flight_factors(h_ft, p)
-        dt = self.dt_s
-        k1 = derivatives_at(x, u, p, f)
-        k2 = derivatives_at(x + 0.5 * dt * k1, u, p, f)
-        k3 = derivatives_at(x + 0.5 * dt * k2, u, p, f)
-        k4 = derivatives_at(x + dt * k3, u, p, f)
-        return x + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return rk4_step(lambda y, _c: derivatives_at(y, u, p, f), x, self.dt_s)
 
     def update(self, x_prev, u_prev, h_ft: float, x_now, usable: bool) -> None:
         """One estimation step from the previous state and applied control to the state now."""

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from controller.assumed.integrate import RK4_NODES, RK4_WEIGHTS
 from controller.assumed.model import flight_factors, model_kernel, packed_params
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX
@@ -79,7 +80,7 @@ def _rk4_kernel(x, xi, u, yc, pv, half_rho_S, eta_p_full, dt, z, jac):
     stage_x = x.copy()
     x_next = x.copy()
     y_sum = np.zeros(N_OUTPUT)
-    weights, fracs = (1.0, 2.0, 2.0, 1.0), (0.0, 0.5, 0.5, 1.0)
+    weights, fracs = RK4_WEIGHTS, RK4_NODES
     for i in range(4):
         w = weights[i]
         if i > 0:

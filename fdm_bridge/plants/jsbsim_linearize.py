@@ -39,7 +39,7 @@ import numpy as np
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 from fdm_bridge.errors import PlantError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
+from fdm_bridge.plants.jsbsim_plant import TERRAIN_FT, JSBSimPlant
 
 METHOD = (
     "central differences of JSBSim's equations of motion (ic/* + run_ic at dt = 0), propeller "
@@ -78,7 +78,7 @@ class _Airframe:
         V = self.V_fps + dx[IV]
         alpha = self.alpha_rad - dx[IGAMMA] + dx[ITHETA]
         for prop, value in (
-            (jp.IC_TERRAIN, -1000.0), (jp.IC_ALTITUDE, self.h_ft), (jp.IC_AIRSPEED, V), (jp.IC_ALPHA, alpha),
+            (jp.IC_TERRAIN, TERRAIN_FT), (jp.IC_ALTITUDE, self.h_ft), (jp.IC_AIRSPEED, V), (jp.IC_ALPHA, alpha),
             (jp.IC_BETA, self.beta_rad), (jp.IC_PHI, self.phi_rad), (jp.IC_THETA, self.theta_rad + dx[ITHETA]),
             (jp.IC_PSI, self.psi_rad), (jp.IC_P, self.p_radps), (jp.IC_Q, self.q_radps + dx[IQ]), (jp.IC_R, self.r_radps),
             (jp.FAULT_ELEVATOR_STUCK_RAD, self.elevator_rad + delevator_rad), (jp.FAULT_ELEVATOR_STUCK, 1.0),

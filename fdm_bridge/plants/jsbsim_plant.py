@@ -44,7 +44,7 @@ from pathlib import Path
 
 import jsbsim
 
-from controller.assumed.params import ModelParams, aircraft_dir, load_params
+from controller.assumed.params import DEFAULT_AIRCRAFT, ModelParams, aircraft_dir, load_params
 from controller.assumed.vectors import State
 from controller.errors import ParameterError
 from fdm_bridge.errors import AircraftNotFoundError, FaultError, PlantError, PlantTrimError, UnknownPropertyError
@@ -103,7 +103,7 @@ class JSBSimPlant:
         When ``dt_s`` is not a whole number of frames.
     """
 
-    def __init__(self, aircraft: str = "bonanza", dt_s: float = CONTROL_DT_S):
+    def __init__(self, aircraft: str = DEFAULT_AIRCRAFT, dt_s: float = CONTROL_DT_S):
         try:
             self._folder = aircraft_dir(aircraft)
         except ParameterError as exc:

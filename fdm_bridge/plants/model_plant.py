@@ -23,6 +23,7 @@ import math
 
 import numpy as np
 
+from controller.assumed.integrate import rk4_step
 from controller.assumed.model import altitude_rate_fps, derivatives
 from controller.assumed.params import ModelParams, load_params
 from controller.assumed.trim import trim as trim_model
@@ -139,12 +140,8 @@ class ModelPlant:
             target = min(max(elevator_rad, p.elevator_min_rad), p.elevator_max_rad)
             e0 = self._elevator_rad
             e_half, e1 = self._elevator_at(e0, target, 0.5 * h), self._elevator_at(e0, target, h)
-        y = self._y
-        k1 = self._rates(y, throttle, e0)
-        k2 = self._rates(y + 0.5 * h * k1, throttle, e_half)
-        k3 = self._rates(y + 0.5 * h * k2, throttle, e_half)
-        k4 = self._rates(y + h * k3, throttle, e1)
-        self._y = y + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+        elevator_at_node = {0.0: e0, 0.5: e_half, 1.0: e1}
+        self._y = rk4_step(lambda y, c: self._rates(y, throttle, elevator_at_node[c]), self._y, h)
         self._elevator_rad = e1
         self._time_s += h
         if self._gusts is not None:

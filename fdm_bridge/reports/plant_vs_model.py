@@ -25,11 +25,10 @@ import pandas as pd
 from controller.assumed.envelope import design_grid
 from controller.assumed.linearize import CONTROL_UNITS, STATE_UNITS, linearize
 from controller.assumed.modes import longitudinal_modes
-from controller.assumed.params import ModelParams, aircraft_dir, load_params
+from controller.assumed.params import DEFAULT_AIRCRAFT, ModelParams, aircraft_dir, load_params
 from controller.assumed.trim import trim
-from controller.assumed.vectors import CONTROL_FIELDS, IQ, IV, N_STATE, STATE_FIELDS
+from controller.assumed.vectors import AUGMENTED_SCALE, CONTROL_FIELDS, IQ, IV, N_STATE, STATE_FIELDS
 from controller.design.config import load_design_config
-from controller.design.phase import MODE_SCALE
 from fdm_bridge.errors import PlantTrimError
 from fdm_bridge.plants.jsbsim_linearize import METHOD, linearize_jsbsim
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
@@ -58,7 +57,7 @@ class PointComparison:
 
 
 def _modes(F):
-    short, phugoid = longitudinal_modes(F, MODE_SCALE[:N_STATE], _SHORT_ROWS, _PHUGOID_ROWS)
+    short, phugoid = longitudinal_modes(F, AUGMENTED_SCALE[:N_STATE], _SHORT_ROWS, _PHUGOID_ROWS)
     return {"wn_sp_radps": short.wn_radps, "zeta_sp": short.zeta, "wn_p_radps": phugoid.wn_radps, "zeta_p": phugoid.zeta}
 
 
@@ -87,7 +86,7 @@ def compare_point(V_fps: float, h_ft: float, params: ModelParams, plant: JSBSimP
     return PointComparison(row, lm.F, lm.G, F_j, G_j)
 
 
-def design_points(aircraft: str = "bonanza") -> np.ndarray:
+def design_points(aircraft: str = DEFAULT_AIRCRAFT) -> np.ndarray:
     """The design points ``[(V_fps, h_ft), ...]`` of ``acfc design`` for this aircraft."""
     folder = aircraft_dir(aircraft)
     params = load_params(folder / "assumed_model.toml")
@@ -95,7 +94,7 @@ def design_points(aircraft: str = "bonanza") -> np.ndarray:
     return design_grid(params, g.altitudes_ft, g.speeds_per_altitude, g.upper_margin_fps, g.extra_points)
 
 
-def compare_all(points, aircraft: str = "bonanza", progress: TextIO | None = sys.stderr) -> list[PointComparison]:
+def compare_all(points, aircraft: str = DEFAULT_AIRCRAFT, progress: TextIO | None = sys.stderr) -> list[PointComparison]:
     """:func:`compare_point` at each ``(V, h)``; one progress line per point on ``progress``."""
     params = load_params(aircraft_dir(aircraft) / "assumed_model.toml")
     plant = JSBSimPlant(aircraft)
@@ -195,7 +194,7 @@ def plot_responses(logs: dict[str, pd.DataFrame], title: str, path: Path) -> Non
     plt.close(fig)
 
 
-def write_outputs(out_dir: Path, aircraft: str = "bonanza", points=None, progress: TextIO | None = sys.stderr) -> pd.DataFrame:
+def write_outputs(out_dir: Path, aircraft: str = DEFAULT_AIRCRAFT, points=None, progress: TextIO | None = sys.stderr) -> pd.DataFrame:
     """Write ``plant_vs_model.csv``, ``plant_vs_model.json`` and the response figures.
 
     ``points`` defaults to every design point. Returns the table.
