@@ -1,12 +1,45 @@
-"""Shared fixtures: the shipped aircraft's parameters and its design (built once)."""
+"""Shared fixtures: the shipped aircraft's parameters and its design (built once).
+
+And a guard: a test that creates a JSBSim ``FGFDMExec`` (in its set-up, its body or a fixture
+it is the first to use) without ``@pytest.mark.jsbsim`` fails, so that ``pytest -m "not
+jsbsim"`` never flies JSBSim. JSBSim flown in a subprocess (the CLI) is not seen by it.
+"""
 
 from __future__ import annotations
 
+import jsbsim
 import pytest
 
 from controller.assumed.params import load_params
 from controller.design.config import load_design_config
 from controller.design.phase import run_design
+
+_FGFDMExec = jsbsim.FGFDMExec
+_running: list[pytest.Item] = []
+
+
+def _guarded_fdm_exec(*args, **kwargs):
+    if _running and _running[-1].get_closest_marker("jsbsim") is None:
+        pytest.fail(f"{_running[-1].nodeid} flies JSBSim (creates an FGFDMExec) but is not marked "
+                    "@pytest.mark.jsbsim", pytrace=False)
+    return _FGFDMExec(*args, **kwargs)
+
+
+def pytest_configure(config):
+    jsbsim.FGFDMExec = _guarded_fdm_exec
+
+
+def pytest_unconfigure(config):
+    jsbsim.FGFDMExec = _FGFDMExec
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    _running.append(item)
+    try:
+        yield
+    finally:
+        _running.pop()
 
 
 @pytest.fixture(scope="session")

@@ -17,18 +17,28 @@ def _distance(log, ref):
     return {ch: float(np.max(np.abs(log[ch] - ref[ch]))) / size for ch, size in COMMAND.items()}
 
 
+PLANTS = ["model", pytest.param("jsbsim", marks=pytest.mark.jsbsim)]
+
+
 @pytest.fixture(scope="module")
-def flights(design):
-    out = {}
-    for plant in ("model", "jsbsim"):
+def flown():
+    return {}
+
+
+@pytest.fixture
+def flights(flown, design, plant):
+    """The logs of lqr, scheduled and pinn at both points on ``plant``, flown once per plant by
+    the first test that asks (so under that test's ``jsbsim`` marker)."""
+    if plant not in flown:
         for name in ("design_point", "interpolation_point"):
             s = load_scenario(THESIS / f"{name}.toml", design.params)
             for law in ("lqr", "scheduled", "pinn"):
-                out[plant, name, law] = run_scenario(s, law, plant, design).log
-    return out
+                flown[plant, name, law] = run_scenario(s, law, plant, design).log
+        flown[plant] = True
+    return flown
 
 
-@pytest.mark.parametrize("plant", ["model", "jsbsim"])
+@pytest.mark.parametrize("plant", PLANTS)
 def test_pinn_flies_like_the_lqr_at_the_design_point(flights, plant):
     gap = _distance(flights[plant, "design_point", "pinn"], flights[plant, "design_point", "lqr"])
     assert max(gap.values()) < 0.02, gap
@@ -44,7 +54,7 @@ JSBSIM_FINDING = pytest.mark.xfail(
 )
 
 
-@pytest.mark.parametrize("plant", ["model", pytest.param("jsbsim", marks=JSBSIM_FINDING)])
+@pytest.mark.parametrize("plant", ["model", pytest.param("jsbsim", marks=[pytest.mark.jsbsim, JSBSIM_FINDING])])
 def test_pinn_at_least_as_close_as_scheduling_to_an_lqr_designed_at_the_interpolation_point(flights, plant):
     # the lqr law is designed at the scenario's initial condition (209 ft/s, 4,000 ft)
     ref = flights[plant, "interpolation_point", "lqr"]
