@@ -7,7 +7,6 @@ the same manoeuvre; each failure must move the response in the direction physics
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -216,19 +215,17 @@ def _envelope_points(altitudes_ft=(0.0, 4500.0, 9000.0, 15000.0), n=5):
             for V in np.linspace(float(min_thrust_speed_fps(h, p)), max_level_speed_fps(h, p), n)]
 
 
-def test_trims_across_the_envelope_quickly():
+def test_trims_across_the_envelope():
     """From the minimum-thrust speed to the maximum level speed (both ends included), 0-15,000 ft.
 
     The fast low-altitude corner is where JSBSim's engine steady-state search used to diverge
     (see prop_84in2v.xml, ixx). Each trim is an equilibrium: the engine governed at 2,700 rpm
-    or on the fine-pitch stop, and the speed held over 1 s of free flight.
+    or on the fine-pitch stop, and the speed held over 1 s of free flight. (How long a trim
+    takes is measured by benchmarks/bench_plant.py, not asserted.)
     """
     plant = JSBSimPlant()
     for V_fps, h_ft in _envelope_points():
-        start = time.perf_counter()
         info = plant.trim(V_fps, h_ft)
-        elapsed_s = time.perf_counter() - start
-        assert elapsed_s < 0.5, (V_fps, h_ft, elapsed_s)
         assert info.V_fps == pytest.approx(V_fps, abs=0.01)
         assert 0.0 < info.throttle_norm < 1.0
         rpm = plant.get_property("propulsion/engine/engine-rpm")
