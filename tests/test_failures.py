@@ -19,8 +19,8 @@ from controller.assumed.model import cl_max, lift_static
 from controller.assumed.trim import trim as trim_model
 from controller.online.identification import ID_PARAMETERS
 from fdm_bridge.errors import FaultError
-from fdm_bridge.flight.yardstick import known_failures
 from fdm_bridge.flight.scenario import ScenarioError, parse_scenario
+from fdm_bridge.flight.yardstick import known_failures
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.faults import jsbsim_writes
 from fdm_bridge.plants.model_plant import ModelPlant

@@ -6,7 +6,7 @@ from __future__ import annotations
 import functools
 import hashlib
 
-from controller.assumed.params import aircraft_dir, load_params
+from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir, load_params
 from controller.design.config import load_design_config
 from controller.design.phase import Design, run_design
 
@@ -14,7 +14,7 @@ from controller.design.phase import Design, run_design
 DESIGN_FILES = ("assumed_model.toml", "design.toml")
 
 
-def aircraft_design(aircraft: str = "bonanza") -> Design:
+def aircraft_design(aircraft: str = DEFAULT_AIRCRAFT) -> Design:
     """The design phase's result for the shipped ``aircraft`` (``controller.design.phase.run_design``).
 
     Memoised on the aircraft's name and a digest of its :data:`DESIGN_FILES`: an edited file
