@@ -1,14 +1,19 @@
 """The ``acfc`` command line (interfaces.md): ``acfc design``, ``run``, ``compare`` and the commands built on it.
 
-Exit codes: 0 success, 2 bad input (one line on stderr naming the file, the key and what is
-allowed), 1 internal error, 130 a campaign interrupted by Ctrl-C (run it again to resume).
+Exit codes: 0 success (also a flight that stalled, diverged or hit the ground: a result), 2
+bad input (one line on stderr naming the file or option, the key and what is allowed;
+nothing written), 1 internal error (one line; the traceback with ``ACFC_TRACEBACK=1``), 130
+interrupted by Ctrl-C (files already written are complete; a campaign resumes when run
+again). Output cut short by its reader (``acfc run ... | head``) is not an error: exit 0.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
+import traceback
 from pathlib import Path
 
 from controller.errors import ParameterError
@@ -57,10 +62,8 @@ _TABLE_COLUMNS = (
 def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
     """Check the options and the scenario (before any output), then build the design."""
     from controller.assumed.params import load_params
-    from controller.design.config import load_design_config
-    from controller.design.phase import run_design
     from controller.laws.registry import LAW_NAMES
-    from fdm_bridge.flight.flights import check_choice
+    from fdm_bridge.flight.flights import check_choice, shipped_design
     from fdm_bridge.flight.scenario import PLANT_KINDS, load_scenario
 
     for law in laws:
@@ -69,7 +72,7 @@ def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
         check_choice("--plant", args.plant, PLANT_KINDS)
     params = load_params()
     scenario = load_scenario(args.scenario, params)
-    return scenario, args.plant or scenario.plant.kind, run_design(params, load_design_config())
+    return scenario, args.plant or scenario.plant.kind, shipped_design()
 
 
 def _print_table(table, folder: Path) -> None:
@@ -93,18 +96,34 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     scenario, plant, design = _load_flight_inputs(args, [args.law] if args.law else [])
     law = args.law or (scenario.law.kind if scenario.law is not None else LAW_NAMES[0])
-    summary = run_one(scenario, law, plant, design, Path(args.out))
+    summary = run_one(scenario, law, plant, design, Path(args.out), args.scenario)
     _print_table([summary], Path(args.out) / scenario.name)
     return EXIT_OK
+
+
+def _law_list(text: str) -> list[str]:
+    """``--laws lqr,pinn`` -> ``["lqr", "pinn"]``; an empty, doubled or unknown name is bad input."""
+    from controller.laws.registry import LAW_NAMES
+
+    laws = [name.strip() for name in text.split(",")]
+    allowed = f"allowed: a comma-separated list of {', '.join(LAW_NAMES)}"
+    if any(not name for name in laws):
+        raise ParameterError(f"--laws '{text}': an empty law name; {allowed}")
+    for name in laws:
+        if name not in LAW_NAMES:
+            raise ParameterError(f"--laws '{text}': unknown law '{name}'; {allowed}")
+        if laws.count(name) > 1:
+            raise ParameterError(f"--laws '{text}': '{name}' is listed twice; give each law once")
+    return laws
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from controller.laws.registry import LAW_NAMES
     from fdm_bridge.flight.flights import compare
 
-    laws = [s.strip() for s in args.laws.split(",")] if args.laws else list(LAW_NAMES)
+    laws = _law_list(args.laws) if args.laws is not None else list(LAW_NAMES)
     scenario, plant, design = _load_flight_inputs(args, laws)
-    table = compare(scenario, laws, plant, design, Path(args.out))
+    table = compare(scenario, laws, plant, design, Path(args.out), args.scenario)
     _print_table(table.to_dict("records"), Path(args.out) / scenario.name)
     return EXIT_OK
 
@@ -139,7 +158,7 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     try:
         result = run_campaign(campaign, Path(args.out), workers=args.workers, scheduler=args.scheduler)
     except KeyboardInterrupt:
-        print(f"\nacfc: interrupted; run the same command again to resume ({Path(args.out) / campaign.name})",
+        print(f"acfc: interrupted; run the same command again to resume ({Path(args.out) / campaign.name})",
               file=sys.stderr)
         return EXIT_INTERRUPTED
     columns = ["law", "runs", "failed", "completed", "stalled", "successes", "success_rate", "cost_median", "cost_p90"]
@@ -149,10 +168,21 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+class _UsageError(ParameterError):
+    """A command line that argparse rejects."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors as one line (``acfc: error: ...``) and exit 2, like every bad input."""
+
+    def error(self, message: str):
+        raise _UsageError(f"{message} (see '{self.prog} --help')")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Argument parser of ``acfc``."""
-    parser = argparse.ArgumentParser(prog="acfc", description="Adaptive critic flight control of a Bonanza")
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser = _Parser(prog="acfc", description="Adaptive critic flight control of a Bonanza")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def command(name, help_text, func, aircraft=False):
         p = sub.add_parser(name, help=help_text)
@@ -182,14 +212,34 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _quiet_stdout() -> None:
+    """After a broken pipe: send what is left of the output nowhere (so the interpreter's
+    final flush does not fail again)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``acfc`` console script."""
-    args = build_parser().parse_args(argv)
+    """Entry point of the ``acfc`` console script (exit codes: module docstring)."""
     try:
+        args = build_parser().parse_args(argv)
         return args.func(args)
     except ParameterError as exc:
-        print(f"acfc: error: {exc}", file=sys.stderr)
+        print(f"acfc: error: {exc}".replace("\n", " "), file=sys.stderr)
         return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("acfc: interrupted; the files written so far are complete", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        _quiet_stdout()
+        return EXIT_OK
+    except Exception as exc:  # noqa: BLE001 (a genuine internal error: one line, the traceback on request)
+        if os.environ.get("ACFC_TRACEBACK"):
+            traceback.print_exc()
+        print(f"acfc: internal error: {type(exc).__name__}: {exc}".replace("\n", " ")[:500]
+              + " (set ACFC_TRACEBACK=1 for the traceback; please report it)", file=sys.stderr)
+        return EXIT_INTERNAL
 
 
 if __name__ == "__main__":

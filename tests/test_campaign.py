@@ -17,7 +17,7 @@ import pandas as pd
 import pytest
 
 from fdm_bridge.campaigns.campaign import RUN_FOLDER, run_campaign
-from fdm_bridge.campaigns.campaign_file import CampaignError, load_campaign
+from fdm_bridge.campaigns.campaign_file import CampaignError, Run, load_campaign
 from fdm_bridge.cli import main
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -114,12 +114,24 @@ def test_a_different_seed_draws_different_runs(small):
     assert [r.values for r in a.runs] == [r.values for r in load_campaign(small).runs]
 
 
-def test_a_run_that_raises_is_recorded_and_the_campaign_goes_on(tmp_path):
-    # a 10 deg climb at 181 ft/s needs more than full power: the trim raises in that run
+def test_a_run_that_cannot_be_trimmed_is_refused_before_anything_is_flown(tmp_path):
+    # a 10 deg climb at 181 ft/s needs more than full power: the file is bad input (issue 16, class 3)
     text = SMALL.replace("runs = 4", "runs = 2").replace('laws = ["pinn", "adaptive"]', 'laws = ["pinn"]')
     text += '\n[[vary]]\nkey = "initial.gamma_deg"\ndistribution = "grid"\nvalues = [0.0, 10.0]\n'
     path = _write_campaign(tmp_path / "c", text)
-    run_campaign(load_campaign(path), tmp_path / "out", workers=1, progress=False)
+    with pytest.raises(CampaignError, match=r"run 1: 'initial.gamma_deg': .*beyond the power available.*allowed"):
+        load_campaign(path)
+
+
+def test_a_run_that_raises_is_recorded_and_the_campaign_goes_on(tmp_path):
+    # run 1's scenario is changed after validation to a 10 deg climb at 181 ft/s, which needs
+    # more than full power: the plant's trim raises in that run
+    text = SMALL.replace("runs = 4", "runs = 2").replace('laws = ["pinn", "adaptive"]', 'laws = ["pinn"]')
+    campaign = load_campaign(_write_campaign(tmp_path / "c", text))
+    base = campaign.runs[1].scenario
+    climb = base.model_copy(update={"initial": base.initial.model_copy(update={"gamma_deg": 10.0})})
+    campaign.runs[1] = Run(1, campaign.runs[1].values, climb)
+    run_campaign(campaign, tmp_path / "out", workers=1, progress=False)
     table = pd.read_csv(tmp_path / "out" / "small" / "campaign.csv")
     assert list(table["status"]) == ["ok", "failed"]
     assert "TrimError" in table.loc[1, "error"] and "beyond the power available" in table.loc[1, "error"]

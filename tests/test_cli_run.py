@@ -34,7 +34,7 @@ def test_compare_writes_a_log_and_summary_per_law(compared):
 
 
 def test_compare_writes_the_table_and_figures(compared):
-    table = pd.read_csv(compared / "comparison.csv")
+    table = pd.read_csv(compared / "comparison-model.csv")
     assert list(table["law"]) == list(LAW_NAMES)
     assert list(table.columns[: len(SUMMARY_KEYS)]) == list(SUMMARY_KEYS)
     for name in FIGURES:

@@ -139,7 +139,8 @@ def test_cli_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys
         tail = ["--laws", argv_tail[1]] if command == "compare" and argv_tail[:1] == ["--law"] else argv_tail
         assert main([command, str(path), "--out", str(out), *tail]) == 2
         err = capsys.readouterr().err
-        assert err.count("\n") == 1 and expected in err and "Traceback" not in err
+        named = expected.replace("--law ", "--laws ") if command == "compare" else expected  # the option given
+        assert err.count("\n") == 1 and named in err and "Traceback" not in err
         assert not out.exists()
 
 

@@ -39,13 +39,17 @@ A run **succeeds** when it completed, did not stall, and its steady-state errors
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import functools
 import hashlib
 import json
 import multiprocessing
 import os
+import re
+import socket
 import sys
+import threading
 import time
 import traceback
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -56,13 +60,17 @@ import numpy as np
 import pandas as pd
 
 from fdm_bridge.campaigns.campaign_file import Campaign, CampaignError
-from fdm_bridge.flight.logs import atomic_write_text
+from fdm_bridge.flight.logs import atomic_write_text, remove_stale_temporaries
 from fdm_bridge.flight.metrics import SUMMARY_KEYS
+from fdm_bridge.flight.output_folder import claimed_folder
 
 SSE_LIMIT_GAMMA_DEG = 0.05
 SSE_LIMIT_V_FPS = 0.2
 RUN_FOLDER = "runs"
 PLAN_FILE = "campaign.json"
+SCHEDULER_TIMEOUT_S = 10.0
+PARENT_POLL_S = 0.5  # how often a worker checks that the campaign's process is alive
+EXIT_ORPHANED = 3  # a worker's exit code when the campaign's process is gone
 BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 #: Summary keys that are not campaign.csv metrics (already columns, or machine-dependent).
 _NOT_METRICS = ("scenario", "law", "plant", "wall_time_s")
@@ -81,16 +89,6 @@ class Task:
         return f"{self.index:05d}-{self.law}"
 
 
-@functools.cache
-def _design():
-    """The design of the shipped aircraft, built once per worker process."""
-    from controller.assumed.params import load_params
-    from controller.design.config import load_design_config
-    from controller.design.phase import run_design
-
-    return run_design(load_params(), load_design_config())
-
-
 def fly_task(scenario, law: str, plant: str) -> dict:
     """Fly one task in a worker; never raises (an exception becomes a failed result).
 
@@ -100,13 +98,12 @@ def fly_task(scenario, law: str, plant: str) -> dict:
         ``{"status": "ok", "summary": {...}, "wall_time_s": ...}`` or
         ``{"status": "failed", "error": "<Type>: <message>", "traceback": "..."}``.
     """
-    from fdm_bridge.flight.loop import run_scenario
-    from fdm_bridge.flight.metrics import summarize
+    from fdm_bridge.flight.flights import fly_one, shipped_design
 
     start = time.perf_counter()
     try:
-        flight = run_scenario(scenario, law, plant, _design())
-        summary = summarize(flight, scenario.reference(), scenario.name, law, plant)
+        _, summary = fly_one(scenario, law, plant, shipped_design())
+        summary.pop("wall_time_s")
     except Exception as exc:  # recorded as the run's result: the campaign goes on
         return {"status": "failed", "error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()}
     return {"status": "ok", "summary": summary, "wall_time_s": time.perf_counter() - start}
@@ -161,8 +158,7 @@ def _claim_folder(folder: Path, campaign: Campaign) -> None:
 
 def _finished(folder: Path) -> set[str]:
     """Stems of the finished tasks; removes temporary files a killed campaign left behind."""
-    for stale in (folder / RUN_FOLDER).glob(".*.tmp"):
-        stale.unlink(missing_ok=True)
+    remove_stale_temporaries(folder / RUN_FOLDER)
     return {p.stem for p in (folder / RUN_FOLDER).glob("*.json")}
 
 
@@ -211,10 +207,38 @@ def _single_threaded_math():
                 os.environ[name] = value
 
 
+def _exit_with_parent(parent_pid: int) -> None:
+    """Worker initializer: a thread that ends the worker when the campaign's process is gone
+    (killed with SIGKILL, a pool's workers would otherwise fly on, orphaned)."""
+
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(PARENT_POLL_S)
+        os._exit(EXIT_ORPHANED)
+
+    threading.Thread(target=watch, daemon=True, name="acfc-parent-watch").start()
+
+
+def worker_count(workers: int | None, tasks: int) -> tuple[int, str | None]:
+    """Local worker processes for ``tasks`` tasks and the note to print when ``workers`` was capped.
+
+    At most one process per core (more only fight for the cores: each task is CPU-bound) and
+    per task.
+    """
+    cores = os.cpu_count() or 1
+    n = min(workers or cores, cores, max(tasks, 1))
+    note = None
+    if workers is not None and workers > n:
+        limit = f"{cores} cores" if n == cores else f"{tasks} tasks to fly"
+        note = f"acfc: --workers {workers} capped to {n} ({limit})"
+    return n, note
+
+
 def _local_results(work: list[tuple[Task, object]], plant: str, workers: int):
     """Yield ``(task, result)`` as a local process pool finishes them."""
     context = multiprocessing.get_context("spawn")  # no state inherited from the parent
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_exit_with_parent,
+                               initargs=(os.getpid(),))
     try:
         with _single_threaded_math():  # the workers start during the submissions
             futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
@@ -226,10 +250,10 @@ def _local_results(work: list[tuple[Task, object]], plant: str, workers: int):
 
 def _dask_results(work: list[tuple[Task, object]], plant: str, address: str):
     """Yield ``(task, result)`` as the Dask cluster at ``address`` finishes them."""
-    from dask.distributed import Client, KilledWorker
+    from dask.distributed import KilledWorker
     from dask.distributed import as_completed as dask_as_completed
 
-    with Client(address) as client:
+    with connect(address) as client:
         futures = {}
         for task, scenario in work:
             futures[client.submit(fly_task, scenario, task.law, plant, pure=False)] = task
@@ -242,6 +266,38 @@ def _dask_results(work: list[tuple[Task, object]], plant: str, address: str):
                 yield futures[future], result
         finally:
             client.cancel(list(futures))
+
+
+def _address(address: str) -> tuple[str, int]:
+    """``tcp://host:port`` (or ``host:port``) -> ``(host, port)``; anything else is bad input."""
+    match = re.fullmatch(r"(?:tcp://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9.-]+):(\d{1,5})", address)
+    if match is None or not 0 < int(match[2]) < 65536:
+        raise CampaignError(f"--scheduler '{address}': not an address; allowed: tcp://HOST:PORT, e.g. tcp://host:8786")
+    return match[1].strip("[]"), int(match[2])
+
+
+def connect(address: str):
+    """A ``dask.distributed.Client`` of the scheduler at ``address``.
+
+    Raises
+    ------
+    CampaignError
+        When the address is malformed, nothing listens there, or what answers is not a Dask
+        scheduler (within ``SCHEDULER_TIMEOUT_S``).
+    """
+    from dask.distributed import Client
+
+    host, port = _address(address)
+    try:
+        socket.create_connection((host, port), timeout=SCHEDULER_TIMEOUT_S).close()
+    except OSError as exc:
+        raise CampaignError(f"--scheduler {address}: nothing answers there ({exc.strerror or exc}); "
+                            f"start a Dask scheduler or use --workers") from None
+    try:
+        return Client(address, timeout=SCHEDULER_TIMEOUT_S)
+    except (OSError, ValueError, TypeError, MemoryError, asyncio.TimeoutError) as exc:
+        raise CampaignError(f"--scheduler {address}: not a Dask scheduler, or it did not answer within "
+                            f"{SCHEDULER_TIMEOUT_S:g} s ({type(exc).__name__})") from None
 
 
 def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, scheduler: str | None = None,
@@ -272,23 +328,31 @@ def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, sche
     CampaignError
         When ``out/<name>/`` holds another campaign's results.
     """
-    folder = Path(out) / campaign.name
-    _claim_folder(folder, campaign)
-    done = _finished(folder)
-    tasks = [Task(r.index, law) for r in campaign.runs for law in campaign.laws]
-    todo = [(t, campaign.runs[t.index].scenario) for t in tasks if t.stem not in done]
-    start = time.perf_counter()
-    if todo:
-        bar = Progress(len(tasks), len(tasks) - len(todo)) if progress else None
-        results = (_dask_results(todo, campaign.plant, scheduler) if scheduler is not None
-                   else _local_results(todo, campaign.plant, workers or os.cpu_count() or 1))
-        for task, result in results:
-            record = {"run": task.index, "law": task.law, "values": campaign.runs[task.index].values, **result}
-            atomic_write_text(folder / RUN_FOLDER / f"{task.stem}.json", json.dumps(record, indent=1) + "\n")
-            if bar is not None:
-                bar.update(task, result)
-    wall = time.perf_counter() - start
-    table = write_outputs(campaign, folder)
+    if scheduler is not None:
+        connect(scheduler).close()  # bad address or no scheduler: refused before anything is written
+    with claimed_folder(Path(out) / campaign.name) as folder:
+        _claim_folder(folder, campaign)
+        remove_stale_temporaries(folder)
+        done = _finished(folder)
+        tasks = [Task(r.index, law) for r in campaign.runs for law in campaign.laws]
+        todo = [(t, campaign.runs[t.index].scenario) for t in tasks if t.stem not in done]
+        start = time.perf_counter()
+        if todo:
+            bar = Progress(len(tasks), len(tasks) - len(todo)) if progress else None
+            if scheduler is not None:
+                results = _dask_results(todo, campaign.plant, scheduler)
+            else:
+                n, note = worker_count(workers, len(todo))
+                if note is not None:
+                    print(note, file=sys.stderr)
+                results = _local_results(todo, campaign.plant, n)
+            for task, result in results:
+                record = {"run": task.index, "law": task.law, "values": campaign.runs[task.index].values, **result}
+                atomic_write_text(folder / RUN_FOLDER / f"{task.stem}.json", json.dumps(record, indent=1) + "\n")
+                if bar is not None:
+                    bar.update(task, result)
+        wall = time.perf_counter() - start
+        table = write_outputs(campaign, folder)
     return {"folder": folder, "flown": len(todo), "skipped": len(tasks) - len(todo), "wall_time_s": wall,
             "summary": table}
 

@@ -43,6 +43,8 @@ Rules (decisions written down here):
 * when the runs can be turbulent (the base scenario or a ``plant.turbulence`` value is not
   ``none``) and ``plant.seed`` is not varied, each run gets its own turbulence seed, drawn
   after the quantities (the same for every law of that run, so the laws fly the same gusts);
+* at most ``MAX_RUNS`` runs, and a grid of at most ``MAX_RUNS`` combinations (a bigger one
+  could never be flown whole); at most ``MAX_VARY`` varied keys;
 * every run's scenario is validated before anything is flown: a value the scenario rules
   reject is an error of the campaign file naming the run and the key.
 
@@ -54,7 +56,6 @@ from __future__ import annotations
 import copy
 import itertools
 import re
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
@@ -65,13 +66,15 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from controller.assumed.params import ModelParams, load_params
 from controller.errors import ParameterError
 from controller.laws.registry import LAW_NAMES
-from fdm_bridge.flight.scenario import PLANT_KINDS, Scenario, ScenarioError, load_scenario, parse_scenario
-from fdm_bridge.flight.tomlio import read_toml
+from fdm_bridge.flight.scenario import MAX_NAME_LENGTH, PLANT_KINDS, Scenario, ScenarioError, load_scenario, parse_scenario
+from fdm_bridge.flight.tomlio import pydantic_message, read_toml
 from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
 
 DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
 SEED_LIMIT = 2**31  # scenario seeds are in 0 .. 2**31 - 1
 _MAX_REDRAWS = 1000
+MAX_RUNS = 10_000
+MAX_VARY = 20
 
 _SECTION_KEY = re.compile(r"^(initial|plant)\.(\w+)$")
 _ITEM_KEY = re.compile(r"^(command|fault)\[(\d+)\]\.(\w+)$")
@@ -98,8 +101,8 @@ class Vary(_Strict):
     high: float | None = None
     mean: float | None = None
     std: Annotated[float, Field(gt=0)] | None = None
-    n: Annotated[int, Field(ge=1)] | None = None
-    values: Annotated[list[float | int | str], Field(min_length=1)] | None = None
+    n: Annotated[int, Field(ge=1, le=MAX_RUNS)] | None = None
+    values: Annotated[list[float | int | str], Field(min_length=1, max_length=MAX_RUNS)] | None = None
 
     @field_validator("key")
     @classmethod
@@ -175,15 +178,15 @@ class Vary(_Strict):
 class CampaignFile(_Strict):
     """The validated top level of a campaign file."""
 
-    name: Annotated[str, Field(pattern=r"^[a-z0-9-]+$")]
+    name: Annotated[str, Field(pattern=r"^[a-z0-9-]+$", max_length=MAX_NAME_LENGTH)]
     description: str = ""
     scenario: str
     laws: Annotated[list[str], Field(min_length=1)]
     plant: Literal[PLANT_KINDS] | None = None
-    runs: Annotated[int, Field(ge=1)]
-    seed: Annotated[int, Field(ge=0)]
+    runs: Annotated[int, Field(ge=1, le=MAX_RUNS)]
+    seed: Annotated[int, Field(ge=0, lt=2**63)]
     duration_s: Annotated[float, Field(gt=0)] | None = None
-    vary: list[Vary] = []
+    vary: Annotated[list[Vary], Field(max_length=MAX_VARY)] = []
 
     @field_validator("laws")
     @classmethod
@@ -202,6 +205,11 @@ class CampaignFile(_Strict):
         for key in keys:
             if keys.count(key) > 1:
                 raise ValueError(f"'{key}' varies twice; give each key one [[vary]]")
+        cells = 1
+        for item in v:
+            cells *= len(item.grid_values()) if item.distribution == "grid" else 1
+            if cells > MAX_RUNS:
+                raise ValueError(f"the grids make more than {MAX_RUNS} combinations; allowed at most {MAX_RUNS}")
         return v
 
 
@@ -247,11 +255,8 @@ class Campaign:
         return list(self.spec.laws)
 
 
-def _key_path(loc) -> str:
-    out = ""
-    for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
+def _allowed_keys(parent_loc) -> str:
+    return ", ".join((CampaignFile if not parent_loc else Vary).model_fields)
 
 
 def _set_value(data: dict, key: str, value) -> None:
@@ -304,23 +309,13 @@ def parse_campaign(data: dict, source: Path, params: ModelParams | None = None) 
     try:
         spec = CampaignFile.model_validate(data)
     except ValidationError as exc:
-        err = exc.errors()[0]
-        key = _key_path(err["loc"])
-        if err["type"] == "extra_forbidden":
-            parent = CampaignFile if len(err["loc"]) == 1 else Vary
-            msg = f"unknown key; allowed keys here: {', '.join(parent.model_fields)}"
-        elif err["type"] == "missing":
-            msg = "required key is missing"
-        elif err["type"] == "value_error":
-            msg = err["msg"].removeprefix("Value error, ")
-        else:
-            msg = f"{err['msg']}, got {err['input']!r}"
+        key, msg = pydantic_message(exc.errors()[0], _allowed_keys)
         raise CampaignError(f"{source}: '{key}': {msg}") from None
     params = params if params is not None else load_params()
     base_path = (source.parent / spec.scenario).resolve()
     try:
         load_scenario(base_path, params)
-        base = tomllib.loads(base_path.read_text())
+        base = read_toml(base_path, ScenarioError, "scenario")
     except ScenarioError as exc:
         raise CampaignError(f"{source}: 'scenario': the base scenario is invalid: {exc}") from None
     if spec.duration_s is not None:

@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from fdm_bridge.flight.logs import atomic_write
+
 N_BINS = 8
 
 
@@ -78,10 +80,7 @@ def write_campaign_figures(table: pd.DataFrame, keys: list[str], laws: list[str]
         for ax in (ax_cost, ax_ok):
             ax.grid(True, alpha=0.3)
         fig.tight_layout()
-        path = folder / _figure_name(key)
-        tmp = path.with_name(f".{path.name}.tmp.png")
-        fig.savefig(tmp, dpi=100)
+        path = atomic_write(folder / _figure_name(key), lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
         plt.close(fig)
-        tmp.replace(path)
         paths.append(path)
     return paths

@@ -4,23 +4,34 @@ Outputs go to ``OUT/<scenario name>/`` (interfaces.md): per law the flight log
 ``<law>-<plant>.csv`` and its summary ``<law>-<plant>.json``; the figures
 (``fdm_bridge.flight.plots``) as ``<law>-<plant>-<figure>.png`` for a run and
 ``<plant>-<figure>.png`` (every law overlaid) for a comparison, which also writes
-``comparison.csv``. Everything is validated before the first file is written.
+``comparison-<plant>.csv`` (one per plant, so comparisons on both plants share a folder).
+Everything is validated before the first file is written, and the folder is checked and
+locked (``fdm_bridge.flight.output_folder``) before the first flight. A comparison first
+removes its previous table and figures, so an interrupted one never leaves an old table
+beside new logs.
 """
 
 from __future__ import annotations
 
+import functools
+import math
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
+from controller.assumed.params import ModelParams
+from controller.assumed.trim import RESIDUAL_TOL, solve_level_trim
 from controller.design.phase import Design
 from controller.errors import ParameterError
 from controller.laws.registry import LAW_NAMES
-from fdm_bridge.flight.logs import run_stem, write_comparison, write_log, write_summary
-from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.errors import PlantTrimError
+from fdm_bridge.flight.logs import remove_stale_temporaries, run_stem, write_comparison, write_log, write_summary
+from fdm_bridge.flight.loop import known_failures, run_scenario
 from fdm_bridge.flight.metrics import summarize
-from fdm_bridge.flight.scenario import PLANT_KINDS, Scenario
+from fdm_bridge.flight.output_folder import claimed_folder
+from fdm_bridge.flight.scenario import PLANT_KINDS, Scenario, ScenarioError
 
 
 def check_choice(option: str, value: str, allowed) -> str:
@@ -30,39 +41,108 @@ def check_choice(option: str, value: str, allowed) -> str:
     return value
 
 
-def fly_laws(scenario: Scenario, laws: list[str], plant: str, design: Design, out: Path) -> tuple[dict, list[dict]]:
-    """Fly each law, write its log and summary; return the logs by law and the summaries."""
-    for law in laws:
-        check_choice("law", law, LAW_NAMES)
-    check_choice("plant", plant, PLANT_KINDS)
-    folder = Path(out) / scenario.name
+@functools.cache
+def shipped_design() -> Design:
+    """The design of the shipped aircraft, built once per process."""
+    from controller.assumed.params import load_params
+    from controller.design.config import load_design_config
+    from controller.design.phase import run_design
+
+    return run_design(load_params(), load_design_config())
+
+
+def yardstick_note(scenario: Scenario, params: ModelParams) -> str | None:
+    """Why the cost's yardstick is not the failed aircraft's own trim at the start, or None.
+
+    With failures at ``t_s = 0`` that leave the aircraft no equilibrium at the initial
+    condition (no thrust, no elevator authority, a stall angle below the trim's), the cost
+    is scored against the unfailed aircraft's equilibrium (``fdm_bridge.flight.loop.true_set_points``);
+    the flight is flown and this note goes into its summary (``yardstick``).
+    """
+    changes = {}
+    for failure in known_failures(scenario):
+        if failure.t_s == 0.0:
+            changes.update(failure.changes)
+    if not changes:
+        return None
+    init = scenario.initial
+    _, res, _, _ = solve_level_trim(init.V_fps, init.h_ft, params.with_faults(**changes), math.radians(init.gamma_deg))
+    if np.all(np.isfinite(res)) and np.max(np.abs(res)) <= RESIDUAL_TOL:
+        return None
+    return ("the failed aircraft has no equilibrium at the initial condition: the cost is scored against the "
+            "unfailed aircraft's")
+
+
+def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: str = "scenario") -> tuple[pd.DataFrame, dict]:
+    """Fly one law; return its log and summary (with the yardstick note, if any).
+
+    Raises
+    ------
+    ScenarioError
+        When the plant has no trim at the scenario's initial condition (``initial``).
+    """
+    start = time.perf_counter()
+    try:
+        flight = run_scenario(scenario, law, plant, design)
+    except PlantTrimError as exc:  # the assumed model trims there (validated): this plant does not
+        raise ScenarioError(f"{source}: 'initial': the {plant} plant has no trim at the initial condition ({exc}); "
+                            f"choose initial values that this plant trims") from None
+    wall = time.perf_counter() - start
+    summary = summarize(flight, scenario.reference(), scenario.name, law, plant, wall_time_s=wall)
+    note = yardstick_note(scenario, design.params)
+    if note is not None:
+        summary["yardstick"] = note
+    return flight.log, summary
+
+
+def fly_laws(scenario: Scenario, laws: list[str], plant: str, design: Design, folder: Path,
+             source: str = "scenario") -> tuple[dict, list[dict]]:
+    """Fly each law, write its log and summary into ``folder``; return the logs by law and the summaries."""
     logs, summaries = {}, []
     for law in laws:
-        start = time.perf_counter()
-        flight = run_scenario(scenario, law, plant, design)
-        wall = time.perf_counter() - start
-        summary = summarize(flight, scenario.reference(), scenario.name, law, plant, wall_time_s=wall)
-        write_log(flight.log, folder / f"{run_stem(law, plant)}.csv")
+        log, summary = fly_one(scenario, law, plant, design, source)
+        write_log(log, folder / f"{run_stem(law, plant)}.csv")
         write_summary(summary, folder / f"{run_stem(law, plant)}.json")
-        logs[law] = flight.log
+        logs[law] = log
         summaries.append(summary)
     return logs, summaries
 
 
-def run_one(scenario: Scenario, law: str, plant: str, design: Design, out: Path) -> dict:
+def _check(laws: list[str], plant: str) -> None:
+    for law in laws:
+        check_choice("law", law, LAW_NAMES)
+    if len(set(laws)) != len(laws):
+        raise ParameterError(f"law listed twice in {','.join(laws)}; give each law once")
+    check_choice("plant", plant, PLANT_KINDS)
+
+
+def run_one(scenario: Scenario, law: str, plant: str, design: Design, out: Path, source: str = "scenario") -> dict:
     """``acfc run``: one law; returns its summary."""
     from fdm_bridge.flight.plots import write_figures
 
-    logs, summaries = fly_laws(scenario, [law], plant, design, out)
-    write_figures(logs, Path(out) / scenario.name, run_stem(law, plant), f"{scenario.name} ({law}, {plant})")
+    _check([law], plant)
+    with claimed_folder(Path(out) / scenario.name) as folder:
+        remove_stale_temporaries(folder)
+        logs, summaries = fly_laws(scenario, [law], plant, design, folder, source)
+        write_figures(logs, folder, run_stem(law, plant), f"{scenario.name} ({law}, {plant})")
     return summaries[0]
 
 
-def compare(scenario: Scenario, laws: list[str], plant: str, design: Design, out: Path) -> pd.DataFrame:
-    """``acfc compare``: several laws on one plant; returns the comparison table."""
-    from fdm_bridge.flight.plots import write_figures
+def comparison_file(plant: str) -> str:
+    """``comparison-<plant>.csv``: the comparison table's file name."""
+    return f"comparison-{plant}.csv"
 
-    logs, summaries = fly_laws(scenario, laws, plant, design, out)
-    folder = Path(out) / scenario.name
-    write_figures(logs, folder, plant, f"{scenario.name} ({plant})")
-    return write_comparison(summaries, folder / "comparison.csv")
+
+def compare(scenario: Scenario, laws: list[str], plant: str, design: Design, out: Path,
+            source: str = "scenario") -> pd.DataFrame:
+    """``acfc compare``: several laws on one plant; returns the comparison table."""
+    from fdm_bridge.flight.plots import FIGURES, write_figures
+
+    _check(laws, plant)
+    with claimed_folder(Path(out) / scenario.name) as folder:
+        remove_stale_temporaries(folder)
+        for stale in [comparison_file(plant), *(f"{plant}-{name}.png" for name in FIGURES)]:
+            (folder / stale).unlink(missing_ok=True)
+        logs, summaries = fly_laws(scenario, laws, plant, design, folder, source)
+        write_figures(logs, folder, plant, f"{scenario.name} ({plant})")
+        return write_comparison(summaries, folder / comparison_file(plant))

@@ -1,8 +1,10 @@
-"""Flight logs, run summaries and comparison tables on disk, each written atomically.
+"""Flight logs, run summaries, comparison tables and figures on disk, each written atomically.
 
-A file is written to a temporary name in its destination folder and renamed into place
-(``os.replace``, atomic on POSIX and Windows), so a crash never leaves a half-written log or
-a summary that does not match its log.
+A file is written to a temporary name (``.<name>.<random>.tmp``) in its destination folder
+and renamed into place (``os.replace``, atomic on POSIX and Windows), so a crash never leaves
+a half-written file under its final name; :func:`remove_stale_temporaries` removes what a
+killed process left. Files get the mode the umask gives a new file (the temporary file's
+private mode is not kept).
 """
 
 from __future__ import annotations
@@ -11,25 +13,46 @@ import json
 import os
 import tempfile
 from pathlib import Path
+from typing import Callable
 
 import pandas as pd
 
 from fdm_bridge.flight.metrics import SUMMARY_KEYS
 
+TEMPORARY_PATTERN = ".*.tmp"
 
-def atomic_write_text(path: Path, text: str) -> Path:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
+    """Call ``write(temporary path)``, then rename the temporary file to ``path``."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
     try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            fh.write(text)
+        write(Path(tmp))
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def atomic_write_text(path: Path, text: str) -> Path:
+    """Write ``text`` to ``path`` through a temporary file in the same folder and a rename."""
+    return atomic_write(path, lambda tmp: tmp.write_text(text, newline=""))
+
+
+def remove_stale_temporaries(folder: Path) -> None:
+    """Remove the temporary files a killed write left in ``folder`` (call with the folder locked)."""
+    for stale in Path(folder).glob(TEMPORARY_PATTERN):
+        stale.unlink(missing_ok=True)
 
 
 def run_stem(law: str, plant: str) -> str:

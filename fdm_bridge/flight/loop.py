@@ -285,16 +285,21 @@ def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) ->
 
     The assumed model with the failures so far applied; on JSBSim, JSBSim's own trim with
     those failures set, the assumed model's equilibrium standing in where JSBSim has none.
+    Where the failed aircraft has no equilibrium, the previous phase's set point stands in,
+    and for the first phase the unfailed aircraft's. An elevator stuck where it is (no
+    ``deg``) has no deflection before the flight: JSBSim is not trimmed with it, the assumed
+    model (which does not model a stuck elevator) stands in.
     """
     faults = sorted(scenario.fault, key=lambda f: f.t_s)
     phases = []
+    unfailed = TrimSetPoint(params)
     for t_s in [0.0] + sorted({f.t_s for f in faults if f.t_s > 0.0}):
         in_force = [f for f in faults if f.t_s <= t_s]
         for failure in known_failures(scenario):
             if failure.t_s <= t_s and (not phases or failure.t_s > phases[-1][0]):
                 params = params.with_faults(**failure.changes)
-        model = TrimSetPoint(params, fallback=phases[-1][1] if phases else None)
-        if plant_kind == "jsbsim":
+        model = TrimSetPoint(params, fallback=phases[-1][1] if phases else unfailed)
+        if plant_kind == "jsbsim" and not any(f.kind == "elevator_stuck" and f.value is None for f in in_force):
             reference = make_plant(plant_kind)
             for f in in_force:
                 reference.apply_fault(f.kind, f.value)

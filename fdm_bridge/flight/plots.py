@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from fdm_bridge.flight.logs import atomic_write
+
 #: figure name -> panels, each (column, axis label, command column or None)
 FIGURES = {
     "velocity-throttle": (("V_fps", "V [ft/s]", "V_cmd_fps"), ("throttle_norm", "throttle [0..1]", None)),
@@ -63,8 +65,7 @@ def write_figures(flights: dict[str, pd.DataFrame], out_dir: Path, prefix: str, 
         axes[-1, 0].set_xlabel("time [s]")
         fig.suptitle(title, fontsize=10)
         fig.tight_layout()
-        path = Path(out_dir) / f"{prefix}-{name}.png"
-        fig.savefig(path, dpi=110)
+        path = atomic_write(Path(out_dir) / f"{prefix}-{name}.png", lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
         plt.close(fig)
         paths.append(path)
     return paths

@@ -16,6 +16,16 @@ Rules beyond the types (decisions written down here):
   (``fdm_bridge.flight.limits.GAMMA_LIMIT_DEG``);
 * fault values obey the catalogue (``scale >= 0``, ``alpha_stall`` needs ``deg > 0``,
   ``elevator_stuck`` takes ``deg`` or nothing); each fault carries only its kind's key;
+* bounds that keep a file's cost finite: ``duration_s`` at most ``MAX_DURATION_S``, at most
+  ``MAX_ITEMS`` commands and as many faults, a ``name`` of at most ``MAX_NAME_LENGTH``
+  characters (it names a folder);
+* a sine's ``period_s`` is at least ``MIN_SINE_STEPS`` control steps (a shorter one is
+  aliased by the 20 Hz loop: a period of two steps samples zero), and a ramp's or doublet's
+  ``duration_s`` at least one control step;
+* the initial condition is a trim of the assumed model within the controls' limits (throttle
+  0..1, elevator travel, alpha below the stall); if not, the error gives the flight-path
+  angles this aircraft can trim at that speed and altitude;
+* a fault kind acts at most once at a given time (two would leave the order undefined);
 * ``[plant] turbulence`` is ``none``, ``light``, ``moderate`` or ``severe``
   (MIL-F-8785C, ``fdm_bridge.plants.turbulence``) and ``[plant] seed`` (an integer >= 0, default
   0) seeds it: the same seed flies the same gusts.
@@ -32,12 +42,13 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
 from controller.assumed.params import ModelParams, load_params
-from controller.errors import ParameterError
+from controller.assumed.trim import trim
+from controller.errors import ParameterError, TrimError
 from controller.laws.registry import LAW_NAMES
 from controller.online.dhp import DHPConfig
 from fdm_bridge.flight.commands import CHANNELS, SHAPES, ReferenceGenerator
 from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
-from fdm_bridge.flight.tomlio import read_toml
+from fdm_bridge.flight.tomlio import pydantic_message, read_toml
 from fdm_bridge.plants.faults import FAULTS
 from fdm_bridge.plants.plant import CONTROL_DT_S
 from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
@@ -45,6 +56,10 @@ from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
 PLANT_KINDS = ("jsbsim", "model")
 
 _NAME_PATTERN = r"^[a-z0-9-]+$"
+MAX_NAME_LENGTH = 64
+MAX_DURATION_S = 3600.0  # an hour of flight: 72,000 control steps
+MAX_ITEMS = 100  # commands, and faults, per scenario
+MIN_SINE_STEPS = 4  # control steps per sine period
 
 
 class ScenarioError(ParameterError):
@@ -151,14 +166,14 @@ class Fault(_Strict):
 class Scenario(_Strict):
     """A validated scenario file."""
 
-    name: Annotated[str, Field(pattern=_NAME_PATTERN)]
+    name: Annotated[str, Field(pattern=_NAME_PATTERN, max_length=MAX_NAME_LENGTH)]
     description: str = ""
-    duration_s: Positive
+    duration_s: Annotated[float, Field(gt=0.0, le=MAX_DURATION_S)]
     initial: Initial
     plant: PlantSection = PlantSection()
     law: LawSection | None = None
-    command: list[Command] = []
-    fault: list[Fault] = []
+    command: Annotated[list[Command], Field(max_length=MAX_ITEMS)] = []
+    fault: Annotated[list[Fault], Field(max_length=MAX_ITEMS)] = []
 
     def reference(self) -> ReferenceGenerator:
         """The command generator ``t -> yc = [V_fps, gamma_rad]``."""
@@ -184,30 +199,9 @@ _SECTIONS: dict[tuple, type[BaseModel]] = {
 }
 
 
-def _key_path(loc) -> str:
-    """``('fault', 1, 'scale') -> 'fault[1].scale'``."""
-    out = ""
-    for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
-
-
 def _allowed_keys(parent_loc) -> str:
     model = _SECTIONS.get(tuple("#" if isinstance(p, int) else p for p in parent_loc))
     return ", ".join(model.model_fields) if model is not None else "none"
-
-
-def _pydantic_message(err: dict) -> tuple[str, str]:
-    loc = err["loc"]
-    if err["type"] == "extra_forbidden":
-        return _key_path(loc), f"unknown key; allowed keys here: {_allowed_keys(loc[:-1])}"
-    if err["type"] == "missing":
-        return _key_path(loc), "required key is missing"
-    if err["type"] == "value_error":  # our validators' messages already quote the value
-        return _key_path(loc), err["msg"].removeprefix("Value error, ")
-    if err["type"] == "finite_number":
-        return _key_path(loc), f"must be a finite number (no nan or inf), got {err['input']!r}"
-    return _key_path(loc), f"{err['msg']}, got {err['input']!r}"
 
 
 def _semantic_errors(s: Scenario, params: ModelParams):
@@ -225,6 +219,16 @@ def _semantic_errors(s: Scenario, params: ModelParams):
             elif key != needs and given:
                 yield f"command[{i}].{key}", f"not used by shape '{c.shape}'; " + (
                     f"allowed: {needs}" if needs else "a step takes t_s and delta only")
+        shortest = MIN_SINE_STEPS * CONTROL_DT_S if c.shape == "sine" else CONTROL_DT_S
+        if needs is not None and getattr(c, needs) is not None and getattr(c, needs) < shortest:
+            yield f"command[{i}].{needs}", (f"{getattr(c, needs)} s is shorter than the {shortest:g} s the "
+                                            f"{1 / CONTROL_DT_S:g} Hz loop can resolve; allowed >= {shortest:g} s")
+    seen = {}
+    for i, f in enumerate(s.fault):
+        first = seen.setdefault((f.kind, f.t_s), i)
+        if first != i:
+            yield f"fault[{i}]", (f"fault '{f.kind}' twice at t_s = {f.t_s} s (also fault[{first}]); "
+                                  f"give each kind at most one fault per time")
     for i, f in enumerate(s.fault):
         parameter = FAULTS[f.kind].parameter
         other = "deg" if parameter == "scale" else "scale"
@@ -267,6 +271,46 @@ def _envelope_errors(s: Scenario, params: ModelParams):
         key = "initial.gamma_deg" if abs(s.initial.gamma_deg) > GAMMA_LIMIT_DEG else next(
             f"command[{i}].delta" for i, c in enumerate(s.command) if c.channel == "gamma_deg")
         yield key, f"commanded flight-path angle reaches {np.max(np.abs(gamma_cmd)):.1f} deg; allowed |gamma| <= {GAMMA_LIMIT_DEG:g} deg"
+        return
+    yield from _trim_errors(s.initial, params)
+
+
+def _trims(V_fps: float, h_ft: float, gamma_deg: float, params: ModelParams) -> bool:
+    try:
+        trim(V_fps, h_ft, params, math.radians(gamma_deg))
+    except TrimError:
+        return False
+    return True
+
+
+def trimmable_gamma_deg(V_fps: float, h_ft: float, params: ModelParams) -> tuple[float, float] | None:
+    """The flight-path angles (deg, to 0.1 deg) at which the assumed model trims within its
+    controls' limits at this speed and altitude, or None when not even level flight trims.
+    The trimmable angles form one interval (throttle rises monotonically with gamma)."""
+    if not _trims(V_fps, h_ft, 0.0, params):
+        return None
+    bounds = []
+    for outside in (-GAMMA_LIMIT_DEG, GAMMA_LIMIT_DEG):
+        inside = 0.0
+        if _trims(V_fps, h_ft, outside, params):
+            bounds.append(outside)
+            continue
+        while abs(outside - inside) > 0.05:  # bisection: inside trims, outside does not
+            mid = 0.5 * (inside + outside)
+            inside, outside = (mid, outside) if _trims(V_fps, h_ft, mid, params) else (inside, mid)
+        bounds.append(inside)
+    return bounds[0], bounds[1]
+
+
+def _trim_errors(init: Initial, params: ModelParams):
+    try:
+        trim(init.V_fps, init.h_ft, params, math.radians(init.gamma_deg))
+    except TrimError as exc:
+        span = trimmable_gamma_deg(init.V_fps, init.h_ft, params)
+        allowed = ("no flight-path angle trims at this speed and altitude; choose another initial.V_fps"
+                   if span is None else f"allowed initial.gamma_deg {span[0]:.1f}..{span[1]:.1f} deg at this speed")
+        key = "initial.gamma_deg" if span is not None else "initial.V_fps"
+        yield key, f"the aircraft has no trim here ({exc}); {allowed}"
 
 
 def parse_scenario(data: dict, source: str, params: ModelParams | None = None) -> Scenario:
@@ -280,7 +324,7 @@ def parse_scenario(data: dict, source: str, params: ModelParams | None = None) -
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
-        key, msg = _pydantic_message(exc.errors()[0])
+        key, msg = pydantic_message(exc.errors()[0], _allowed_keys)
         raise ScenarioError(f"{source}: '{key}': {msg}") from None
     for key, msg in _semantic_errors(scenario, params if params is not None else load_params()):
         raise ScenarioError(f"{source}: '{key}': {msg}")
