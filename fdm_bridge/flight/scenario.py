@@ -33,6 +33,7 @@ Rules beyond the types (decisions written down here):
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 from typing import Annotated, Literal
@@ -248,10 +249,16 @@ def _semantic_errors(s: Scenario, params: ModelParams):
     yield from _envelope_errors(s, params)
 
 
+@functools.lru_cache(maxsize=256)
+def _speed_range_fps(h_ft: float, params: ModelParams) -> tuple[float, float]:
+    """Clean stall speed and maximum level speed at ``h_ft`` (cached: a campaign validates
+    thousands of runs, mostly at a few altitudes)."""
+    return float(stall_speed_fps(h_ft, params)), max_level_speed_fps(h_ft, params)
+
+
 def _envelope_errors(s: Scenario, params: ModelParams):
     h0 = s.initial.h_ft
-    v_stall = float(stall_speed_fps(h0, params))
-    v_max = max_level_speed_fps(h0, params)
+    v_stall, v_max = _speed_range_fps(h0, params)
     if not math.isfinite(v_max):
         yield "initial.h_ft", f"{h0} ft is above the assumed model's absolute ceiling (no level flight)"
         return
@@ -302,13 +309,30 @@ def trimmable_gamma_deg(V_fps: float, h_ft: float, params: ModelParams) -> tuple
     return bounds[0], bounds[1]
 
 
+def _slowest_level_trim_fps(V_fps: float, h_ft: float, params: ModelParams) -> float | None:
+    """The lowest speed above ``V_fps`` (to 0.1 ft/s) at which level flight trims, if the
+    maximum level speed does."""
+    inside = max_level_speed_fps(h_ft, params)
+    if not (math.isfinite(inside) and _trims(inside, h_ft, 0.0, params)):
+        return None
+    outside = V_fps
+    while inside - outside > 0.05:
+        mid = 0.5 * (inside + outside)
+        inside, outside = (mid, outside) if _trims(mid, h_ft, 0.0, params) else (inside, mid)
+    return inside
+
+
 def _trim_errors(init: Initial, params: ModelParams):
     try:
         trim(init.V_fps, init.h_ft, params, math.radians(init.gamma_deg))
     except TrimError as exc:
         span = trimmable_gamma_deg(init.V_fps, init.h_ft, params)
-        allowed = ("no flight-path angle trims at this speed and altitude; choose another initial.V_fps"
-                   if span is None else f"allowed initial.gamma_deg {span[0]:.1f}..{span[1]:.1f} deg at this speed")
+        if span is not None:
+            allowed = f"allowed initial.gamma_deg {span[0]:.1f}..{span[1]:.1f} deg at this speed"
+        else:
+            slowest = _slowest_level_trim_fps(init.V_fps, init.h_ft, params)
+            allowed = "no flight-path angle trims at this speed and altitude; allowed initial.V_fps " + (
+                f">= {slowest:.1f} ft/s here" if slowest is not None else "nearer the middle of the envelope")
         key = "initial.gamma_deg" if span is not None else "initial.V_fps"
         yield key, f"the aircraft has no trim here ({exc}); {allowed}"
 

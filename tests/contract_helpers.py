@@ -1,0 +1,77 @@
+"""Shared pieces of the contract tests (issue 16): short scenario and campaign files and the
+check that a command kept the contract."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from fdm_bridge.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SHORT = """\
+name = "short"
+duration_s = 0.5
+
+[initial]
+V_fps = 211.74
+h_ft = 5000.0
+
+[[command]]
+channel = "gamma_deg"
+shape = "step"
+t_s = 0.0
+delta = 1.0
+"""
+
+CAMPAIGN = """\
+name = "camp"
+scenario = "short.toml"
+laws = ["lqr"]
+plant = "model"
+runs = 2
+seed = 3
+
+[[vary]]
+key = "command[0].delta"
+distribution = "uniform"
+low = -1.0
+high = 1.0
+"""
+
+
+def write(folder: Path, name: str, text: str | bytes) -> Path:
+    """Write ``text`` to ``folder/name`` (bytes as they are); return the path."""
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / name
+    path.write_bytes(text if isinstance(text, bytes) else text.encode())
+    return path
+
+
+def cli(argv: list[str], capsys) -> tuple[int, str]:
+    """Run ``acfc`` in-process; return its exit code and stderr (stdout is discarded)."""
+    code = main([str(a) for a in argv])
+    return code, capsys.readouterr().err
+
+
+def assert_bad_input(code: int, err: str, out: Path, *words: str) -> None:
+    """Exit 2, one line on stderr naming ``words``, no traceback, nothing under ``out``."""
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith("acfc: error: "), err
+    assert "Traceback" not in err
+    for word in words:
+        assert word in err, (word, err)
+    assert not out.exists() or not any(out.rglob("*")), sorted(out.rglob("*"))
+
+
+def assert_complete_run(folder: Path, law: str, plant: str) -> dict:
+    """The run's log and summary are there, complete and consistent; returns the summary."""
+    log = pd.read_csv(folder / f"{law}-{plant}.csv")
+    summary = json.loads((folder / f"{law}-{plant}.json").read_text())
+    assert len(log) >= 1 and summary["law"] == law and summary["plant"] == plant
+    assert summary["end_time_s"] == log["time_s"].iloc[-1]
+    assert not list(folder.glob(".*.tmp"))
+    return summary
