@@ -75,3 +75,38 @@ def assert_complete_run(folder: Path, law: str, plant: str) -> dict:
     assert summary["end_time_s"] == log["time_s"].iloc[-1]
     assert not list(folder.glob(".*.tmp"))
     return summary
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return "nan" if v != v else ("inf" if v == float("inf") else ("-inf" if v == -float("inf") else repr(v)))
+    if isinstance(v, str):
+        return '"' + "".join(c if c.isprintable() and c not in '"\\' else f"\\u{ord(c):04x}" for c in v) + '"'
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{_toml_key(k)} = {_toml_value(x)}" for k, x in v.items()) + "}"
+    return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+
+
+def _toml_key(k: str) -> str:
+    return k if k and all(c.isalnum() or c in "_-" for c in k) and k.isascii() else _toml_value(k)
+
+
+def to_toml(data: dict, prefix: str = "") -> str:
+    """A TOML text of ``data`` (tables as ``[a.b]``, lists of tables as ``[[a]]``)."""
+    def is_tables(v):
+        return isinstance(v, list) and v and all(isinstance(x, dict) for x in v)
+
+    lines = [f"{_toml_key(k)} = {_toml_value(v)}" for k, v in data.items()
+             if not isinstance(v, dict) and not is_tables(v)]
+    for k, v in data.items():
+        name = f"{prefix}{_toml_key(k)}"
+        if isinstance(v, dict):
+            lines += ["", f"[{name}]", to_toml(v, name + ".")]
+        elif is_tables(v):
+            for item in v:
+                lines += ["", f"[[{name}]]", to_toml(item, name + ".")]
+    return "\n".join(lines) + "\n"
