@@ -51,7 +51,7 @@ def fly(out: Path) -> None:
 
 def _tables(folder: Path) -> pd.DataFrame:
     frames = []
-    for csv in sorted(folder.glob("*/*/comparison.csv")):
+    for csv in sorted(folder.glob("*/*/comparison*.csv")):  # comparison.csv before issue 16, then per plant
         frame = pd.read_csv(csv)
         frame["plant_folder"] = csv.parent.parent.name
         frame["scenario_folder"] = csv.parent.name
