@@ -17,8 +17,8 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
-
 from contract_helpers import CAMPAIGN, ROOT, SHORT, write
+
 from fdm_bridge.cli import main
 
 MOMENTS = random.Random(16)  # reproducible "random" moments
@@ -102,17 +102,16 @@ def test_campaign_killed_resumes_identically(tmp_path):
     path = write(folder, "c.toml", CAMPAIGN.replace("runs = 2", "runs = 4"))
     reference = tmp_path / "reference"
     assert _in_process(["campaign", path, "--out", reference, "--workers", "1"]) == 0
-    for attempt in range(1):
-        out = tmp_path / f"killed-{attempt}"
-        proc = _spawn(["campaign", path, "--out", out, "--workers", "2"])
-        time.sleep(MOMENTS.uniform(1.0, 8.0))
-        os.kill(proc.pid, signal.SIGKILL)
-        proc.wait(timeout=30)
-        if out.exists():
-            _assert_no_partial_files(out)
-        assert _in_process(["campaign", path, "--out", out, "--workers", "1"]) == 0
-        assert _results(out) == _results(reference)
-        assert not list(out.rglob(".*.tmp"))
+    out = tmp_path / "killed"
+    proc = _spawn(["campaign", path, "--out", out, "--workers", "2"])
+    time.sleep(MOMENTS.uniform(1.0, 8.0))
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    if out.exists():
+        _assert_no_partial_files(out)
+    assert _in_process(["campaign", path, "--out", out, "--workers", "1"]) == 0
+    assert _results(out) == _results(reference)
+    assert not list(out.rglob(".*.tmp"))
 
 
 def test_a_killed_campaign_leaves_no_orphaned_workers(tmp_path):

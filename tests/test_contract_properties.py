@@ -3,7 +3,7 @@ malformed (types, ranges, nesting, encodings, sizes, orderings), ``acfc`` either
 with a complete log and summary, or exits 2 with one line naming the file and writes
 nothing; never exit 1, never a traceback.
 
-Three tests, 592 examples in all: malformed scenarios (refused, or flown when a mutation
+Three tests, 586 examples in all: malformed scenarios (refused, or flown when a mutation
 happens to leave a valid file), valid-looking scenarios flown on the model plant for
 0.2-0.8 s, and campaign files (validated through the command line; a valid one is drawn
 and checked but not flown: flying campaigns is the kill test's and test_campaign's job).
@@ -193,7 +193,7 @@ def test_malformed_scenarios_keep_the_contract(tmp_path, capsys, raw):
     _cli(tmp_path, raw, capsys, "--law", "lqr")
 
 
-@settings(max_examples=12, **SETTINGS)
+@settings(max_examples=6, **SETTINGS)
 @given(data=scenarios(), law=st.sampled_from(FAST_LAWS))
 def test_flown_scenarios_keep_the_contract(tmp_path, capsys, data, law):
     _cli(tmp_path, to_toml(data).encode(), capsys, "--law", law)

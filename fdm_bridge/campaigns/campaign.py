@@ -39,7 +39,6 @@ A run **succeeds** when it completed, did not stall, and its steady-state errors
 
 from __future__ import annotations
 
-import asyncio
 import contextlib
 import functools
 import hashlib
@@ -295,7 +294,7 @@ def connect(address: str):
                             f"start a Dask scheduler or use --workers") from None
     try:
         return Client(address, timeout=SCHEDULER_TIMEOUT_S)
-    except (OSError, ValueError, TypeError, MemoryError, asyncio.TimeoutError) as exc:
+    except (OSError, ValueError, TypeError, MemoryError, TimeoutError) as exc:  # TimeoutError: asyncio.TimeoutError
         raise CampaignError(f"--scheduler {address}: not a Dask scheduler, or it did not answer within "
                             f"{SCHEDULER_TIMEOUT_S:g} s ({type(exc).__name__})") from None
 

@@ -80,7 +80,7 @@ def write_campaign_figures(table: pd.DataFrame, keys: list[str], laws: list[str]
         for ax in (ax_cost, ax_ok):
             ax.grid(True, alpha=0.3)
         fig.tight_layout()
-        path = atomic_write(folder / _figure_name(key), lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
+        path = atomic_write(folder / _figure_name(key), lambda tmp, fig=fig: fig.savefig(tmp, dpi=100, format="png"))
         plt.close(fig)
         paths.append(path)
     return paths

@@ -65,7 +65,7 @@ def write_figures(flights: dict[str, pd.DataFrame], out_dir: Path, prefix: str, 
         axes[-1, 0].set_xlabel("time [s]")
         fig.suptitle(title, fontsize=10)
         fig.tight_layout()
-        path = atomic_write(Path(out_dir) / f"{prefix}-{name}.png", lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
+        path = atomic_write(Path(out_dir) / f"{prefix}-{name}.png", lambda tmp, fig=fig: fig.savefig(tmp, dpi=110, format="png"))
         plt.close(fig)
         paths.append(path)
     return paths
