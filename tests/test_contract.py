@@ -82,11 +82,18 @@ def test_unbounded_scenario_values_are_refused(tmp_path, capsys, old, new, key):
     assert_bad_input(code, err, out, key)
 
 
-@pytest.mark.parametrize("period_s", ["1e-320", "0.05", "0.1", "0.15"])
-def test_a_sine_faster_than_the_loop_can_fly_is_refused(tmp_path, capsys, period_s):
+def test_a_subnormal_number_is_refused(tmp_path, capsys):
+    code, err, out, _ = _run(tmp_path, capsys, SHORT.replace("t_s = 0.0", "t_s = 2.2e-311"))
+    assert_bad_input(code, err, out, "'command[0].t_s'", "closer to 0")
+
+
+@pytest.mark.parametrize("period_s, allowed", [("1e-320", "allowed: 0 or a number"), ("1e-300", "allowed >= 0.2 s"),
+                                               ("0.05", "allowed >= 0.2 s"), ("0.1", "allowed >= 0.2 s"),
+                                               ("0.15", "allowed >= 0.2 s")])
+def test_a_sine_faster_than_the_loop_can_fly_is_refused(tmp_path, capsys, period_s, allowed):
     text = SHORT.replace('shape = "step"', 'shape = "sine"') + f"period_s = {period_s}\n"
     code, err, out, _ = _run(tmp_path, capsys, text)
-    assert_bad_input(code, err, out, "'command[0].period_s'", "allowed >= 0.2 s")
+    assert_bad_input(code, err, out, "'command[0].period_s'", allowed)
 
 
 @pytest.mark.parametrize("old, new, key", [

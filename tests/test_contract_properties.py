@@ -167,7 +167,8 @@ def _check_contract(code: int, err: str, out: Path, path: Path) -> None:
     log_text = summary_path.with_suffix(".csv").read_text()
     rows = log_text.splitlines()
     assert rows[0].startswith("time_s,V_fps,") and len(rows) >= (2 if summary["completed"] else 1)
-    assert float(rows[-1].split(",")[0]) == pytest.approx(summary["end_time_s"])
+    last_time_s = float(rows[-1].split(",")[0]) if len(rows) > 1 else 0.0  # a run stopped at t = 0: header only
+    assert last_time_s == pytest.approx(summary["end_time_s"])
     assert summary["completed"] or summary["reason"]
     assert not list(folder.glob(".*.tmp"))
 
@@ -187,12 +188,14 @@ def _cli(tmp_path: Path, raw: bytes, capsys, *extra: str) -> None:
 _cli.count = 0
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")  # a warning on stderr would break "one line"
 @settings(max_examples=480, **SETTINGS)
 @given(raw=scenarios().flatmap(mutated))
 def test_malformed_scenarios_keep_the_contract(tmp_path, capsys, raw):
     _cli(tmp_path, raw, capsys, "--law", "lqr")
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")
 @settings(max_examples=6, **SETTINGS)
 @given(data=scenarios(), law=st.sampled_from(FAST_LAWS))
 def test_flown_scenarios_keep_the_contract(tmp_path, capsys, data, law):
@@ -205,6 +208,7 @@ CAMPAIGN_BASE = {"name": "camp", "scenario": "short.toml", "laws": ["lqr", "tecs
                                       "n": 3}]}
 
 
+@pytest.mark.filterwarnings("error::RuntimeWarning")
 @settings(max_examples=100, **SETTINGS)
 @given(raw=mutated(CAMPAIGN_BASE))
 def test_campaign_files_keep_the_contract(tmp_path, capsys, raw):

@@ -6,9 +6,9 @@ Outputs go to ``OUT/<scenario name>/`` (interfaces.md): per law the flight log
 ``<plant>-<figure>.png`` (every law overlaid) for a comparison, which also writes
 ``comparison-<plant>.csv`` (one per plant, so comparisons on both plants share a folder).
 Everything is validated before the first file is written, and the folder is checked and
-locked (``fdm_bridge.flight.output_folder``) before the first flight. A comparison first
-removes its previous table and figures, so an interrupted one never leaves an old table
-beside new logs.
+locked (``fdm_bridge.flight.output_folder``) before the first flight. Before its first
+write a command removes the temporary files a killed one left, and a comparison its previous
+table and figures, so an interrupted one never leaves an old table beside new logs.
 """
 
 from __future__ import annotations
@@ -96,11 +96,19 @@ def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: st
 
 
 def fly_laws(scenario: Scenario, laws: list[str], plant: str, design: Design, folder: Path,
-             source: str = "scenario") -> tuple[dict, list[dict]]:
-    """Fly each law, write its log and summary into ``folder``; return the logs by law and the summaries."""
+             source: str = "scenario", stale: tuple[str, ...] = ()) -> tuple[dict, list[dict]]:
+    """Fly each law, write its log and summary into ``folder``; return the logs by law and the summaries.
+
+    The files named in ``stale`` are removed before the first write (after the first flight,
+    so that bad input found by the plant's trim leaves the folder as it was).
+    """
     logs, summaries = {}, []
     for law in laws:
         log, summary = fly_one(scenario, law, plant, design, source)
+        if not logs:
+            remove_stale_temporaries(folder)
+            for name in stale:
+                (folder / name).unlink(missing_ok=True)
         write_log(log, folder / f"{run_stem(law, plant)}.csv")
         write_summary(summary, folder / f"{run_stem(law, plant)}.json")
         logs[law] = log
@@ -122,7 +130,6 @@ def run_one(scenario: Scenario, law: str, plant: str, design: Design, out: Path,
 
     _check([law], plant)
     with claimed_folder(Path(out) / scenario.name) as folder:
-        remove_stale_temporaries(folder)
         logs, summaries = fly_laws(scenario, [law], plant, design, folder, source)
         write_figures(logs, folder, run_stem(law, plant), f"{scenario.name} ({law}, {plant})")
     return summaries[0]
@@ -139,10 +146,8 @@ def compare(scenario: Scenario, laws: list[str], plant: str, design: Design, out
     from fdm_bridge.flight.plots import FIGURES, write_figures
 
     _check(laws, plant)
+    stale = (comparison_file(plant), *(f"{plant}-{name}.png" for name in FIGURES))
     with claimed_folder(Path(out) / scenario.name) as folder:
-        remove_stale_temporaries(folder)
-        for stale in [comparison_file(plant), *(f"{plant}-{name}.png" for name in FIGURES)]:
-            (folder / stale).unlink(missing_ok=True)
-        logs, summaries = fly_laws(scenario, laws, plant, design, folder, source)
+        logs, summaries = fly_laws(scenario, laws, plant, design, folder, source, stale)
         write_figures(logs, folder, plant, f"{scenario.name} ({plant})")
         return write_comparison(summaries, folder / comparison_file(plant))

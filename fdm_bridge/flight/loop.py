@@ -9,7 +9,7 @@ the scenario's end time (its control is what the law would apply next). The plan
 on the unfailed aircraft; faults at ``t_s = 0`` act from the first step, as the thesis's
 failures at t = 0 do (ch. 6.1).
 
-The whole flight runs under ``np.errstate(all="raise", under="ignore")``: a floating-point error anywhere in
+The whole flight runs under ``np.errstate(all="raise")``: a floating-point error anywhere in
 the law, the cost or the plant stops the run with its reason instead of spreading NaNs.
 """
 
@@ -181,7 +181,7 @@ def fly(scenario: Scenario, law: ControlLaw, plant: LoggedPlant, meter: CostMete
     rows, reason = [], None
     diag_columns: list[str] = []
     n = scenario.n_steps(dt_s)
-    with np.errstate(all="raise", under="ignore"):  # underflow (a subnormal time, a tiny gust) is no error
+    with np.errstate(all="raise"):
         for k in range(n + 1):
             t = k * dt_s
             try:

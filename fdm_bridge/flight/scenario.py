@@ -25,6 +25,7 @@ Rules beyond the types (decisions written down here):
 * the initial condition is a trim of the assumed model within the controls' limits (throttle
   0..1, elevator travel, alpha below the stall); if not, the error gives the flight-path
   angles this aircraft can trim at that speed and altitude;
+* no number is subnormal (nonzero and closer to 0 than 2.2e-308: it would underflow);
 * a fault kind acts at most once at a given time (two would leave the order undefined);
 * ``[plant] turbulence`` is ``none``, ``light``, ``moderate`` or ``severe``
   (MIL-F-8785C, ``fdm_bridge.plants.turbulence``) and ``[plant] seed`` (an integer >= 0, default
@@ -35,6 +36,7 @@ from __future__ import annotations
 
 import functools
 import math
+import sys
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -42,6 +44,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
+from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.params import ModelParams, load_params
 from controller.assumed.trim import trim
 from controller.errors import ParameterError, TrimError
@@ -70,6 +73,16 @@ class ScenarioError(ParameterError):
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
+    @field_validator("*")
+    @classmethod
+    def _not_subnormal(cls, v):
+        """A number closer to 0 than the smallest normal double (a subnormal) underflows in
+        the first product the loop forms with it: it is refused."""
+        if isinstance(v, float) and v != 0.0 and abs(v) < sys.float_info.min:
+            raise ValueError(f"{v!r} is closer to 0 than {sys.float_info.min:.4g}; allowed: 0 or a number of "
+                             f"larger magnitude")
+        return v
+
 
 Time = Annotated[float, Field(ge=0.0)]
 Positive = Annotated[float, Field(gt=0.0)]
@@ -79,7 +92,7 @@ class Initial(_Strict):
     """Trimmed, wings-level initial condition."""
 
     V_fps: Positive
-    h_ft: Time
+    h_ft: Annotated[float, Field(ge=0.0, le=TROPOPAUSE_FT)]  # the atmosphere model's range
     gamma_deg: float = 0.0
 
 
