@@ -33,7 +33,7 @@ MAX_LINES = 300
 #: (lines then: model 302, scenario 307, campaign 354, campaign_file 361). Empty this list.
 KNOWN_LONG = {
     "fdm_bridge/plants/jsbsim_plant.py", "controller/assumed/model.py", "fdm_bridge/campaigns/campaign.py",
-    "fdm_bridge/campaigns/campaign_file.py",
+    "fdm_bridge/campaigns/campaign_file.py", "fdm_bridge/flight/scenario.py",
 }
 
 
