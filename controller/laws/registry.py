@@ -27,6 +27,7 @@ from controller.errors import TrimError
 from controller.laws.setpoint import LinearSetPoint, TrimSetPoint
 from controller.laws.shaping import CommandShaper
 from controller.laws.tecs import TECSLaw
+from controller.laws.trim_map import TrimMapSetPoint
 from controller.networks.pinn import PinnNetworks, initialise_networks
 from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
 from controller.online.identification import ID_PARAMETERS, IdentificationConfig, ParameterEstimator, elevator_rate_ok
@@ -136,7 +137,7 @@ def lqr_law(
     """
     p = design.params if params is None else params
     point = design_at(design, V_fps, h_ft, p)
-    generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimSetPoint(p)}
+    generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimMapSetPoint(p)}
     if set_point not in generators:
         raise ValueError(f"unknown set point '{set_point}'; allowed: {', '.join(generators)}")
     law = PILaw(
@@ -156,13 +157,13 @@ def scheduled_law(design: Design, dt_s: float) -> PILaw:
         cb, ci = schedule(*a)
         return -cb @ xt - ci @ xi
 
-    return PILaw("scheduled", TrimSetPoint(design.params), action, *_limits(design, dt_s))
+    return PILaw("scheduled", TrimMapSetPoint(design.params), action, *_limits(design, dt_s))
 
 
 def pinn_law(design: Design, dt_s: float, networks: PinnNetworks | None = None) -> PILaw:
     """PINN (Fig. 11): command state generator, feedback and integral networks, no adaptation."""
     nets = networks if networks is not None else initialise_networks(design)
-    return PILaw("pinn", TrimSetPoint(design.params), nets.action_parts, *_limits(design, dt_s))
+    return PILaw("pinn", TrimMapSetPoint(design.params), nets.action_parts, *_limits(design, dt_s))
 
 
 class AdaptiveLaw(PILaw):
@@ -180,7 +181,7 @@ class AdaptiveLaw(PILaw):
 
     def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig()):
         self.networks = initialise_networks(design)
-        super().__init__("adaptive", TrimSetPoint(design.params), self.networks.action_parts, *_limits(design, dt_s))
+        super().__init__("adaptive", TrimMapSetPoint(design.params), self.networks.action_parts, *_limits(design, dt_s))
         self.adapter = DHPAdapter(
             self.networks,
             AssumedModelPrediction(design.params, dt_s),

@@ -66,9 +66,9 @@ class TrimSetPoint:
         key = (Vc, gc, round(h_ft / self.h_quantum_ft))
         if key != self._key:
             h = key[2] * self.h_quantum_ft
-            z, res, _, message = solve_level_trim(Vc, h, self.params, gamma_rad=gc)
-            if np.all(np.isfinite(res)) and np.max(np.abs(res)) <= RESIDUAL_TOL:
-                self._value = equilibrium(z, Vc, gc)
+            value, message = self._equilibrium(Vc, gc, h)
+            if value is not None:
+                self._value = value
             else:
                 if self._value is None and self.fallback is not None:
                     self._value = self.fallback(yc, h_ft)
@@ -81,3 +81,24 @@ class TrimSetPoint:
                 self._value = (x_new, u_last)
             self._key = key
         return self._value
+
+    def _equilibrium(self, V_fps: float, gamma_rad: float, h_ft: float):
+        """``((xc, uc), message)`` of the exact trim, or ``(None, message)`` where it has no solution."""
+        return model_equilibrium(self.params, V_fps, gamma_rad, h_ft)
+
+
+def model_equilibrium(params: ModelParams, V_fps: float, gamma_rad: float, h_ft: float):
+    """The assumed model's equilibrium at (V, gamma, h), controls unlimited (eq 14).
+
+    Returns
+    -------
+    value : tuple of ndarray or None
+        ``(x0, u0)``, or None where the trim equations have no solution (residual above
+        ``RESIDUAL_TOL``).
+    message : str
+        The solver's message.
+    """
+    z, res, _, message = solve_level_trim(V_fps, h_ft, params, gamma_rad=gamma_rad)
+    if np.all(np.isfinite(res)) and np.max(np.abs(res)) <= RESIDUAL_TOL:
+        return equilibrium(z, V_fps, gamma_rad), message
+    return None, message

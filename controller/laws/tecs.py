@@ -68,8 +68,8 @@ from controller.assumed.model import flight_factors
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, OUTPUT_STATE_INDEX
 from controller.errors import ParameterError
-from controller.laws.setpoint import TrimSetPoint
 from controller.laws.shaping import CommandShaper
+from controller.laws.trim_map import TrimMapSetPoint
 
 
 @dataclass(frozen=True)
@@ -197,7 +197,7 @@ class TECSLaw:
         self.dt_s = dt_s
         self.shaper = shaper
         self.config = config
-        self.set_point = TrimSetPoint(params)
+        self.set_point = TrimMapSetPoint(params)
         self.reset()
 
     def reset(self) -> None:

@@ -27,7 +27,7 @@ from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, OUTPUT_STATE_INDEX
 from controller.design.phase import Design, design_at
 from controller.laws.registry import ControlLaw, KnownFailure, build_law
-from controller.laws.setpoint import TrimSetPoint
+from controller.laws.trim_map import TrimMapSetPoint
 from controller.online.cost import CostMeter
 from fdm_bridge.errors import PlantError
 from fdm_bridge.flight import limits
@@ -35,7 +35,7 @@ from fdm_bridge.flight.commands import TIME_TOLERANCE_S
 from fdm_bridge.flight.scenario import PLANT_KINDS, Fault, Scenario
 from fdm_bridge.plants.faults import FAULTS, fault_kind
 from fdm_bridge.plants.plant import CONTROL_DT_S, Plant
-from fdm_bridge.plants.reference import PlantEquilibrium
+from fdm_bridge.plants.reference import PlantTrimMap
 
 #: Required flight-log columns, in order (interfaces.md, "Flight log").
 LOG_COLUMNS = (
@@ -293,12 +293,12 @@ def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) ->
         for failure in known_failures(scenario):
             if failure.t_s <= t_s and (not phases or failure.t_s > phases[-1][0]):
                 params = params.with_faults(**failure.changes)
-        model = TrimSetPoint(params, fallback=phases[-1][1] if phases else None)
+        model = TrimMapSetPoint(params, fallback=phases[-1][1] if phases else None)
         if plant_kind == "jsbsim":
             reference = make_plant(plant_kind)
             for f in in_force:
                 reference.apply_fault(f.kind, f.value)
-            phases.append((t_s, PlantEquilibrium(reference, model)))
+            phases.append((t_s, PlantTrimMap(reference, model, (plant_kind, tuple((f.kind, f.value) for f in in_force)))))
         else:
             phases.append((t_s, model))
     return phases

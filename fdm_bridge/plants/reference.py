@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
+from controller.laws.trim_map import TrimGrid, shared_grid, split_equilibrium
 from fdm_bridge.errors import PlantError
 
 H_QUANTUM_FT = 20.0  # altitude band of the cached trims (density changes 0.06 % per 20 ft)
@@ -40,12 +41,65 @@ class PlantEquilibrium:
         Vc, gc = float(yc[0]), float(yc[1])
         key = (Vc, gc, round(h_ft / H_QUANTUM_FT))
         if key not in self._cache:
-            try:
-                info = self.plant.trim(Vc, key[2] * H_QUANTUM_FT, gc)
-                x, u = np.zeros(N_STATE), np.zeros(N_CONTROL)
-                x[IV], x[IGAMMA], x[IQ], x[ITHETA] = info.V_fps, info.gamma_rad, 0.0, info.theta_rad
-                u[ITHROTTLE], u[IELEVATOR] = info.throttle_norm, info.elevator_rad
-                self._cache[key] = (x, u)
-            except PlantError:
-                self._cache[key] = self.fallback(yc, h_ft)
+            value = self._equilibrium(Vc, gc, key[2] * H_QUANTUM_FT)
+            self._cache[key] = value if value is not None else self.fallback(yc, h_ft)
         return self._cache[key]
+
+    def _equilibrium(self, V_fps: float, gamma_rad: float, h_ft: float):
+        """``(xc, uc)`` of the plant's exact trim, or None where it has none."""
+        return plant_equilibrium(self.plant, V_fps, gamma_rad, h_ft)
+
+
+class PlantTrimMap(PlantEquilibrium):
+    """:class:`PlantEquilibrium` with the trims of a moving command read from a map.
+
+    Same call, altitude band and fallback. A command that differs from the previous call's
+    (a ramp, a sine, a step's edge) is read from the map (``controller.laws.trim_map``); a
+    command held from the previous call is trimmed exactly, as by ``PlantEquilibrium`` (one
+    trim per altitude band). The map's error is dominated by the scatter of JSBSim's own
+    trims (README, "Trim maps"), and an aircraft settled on a held command would accumulate
+    it in the cost at every step. Where no node of the map's cell trims, the fallback stands
+    in; a cell on the boundary of the trimmable region is trimmed exactly at the command.
+
+    Parameters
+    ----------
+    plant, fallback
+        As for ``PlantEquilibrium``.
+    identity : hashable
+        Names the plant and the failures set on it (e.g. ``("jsbsim", (("thrust", 0.6),))``):
+        plants of one identity share the process's grid.
+    grid : TrimGrid, optional
+        Default: the process's shared grid of ``identity``.
+    """
+
+    def __init__(self, plant, fallback, identity, grid: TrimGrid | None = None):
+        super().__init__(plant, fallback)
+        self.grid = grid if grid is not None else shared_grid(
+            ("plant", identity), lambda V, g, h: plant_equilibrium(plant, V, g, h))
+        self._previous = None
+        self._moving = False
+
+    def __call__(self, yc, h_ft: float):
+        command = (float(yc[0]), float(yc[1]))
+        self._moving = self._previous is not None and command != self._previous
+        self._previous = command
+        return super().__call__(yc, h_ft)
+
+    def _equilibrium(self, V_fps: float, gamma_rad: float, h_ft: float):
+        if self._moving:
+            kind, value = self.grid.lookup(V_fps, gamma_rad, h_ft)
+            if kind != "boundary":
+                return split_equilibrium(kind, value)
+        return super()._equilibrium(V_fps, gamma_rad, h_ft)
+
+
+def plant_equilibrium(plant, V_fps: float, gamma_rad: float, h_ft: float):
+    """``(x0, u0)`` of ``plant``'s trim at (V, gamma, h), or None where it has none (``PlantError``)."""
+    try:
+        info = plant.trim(V_fps, h_ft, gamma_rad)
+    except PlantError:
+        return None
+    x, u = np.zeros(N_STATE), np.zeros(N_CONTROL)
+    x[IV], x[IGAMMA], x[IQ], x[ITHETA] = info.V_fps, info.gamma_rad, 0.0, info.theta_rad
+    u[ITHROTTLE], u[IELEVATOR] = info.throttle_norm, info.elevator_rad
+    return x, u
