@@ -25,13 +25,13 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
 from controller.assumed.params import ModelParams
-from controller.assumed.vectors import N_STATE
+from controller.assumed.vectors import IGAMMA, IQ, IV, N_STATE
 from controller.laws.setpoint import TrimSetPoint, model_equilibrium
 
 #: Equilibrium solver ``(V_fps, gamma_rad, h_ft) -> (x0, u0)`` or None where there is none.
@@ -167,7 +167,10 @@ class TrimMapSetPoint(TrimSetPoint):
         kind, value = self.grid.lookup(V_fps, gamma_rad, h_ft)
         if kind == "boundary":
             return super()._equilibrium(V_fps, gamma_rad, h_ft)
-        return split_equilibrium(kind, value), "no trim at any node of the map's cell"
+        found = split_equilibrium(kind, value)
+        if found is not None:  # the commanded outputs exactly, as the exact trim has them
+            found[0][[IV, IGAMMA, IQ]] = V_fps, gamma_rad, 0.0
+        return found, "no trim at any node of the map's cell"
 
 
 def model_grid(params: ModelParams, spacing: GridSpacing = DEFAULT_SPACING) -> TrimGrid:
