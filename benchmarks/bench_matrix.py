@@ -5,7 +5,7 @@ command from ``COMMAND_T_S`` = 25 s on (so the measured window, 30-90 s, has it)
 flight-path step, a +20 ft/s speed ramp over 60 s, a +-1 deg flight-path doublet of 15 s
 halves (edges at 25, 40 and 55 s), or a 1 deg flight-path sine of period 10 s. The flight alone is
 measured as in issue 13: the CPU time (``time.process_time``) of a 90 s flight less that of
-a 30 s flight (set-up, first trims and the first 30 s cancel; see ``flight_cpu_s``), built in memory
+a 30 s flight (set-up and the first 30 s cancel; the trim maps warm, see ``flight_cpu_s``), built in memory
 (``parse_scenario``) and flown by ``run_scenario``. The bare plant is the same plant trimmed
 and held at its trim controls for the 60 s difference. Printed: simulated seconds per CPU
 second (real-time factor), the ratio of the flight's CPU time to the bare plant's, and each
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import cProfile
+import math
 import os
 import pstats
 import time
@@ -31,15 +32,21 @@ try:
     from controller.design.config import load_design_config
     from controller.design.phase import run_design
     from controller.laws.registry import LAW_NAMES
+    from controller.laws.trim_map import shared_trims
     from fdm_bridge.flight.loop import make_plant, run_scenario
     from fdm_bridge.flight.scenario import parse_scenario
 except ImportError:  # the tree before the regrouping into subpackages (before/after figures)
     from controller.config import load_design_config
-    from controller.design import run_design
-    from controller.laws import LAW_NAMES
     from controller.params import load_params
     from fdm_bridge.loop import make_plant, run_scenario
     from fdm_bridge.scenario import parse_scenario
+
+    from controller.design import run_design
+    from controller.laws import LAW_NAMES
+
+    def shared_trims() -> int:
+        """No trim maps before issue 13."""
+        return 0
 
 PLANTS = ("jsbsim", "model")
 V_FPS, H_FT = 200.0, 5000.0
@@ -73,23 +80,27 @@ def scenario(shape: str, duration_s: float, params):
     return parse_scenario(data, f"<bench {shape}>", params)
 
 
-def flight_cpu_s(law: str, plant: str, shape: str, design) -> float:
-    """CPU seconds of the 60 s between a 30 s and a 90 s flight.
+def flight_cpu_s(law: str, plant: str, shape: str, design, repeat: int) -> tuple[float, int]:
+    """CPU seconds of the 60 s between a 30 s and a 90 s flight, and the map nodes trimmed.
 
-    The 30 s flight is flown once before, untimed: the trims of the process's trim maps
-    (``controller.laws.trim_map``) that its first 30 s need are then in both timed flights
-    alike, and the nodes first needed after 30 s are charged to the window.
+    The 90 s flight is flown once before, untimed, so the process's trim maps
+    (``controller.laws.trim_map``) hold every node the flight needs: the figure is the
+    steady cost of flying, and the nodes that first flight trimmed (a one-off per process and
+    region) are returned beside it. Best of ``repeat`` for each duration.
     """
-    run_scenario(scenario(shape, SHORT_S, design.params), law, plant, design)
-    times = []
-    for duration in (SHORT_S, LONG_S):
-        s = scenario(shape, duration, design.params)
-        start = time.process_time()
-        flight = run_scenario(s, law, plant, design)
-        times.append(time.process_time() - start)
-        if not flight.completed:
-            print(f"  note: {law} on {plant}, {shape}, {duration:.0f} s stopped: {flight.reason}")
-    return times[1] - times[0]
+    before = shared_trims()
+    run_scenario(scenario(shape, LONG_S, design.params), law, plant, design)
+    trimmed = shared_trims() - before
+    best = {}
+    for _ in range(repeat):
+        for duration in (SHORT_S, LONG_S):
+            s = scenario(shape, duration, design.params)
+            start = time.process_time()
+            flight = run_scenario(s, law, plant, design)
+            best[duration] = min(best.get(duration, math.inf), time.process_time() - start)
+            if not flight.completed:
+                print(f"  note: {law} on {plant}, {shape}, {duration:.0f} s stopped: {flight.reason}")
+    return best[LONG_S] - best[SHORT_S], trimmed
 
 
 def bare_cpu_s(plant_kind: str) -> float:
@@ -123,6 +134,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--laws", nargs="+", default=list(LAW_NAMES), choices=LAW_NAMES)
     parser.add_argument("--plants", nargs="+", default=list(PLANTS), choices=PLANTS)
     parser.add_argument("--shapes", nargs="+", default=list(SHAPES), choices=list(SHAPES))
+    parser.add_argument("--repeat", type=int, default=2, help="best of N timings per flight (default 2)")
     parser.add_argument("--no-profile", action="store_true", help="skip the adaptive and adaptive-id profiles")
     args = parser.parse_args(argv)
     design = run_design(load_params(), load_design_config())
@@ -133,12 +145,14 @@ def main(argv: list[str] | None = None) -> None:
         print(f"  {'law':12s}" + "".join(f"{s:>22s}" for s in args.shapes))
         print(f"  {'':12s}" + "".join(f"{'x real  /bare  /step':>22s}" for _ in args.shapes))
         for law in args.laws:
-            cpu = {shape: flight_cpu_s(law, plant, shape, design) for shape in args.shapes}
+            measured = {shape: flight_cpu_s(law, plant, shape, design, args.repeat) for shape in args.shapes}
+            cpu = {shape: m[0] for shape, m in measured.items()}
             cells = []
             for shape in args.shapes:
                 rel = f"{cpu[shape] / cpu['step']:6.2f}" if "step" in cpu else "     -"
                 cells.append(f"{window / cpu[shape]:8.1f} {cpu[shape] / bare:6.1f} {rel}")
-            print(f"  {law:12s}" + "".join(f"{c:>22s}" for c in cells), flush=True)
+            trims = "  map nodes trimmed by the first flights: " + ", ".join(f"{s} {m[1]}" for s, m in measured.items())
+            print(f"  {law:12s}" + "".join(f"{c:>22s}" for c in cells) + trims, flush=True)
     if not args.no_profile:
         for law in ("adaptive", "adaptive-id"):
             profile_step(law, design)

@@ -137,6 +137,11 @@ def shared_grid(key: tuple, solve: Solver, spacing: GridSpacing = DEFAULT_SPACIN
     return _GRIDS[full_key]
 
 
+def shared_trims() -> int:
+    """Nodes trimmed so far by all the process's shared grids."""
+    return sum(grid.trims for grid in _GRIDS.values())
+
+
 def split_equilibrium(kind: str, value: np.ndarray | None):
     """``(x0, u0)`` of an ``"inside"`` lookup, None otherwise."""
     return (value[:N_STATE].copy(), value[N_STATE:].copy()) if kind == "inside" else None

@@ -4,7 +4,8 @@
 is. On the assumed-model plant that is the assumed model's trim with the failures in
 force; on JSBSim it is JSBSim's own trim, with the same failures set, at the commanded
 speed and flight-path angle and the flown altitude (a second JSBSim instance, trimmed when
-the command or the altitude band changes). So a law is charged for its distance from what
+a held command's altitude band changes; a command moving every step is read from a trim map
+of that instance, ``PlantTrimMap``). So a law is charged for its distance from what
 the real aircraft needs, not from what the assumed model believes; where JSBSim has no trim
 at the command (beyond the power available, a jammed elevator), the assumed model's
 equilibrium stands in.
