@@ -155,7 +155,12 @@ def test_jsbsim_yardstick_trims_held_commands_exactly_and_falls_back_where_jsbsi
     assert grid.trims == 0
     moving = mapped(np.array([181.23, 0.004]), 3040.0)  # a new command: read from the map
     assert grid.trims == 64
-    assert abs(moving[1][ITHROTTLE] - exact(np.array([181.23, 0.004]), 3040.0)[1][ITHROTTLE]) < JSBSIM_THROTTLE_BOUND
+    held_exact = exact(np.array([181.23, 0.004]), 3040.0)
+    assert abs(moving[1][ITHROTTLE] - held_exact[1][ITHROTTLE]) < JSBSIM_THROTTLE_BOUND
+    assert moving[1][ITHROTTLE] != held_exact[1][ITHROTTLE]
+    held = mapped(np.array([181.23, 0.004]), 3040.0)  # held from the next step: exact, same band
+    for a, b in zip(held, held_exact):
+        np.testing.assert_array_equal(a, b)
     # a steep descent JSBSim cannot trim (throttle < 0): the assumed model's equilibrium stands in
     steep = np.array([181.23, math.radians(-6.0)])
     x, u = mapped(steep, 3040.0)

@@ -42,13 +42,9 @@ class PlantEquilibrium:
         Vc, gc = float(yc[0]), float(yc[1])
         key = (Vc, gc, round(h_ft / H_QUANTUM_FT))
         if key not in self._cache:
-            value = self._equilibrium(Vc, gc, key[2] * H_QUANTUM_FT)
+            value = plant_equilibrium(self.plant, Vc, gc, key[2] * H_QUANTUM_FT)
             self._cache[key] = value if value is not None else self.fallback(yc, h_ft)
         return self._cache[key]
-
-    def _equilibrium(self, V_fps: float, gamma_rad: float, h_ft: float):
-        """``(xc, uc)`` of the plant's exact trim, or None where it has none."""
-        return plant_equilibrium(self.plant, V_fps, gamma_rad, h_ft)
 
 
 class PlantTrimMap(PlantEquilibrium):
@@ -78,20 +74,18 @@ class PlantTrimMap(PlantEquilibrium):
         self.grid = grid if grid is not None else shared_grid(
             ("plant", identity), lambda V, g, h: plant_equilibrium(plant, V, g, h))
         self._previous = None
-        self._moving = False
 
     def __call__(self, yc, h_ft: float):
         command = (float(yc[0]), float(yc[1]))
-        self._moving = self._previous is not None and command != self._previous
+        moving = self._previous is not None and command != self._previous
         self._previous = command
-        return super().__call__(yc, h_ft)
-
-    def _equilibrium(self, V_fps: float, gamma_rad: float, h_ft: float):
-        if self._moving:
-            kind, value = self.grid.lookup(V_fps, gamma_rad, h_ft)
-            if kind != "boundary":
+        if moving:
+            kind, value = self.grid.lookup(*command, round(h_ft / H_QUANTUM_FT) * H_QUANTUM_FT)
+            if kind == "inside":
                 return split_equilibrium(kind, value)
-        return super()._equilibrium(V_fps, gamma_rad, h_ft)
+            if kind == "none":
+                return self.fallback(yc, h_ft)
+        return super().__call__(yc, h_ft)  # held, or on the boundary: the exact trim
 
 
 def plant_equilibrium(plant, V_fps: float, gamma_rad: float, h_ft: float):
