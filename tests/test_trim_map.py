@@ -153,7 +153,11 @@ def test_jsbsim_yardstick_trims_held_commands_exactly_and_falls_back_where_jsbsi
         for a, b in zip(mapped(yc, h), exact(yc, h)):
             np.testing.assert_array_equal(a, b)
     assert grid.trims == 0
-    moving = mapped(np.array([181.23, 0.004]), 3040.0)  # a new command: read from the map
+    edge = mapped(np.array([181.23, 0.002]), 3040.0)  # a step's edge: exact
+    for a, b in zip(edge, exact(np.array([181.23, 0.002]), 3040.0)):
+        np.testing.assert_array_equal(a, b)
+    assert grid.trims == 0
+    moving = mapped(np.array([181.23, 0.004]), 3040.0)  # changed twice in a row: read from the map
     assert grid.trims == 64
     held_exact = exact(np.array([181.23, 0.004]), 3040.0)
     assert abs(moving[1][ITHROTTLE] - held_exact[1][ITHROTTLE]) < JSBSIM_THROTTLE_BOUND
@@ -162,6 +166,7 @@ def test_jsbsim_yardstick_trims_held_commands_exactly_and_falls_back_where_jsbsi
     for a, b in zip(held, held_exact):
         np.testing.assert_array_equal(a, b)
     # a steep descent JSBSim cannot trim (throttle < 0): the assumed model's equilibrium stands in
+    mapped(np.array([181.23, math.radians(-5.9)]), 3040.0)
     steep = np.array([181.23, math.radians(-6.0)])
     x, u = mapped(steep, 3040.0)
     assert mapped.grid.lookup(181.23, math.radians(-6.0), 3040.0)[0] == "none"

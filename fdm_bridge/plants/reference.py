@@ -4,8 +4,8 @@
 is. On the assumed-model plant that is the assumed model's trim with the failures in
 force; on JSBSim it is JSBSim's own trim, with the same failures set, at the commanded
 speed and flight-path angle and the flown altitude (a second JSBSim instance, trimmed when
-a held command's altitude band changes; a command moving every step is read from a trim map
-of that instance, ``PlantTrimMap``). So a law is charged for its distance from what
+a command or a held command's altitude band changes; a command moving every step is read
+from a trim map of that instance, ``PlantTrimMap``). So a law is charged for its distance from what
 the real aircraft needs, not from what the assumed model believes; where JSBSim has no trim
 at the command (beyond the power available, a jammed elevator), the assumed model's
 equilibrium stands in.
@@ -50,12 +50,12 @@ class PlantEquilibrium:
 class PlantTrimMap(PlantEquilibrium):
     """:class:`PlantEquilibrium` with the trims of a moving command read from a map.
 
-    Same call, altitude band and fallback. A command that differs from the previous call's
-    (a ramp, a sine, a step's edge) is read from the map (``controller.laws.trim_map``); a
-    command held from the previous call is trimmed exactly, as by ``PlantEquilibrium`` (one
-    trim per altitude band). The map's error is dominated by the scatter of JSBSim's own
-    trims (README, "Trim maps"), and an aircraft settled on a held command would accumulate
-    it in the cost at every step. Where no node of the map's cell trims, the fallback stands
+    Same call, altitude band and fallback. A command that has changed at each of the last two
+    calls (a ramp, a sine) is read from the map (``controller.laws.trim_map``); any other (held,
+    or a step's edge) is trimmed exactly, as by ``PlantEquilibrium`` (one trim per command and
+    altitude band). The map's error is dominated by the scatter of JSBSim's own trims (README,
+    "Trim maps"), which an aircraft settled on a held command would accumulate in the cost at
+    every step; and a step's edge alone would trim the 64 nodes of a new cell for one query. Where no node of the map's cell trims, the fallback stands
     in; a cell on the boundary of the trimmable region is trimmed exactly at the command.
 
     Parameters
@@ -73,12 +73,13 @@ class PlantTrimMap(PlantEquilibrium):
         super().__init__(plant, fallback)
         self.grid = grid if grid is not None else shared_grid(
             ("plant", identity), lambda V, g, h: plant_equilibrium(plant, V, g, h))
-        self._previous = None
+        self._previous = (None, None)  # the commands of the last two calls, latest first
 
     def __call__(self, yc, h_ft: float):
         command = (float(yc[0]), float(yc[1]))
-        moving = self._previous is not None and command != self._previous
-        self._previous = command
+        last, before = self._previous
+        moving = last is not None and before is not None and command != last != before
+        self._previous = (command, last)
         if moving:
             kind, value = self.grid.lookup(*command, round(h_ft / H_QUANTUM_FT) * H_QUANTUM_FT)
             if kind == "inside":
