@@ -85,8 +85,10 @@ def test_outputs_of_a_campaign(one_worker):
     summary = pd.read_csv(one_worker / "campaign_summary.csv")
     assert list(summary["law"]) == ["pinn", "adaptive"]
     pinn = table[table["law"] == "pinn"]
-    assert summary.loc[0, "cost_median"] == pytest.approx(pinn["cost_total"].median(), rel=1e-6)
-    assert summary.loc[0, "cost_p90"] == pytest.approx(pinn["cost_total"].quantile(0.9), rel=1e-6)
+    # the summary is written to 6 significant digits (campaign.py, "%.6g"): half a unit of the
+    # 6th digit is up to 5e-6 relative
+    assert summary.loc[0, "cost_median"] == pytest.approx(pinn["cost_total"].median(), rel=5e-6)
+    assert summary.loc[0, "cost_p90"] == pytest.approx(pinn["cost_total"].quantile(0.9), rel=5e-6)
     # 2 s runs never settle to 0.05 deg: success counts what it says
     assert summary.loc[0, "success_rate"] == pinn["success"].mean()
     for name in ("vary-fault-0-scale.png", "vary-fault-0-t-s.png", "vary-plant-turbulence.png"):

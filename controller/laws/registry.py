@@ -181,7 +181,7 @@ class AdaptiveLaw(PILaw):
 
     def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig()):
         self.networks = initialise_networks(design)
-        super().__init__("adaptive", TrimMapSetPoint(design.params), self.networks.action_parts, *_limits(design, dt_s))
+        super().__init__("adaptive", TrimSetPoint(design.params), self.networks.action_parts, *_limits(design, dt_s))
         self.adapter = DHPAdapter(
             self.networks,
             AssumedModelPrediction(design.params, dt_s),
