@@ -22,8 +22,9 @@ from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, ITHROTTLE, IV, N_CONTROL, N_OUTPUT, OUTPUT_STATE_INDEX
 from controller.design.phase import Design, PointDesign, design_at
 from controller.design.schedule import GainSchedule
-from controller.laws.setpoint import LinearSetPoint, TrimSetPoint
+from controller.laws.setpoint import LinearSetPoint
 from controller.laws.shaping import CommandShaper
+from controller.laws.trim_map import TrimMapSetPoint
 from controller.networks.pinn import PinnNetworks, initialise_networks
 
 
@@ -116,7 +117,7 @@ def lqr_law(
     """
     p = design.params if params is None else params
     point = design_at(design, V_fps, h_ft, p)
-    generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimSetPoint(p)}
+    generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimMapSetPoint(p)}
     if set_point not in generators:
         raise ValueError(f"unknown set point '{set_point}'; allowed: {', '.join(generators)}")
     law = PILaw(
@@ -136,10 +137,10 @@ def scheduled_law(design: Design, dt_s: float) -> PILaw:
         cb, ci = schedule(*a)
         return -cb @ xt - ci @ xi
 
-    return PILaw("scheduled", TrimSetPoint(design.params), action, *control_limits(design, dt_s))
+    return PILaw("scheduled", TrimMapSetPoint(design.params), action, *control_limits(design, dt_s))
 
 
 def pinn_law(design: Design, dt_s: float, networks: PinnNetworks | None = None) -> PILaw:
     """PINN (Fig. 11): command state generator, feedback and integral networks, no adaptation."""
     nets = networks if networks is not None else initialise_networks(design)
-    return PILaw("pinn", TrimSetPoint(design.params), nets.action_parts, *control_limits(design, dt_s))
+    return PILaw("pinn", TrimMapSetPoint(design.params), nets.action_parts, *control_limits(design, dt_s))

@@ -79,8 +79,8 @@ from controller.assumed.vectors import (
     OUTPUT_STATE_INDEX,
 )
 from controller.errors import ParameterError
-from controller.laws.setpoint import TrimSetPoint
 from controller.laws.shaping import CommandShaper
+from controller.laws.trim_map import TrimMapSetPoint
 
 
 @dataclass(frozen=True)
@@ -208,7 +208,7 @@ class TECSLaw:
         self.dt_s = dt_s
         self.shaper = shaper
         self.config = config
-        self.set_point = TrimSetPoint(params)
+        self.set_point = TrimMapSetPoint(params)
         self.reset()
 
     def reset(self) -> None:

@@ -12,10 +12,11 @@ from controller.assumed.params import ModelParams
 from controller.design.phase import Design, design_at
 from controller.laws.oracle import KnownFailure
 from controller.laws.setpoint import TrimSetPoint
+from controller.laws.trim_map import TrimMapSetPoint
 from controller.online.cost import CostMeter
 from fdm_bridge.flight.scenario import Scenario
 from fdm_bridge.plants.factory import make_plant
-from fdm_bridge.plants.reference import PlantEquilibrium
+from fdm_bridge.plants.reference import PlantTrimMap
 
 
 def known_failures(scenario: Scenario) -> list[KnownFailure]:
@@ -44,12 +45,13 @@ def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) ->
         for failure in known_failures(scenario):
             if failure.t_s <= t_s and (not phases or failure.t_s > phases[-1][0]):
                 params = params.with_faults(**failure.changes)
-        model = TrimSetPoint(params, fallback=phases[-1][1] if phases else unfailed)
+        model = TrimMapSetPoint(params, fallback=phases[-1][1] if phases else unfailed)
         if plant_kind == "jsbsim" and not any(FAILURES[f.kind].value_optional and f.value is None for f in in_force):
             reference = make_plant(plant_kind, params)
             for f in in_force:
                 reference.apply_fault(f.kind, f.value)
-            phases.append((t_s, PlantEquilibrium(reference, model)))
+            identity = (plant_kind, tuple((f.kind, f.value) for f in in_force))
+            phases.append((t_s, PlantTrimMap(reference, model, identity)))
         else:
             phases.append((t_s, model))
     return phases
