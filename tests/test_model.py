@@ -12,9 +12,9 @@ from controller.assumed.model import (
     rates_and_jacobian,
     stall_shape_rad,
     stall_shape_slope,
-    thrust_lbf,
 )
 from controller.assumed.params import ParameterError
+from controller.assumed.propulsion import thrust_lbf
 
 
 def test_gliding_state_worked_by_hand(params):

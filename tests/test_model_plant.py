@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from controller.assumed.model import thrust_lbf
+from controller.assumed.propulsion import thrust_lbf
 from controller.assumed.trim import trim as trim_model
 from controller.errors import TrimError
 from fdm_bridge.errors import FaultError, PlantError

@@ -12,8 +12,8 @@ import pandas as pd
 import pytest
 
 from controller.assumed.linearize import linearize
-from controller.assumed.model import power_available_ftlbfps
 from controller.assumed.params import load_params
+from controller.assumed.propulsion import power_available_ftlbfps
 from controller.assumed.trim import trim
 from controller.assumed.vectors import IELEVATOR, IQ, ITHETA, ITHROTTLE
 from fdm_bridge.cli import main

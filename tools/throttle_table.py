@@ -2,8 +2,8 @@
 
 The controller's ``throttle_norm`` (``fcs/throttle-cmd-norm``) is the fraction of the
 full-throttle shaft power available at the current altitude and governed rpm, as in the
-assumed model (``controller.assumed.model.power_available_ftlbfps``). JSBSim's throttle lever
-(``fcs/throttle-pos-norm``) sets the manifold pressure instead, and shaft power is far from
+assumed model (``controller.assumed.propulsion.power_available_ftlbfps``). JSBSim's throttle
+lever (``fcs/throttle-pos-norm``) sets the manifold pressure instead, and shaft power is far from
 linear in it (friction and pumping losses, and a windmilling propeller that drives the
 engine at small openings). This script measures the lever-to-power curve and prints the
 table that the FCS of ``bonanza.xml`` uses to turn the command into a lever position.
@@ -33,8 +33,8 @@ from pathlib import Path
 import jsbsim
 import numpy as np
 
-from controller.assumed.model import power_available_ftlbfps
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir, load_params
+from controller.assumed.propulsion import power_available_ftlbfps
 from fdm_bridge.plants.jsbsim_plant import TERRAIN_FT  # below sea level: sea-level points are in free air
 
 AIRCRAFT = DEFAULT_AIRCRAFT

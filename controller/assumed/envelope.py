@@ -16,8 +16,9 @@ from scipy.optimize import brentq
 from scipy.spatial import Delaunay
 
 from controller.assumed.atmosphere import density_slugft3
-from controller.assumed.model import cl_max, power_available_ftlbfps, thrust_lbf
+from controller.assumed.model import cl_max
 from controller.assumed.params import ModelParams
+from controller.assumed.propulsion import power_available_ftlbfps, thrust_lbf
 from controller.assumed.trim import solve_level_trim
 
 SERVICE_CEILING_ROC_FPS = 100.0 / 60.0  # 100 ft/min, the service-ceiling definition

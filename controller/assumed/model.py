@@ -23,8 +23,9 @@ gravity (the data sheet gives a thrust line within 0.3 ft of the CG, bonanza.md 
 
 The rates are written once, in :func:`model_kernel`, compiled (numba) with their analytic
 Jacobian: the online phase evaluates the model and its Jacobian several times per 20 Hz
-control step (``controller.online.prediction``). The stall shape and the thrust law are shared by
-the kernel and the array functions here (one source each).
+control step (``controller.online.prediction``). The stall shape (here) and the thrust law
+(``controller.assumed.propulsion``) are shared by the kernel and the array functions (one
+source each).
 """
 
 from __future__ import annotations
@@ -34,9 +35,23 @@ from functools import lru_cache
 
 import numpy as np
 
-from controller.assumed.atmosphere import density_ratio, density_slugft3
+from controller.assumed.atmosphere import density_slugft3
 from controller.assumed.params import ModelParams
-from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
+from controller.assumed.propulsion import (
+    power_available_ftlbfps,
+    thrust_per_power,
+    thrust_speed_fps,
+)
+from controller.assumed.vectors import (
+    IELEVATOR,
+    IGAMMA,
+    IQ,
+    ITHETA,
+    ITHROTTLE,
+    IV,
+    N_CONTROL,
+    N_STATE,
+)
 from controller.compiled import compiled
 
 
@@ -81,6 +96,7 @@ def _stall_shape_py(alpha, alpha_stall, w, r):
 
 
 _stall_shape = compiled(_stall_shape_py)  # the kernel's copy of the same source
+_thrust_per_power = compiled(thrust_per_power)  # the kernel's copy of the propulsion's source
 
 
 def failed_terms(p: ModelParams) -> dict[str, float]:
@@ -112,47 +128,6 @@ def lift_static(alpha_rad, p: ModelParams):
 def cl_max(p: ModelParams) -> float:
     """Maximum static lift coefficient, at ``alpha_stall`` (used in eq 72)."""
     return float(lift_static(p.alpha_stall_rad, p))
-
-
-def power_available_ftlbfps(h_ft, throttle_norm, p: ModelParams):
-    """Shaft power (ft lbf/s): throttle times rated power with the Gagg-Ferrar lapse.
-
-    ``P = throttle P_SL (sigma - c) / (1 - c)`` with ``c = 0.117`` (bonanza.md s4, M5).
-    """
-    sigma = density_ratio(h_ft)
-    lapse = (sigma - p.lapse_offset) / (1.0 - p.lapse_offset)
-    return throttle_norm * p.power_sl_ftlbfps * lapse
-
-
-def thrust_lbf(V_fps, h_ft, throttle_norm, p: ModelParams):
-    """Propeller thrust (lbf) from engine power, efficiency and a static-thrust cap.
-
-    ``T = eta P / (V^4 + V0^4)^(1/4)`` with ``V0 = eta P_SL / T_static``: ``eta P / V``
-    (a constant-speed propeller at constant efficiency) at flight speeds, within 2 % above
-    1.6 V0 = 180 ft/s, and the static thrust at ``V = 0`` and full sea-level power
-    (bonanza.md s9). Linear in throttle. Multiplied by ``thrust_scale`` (fault).
-    """
-    return thrust_from_power(V_fps, p.prop_efficiency * power_available_ftlbfps(h_ft, throttle_norm, p), p)
-
-
-def thrust_from_power(V_fps, eta_p_ftlbfps, p: ModelParams):
-    """:func:`thrust_lbf` for a given thrust power ``eta P`` (ft lbf/s)."""
-    return p.failures.thrust_scale * eta_p_ftlbfps * _thrust_per_power_py(V_fps, _thrust_speed_fps(p))
-
-
-def _thrust_per_power_py(V_fps, v0_fps):
-    """``1 / (V^4 + V0^4)^(1/4)`` (s/ft): thrust per unit thrust power, :func:`thrust_lbf`;
-    for floats and arrays alike."""
-    v2, w2 = V_fps * V_fps, v0_fps * v0_fps
-    return 1.0 / (v2 * v2 + w2 * w2) ** 0.25
-
-
-_thrust_per_power = compiled(_thrust_per_power_py)  # the kernel's copy of the same source
-
-
-def _thrust_speed_fps(p: ModelParams) -> float:
-    """``V0 = eta P_SL / T_static`` of :func:`thrust_lbf` (ft/s)."""
-    return p.prop_efficiency * p.power_sl_ftlbfps / p.static_thrust_lbf
 
 
 def flight_factors(h_ft: float, p: ModelParams) -> tuple[float, float]:
@@ -215,7 +190,7 @@ def _as_vector(v) -> np.ndarray:
 
 #: Fields of :class:`ModelParams` in the order :func:`packed_params` lays them out for the
 #: compiled kernel (those of :func:`failed_terms` with their failures applied), then the
-#: derived thrust speed ``V0`` (:func:`thrust_lbf`) and mass.
+#: derived thrust speed ``V0`` (``controller.assumed.propulsion.thrust_lbf``) and mass.
 _PACKED = (
     "CL0", "CL_alpha", "CL_q", "CL_alphadot", "CL_de", "Cm0", "Cm_alpha", "Cm_q", "Cm_alphadot", "Cm_de",
     "CD0", "CDk", "c_ft", "Iyy_slugft2", "W_lbf", "g_fps2", "alpha_stall_rad", "stall_rounding_rad",
@@ -232,7 +207,7 @@ def packed_params(p: ModelParams) -> np.ndarray:
     """The parameters :func:`model_kernel` reads, as one float vector (cached per model)."""
     failed = failed_terms(p)
     values = [failed[name] if name in failed else getattr(p, name) for name in _PACKED]
-    values += [_thrust_speed_fps(p), p.mass_slug]
+    values += [thrust_speed_fps(p), p.mass_slug]
     packed = np.array(values, dtype=np.float64)
     packed.setflags(write=False)
     return packed

@@ -13,8 +13,9 @@ import numpy as np
 from scipy.optimize import root
 
 from controller.assumed.atmosphere import density_slugft3
-from controller.assumed.model import cl_max, derivatives, failed_terms, power_available_ftlbfps
+from controller.assumed.model import cl_max, derivatives, failed_terms
 from controller.assumed.params import ModelParams
+from controller.assumed.propulsion import power_available_ftlbfps
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 from controller.errors import TrimError
 
