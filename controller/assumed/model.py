@@ -37,21 +37,8 @@ import numpy as np
 
 from controller.assumed.atmosphere import density_slugft3
 from controller.assumed.params import ModelParams
-from controller.assumed.propulsion import (
-    power_available_ftlbfps,
-    thrust_per_power,
-    thrust_speed_fps,
-)
-from controller.assumed.vectors import (
-    IELEVATOR,
-    IGAMMA,
-    IQ,
-    ITHETA,
-    ITHROTTLE,
-    IV,
-    N_CONTROL,
-    N_STATE,
-)
+from controller.assumed.propulsion import power_available_ftlbfps, thrust_per_power, thrust_speed_fps
+from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 from controller.compiled import compiled
 
 
