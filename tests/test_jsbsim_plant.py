@@ -16,7 +16,8 @@ from controller.assumed.params import load_params
 from controller.assumed.trim import trim as trim_model
 from controller.errors import TrimError
 from fdm_bridge.errors import AircraftNotFoundError, FaultError, PlantError, PlantTrimError, UnknownPropertyError
-from fdm_bridge.plants.jsbsim_plant import FRAME_DT_S, JSBSimPlant
+from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S
+from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 from fdm_bridge.plants.plant import Plant
 
 pytestmark = pytest.mark.jsbsim

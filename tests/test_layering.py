@@ -28,12 +28,11 @@ CHAIN = {
 }
 MAX_LINES = 300
 #: Modules over MAX_LINES, known and listed so that no other module grows past it unseen. The
-#: first three are being split on other branches (issue 12): the lead removes them after merging.
-#: The others were over the limit when this test was written and are still to be split
-#: (lines then: model 302, scenario 307, campaign 354, campaign_file 361). Empty this list.
+#: first is being split on another branch (issue 12): the lead removes it after merging.
+#: The other was over the limit when this test was written and is still to be split
+#: (lines then: campaign_file 361). Empty this list.
 KNOWN_LONG = {
-    "fdm_bridge/plants/jsbsim_plant.py", "controller/assumed/model.py", "fdm_bridge/campaigns/campaign.py",
-    "fdm_bridge/campaigns/campaign_file.py",
+    "fdm_bridge/campaigns/campaign.py", "fdm_bridge/campaigns/campaign_file.py",
 }
 
 

@@ -35,7 +35,7 @@ import numpy as np
 
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir, load_params
 from controller.assumed.propulsion import power_available_ftlbfps
-from fdm_bridge.plants.jsbsim_plant import TERRAIN_FT  # below sea level: sea-level points are in free air
+from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT  # below sea level: sea-level points are in free air
 
 AIRCRAFT = DEFAULT_AIRCRAFT
 THROTTLE_MAP = "fcs/throttle-map-norm"  # the FCS component this script derives (removed while measuring)

@@ -39,7 +39,8 @@ import numpy as np
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 from fdm_bridge.errors import PlantError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.jsbsim_plant import TERRAIN_FT, JSBSimPlant
+from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
+from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 
 METHOD = (
     "central differences of JSBSim's equations of motion (ic/* + run_ic at dt = 0), propeller "

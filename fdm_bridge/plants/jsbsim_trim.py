@@ -1,0 +1,104 @@
+"""JSBSim's full trim of the aircraft with the propeller's blade angle found by an outer
+iteration (the search of :meth:`fdm_bridge.plants.jsbsim_plant.JSBSimPlant.trim`).
+
+Trim is JSBSim's full trim (a longitudinal-only trim leaves the propeller torque unbalanced
+and a single-engine aircraft drifts off in roll and yaw). JSBSim's governor cannot be run
+inside its own trim (the engine steady-state search marches with 0.5 s steps, at which the
+governor loop is unstable and stalls the engine), so the blade angle is held during the
+trim and adjusted by an outer secant iteration until the trimmed engine turns at the
+governor's set speed; the governor is switched on afterwards, at equilibrium.
+
+That search (``FGPropulsion::GetSteadyState``, called at every throttle change of the trim)
+integrates the rotor speed by explicit Euler with a fixed 0.5 s step, which is stable only
+while ``0.5 s * dQ/domega / Ixx < 2`` (``Q`` the propeller's absorbed torque). With the
+propeller-only inertia of 1.8 slug ft^2 that bound was crossed above ~240 ft/s at and below
+6,000 ft and the trim failed there; the rotating inertia in ``prop_84in2v.xml`` is sized so
+the search converges over the whole envelope (measured: every point from the minimum-thrust
+speed to the maximum level speed at 0-15,000 ft, and 20 ft/s beyond it in a 3 deg descent,
+trims at the first start in 0.01-0.04 s).
+"""
+
+from __future__ import annotations
+
+import jsbsim
+
+from fdm_bridge.errors import PlantError, PlantTrimError
+from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, JSBSimAircraft, quiet_stdout
+
+RPM_TOLERANCE = 0.5  # rpm: trimmed engine speed vs governor set speed
+_MAX_PITCH_ITERATIONS = 10
+
+
+def trim_blade_held(aircraft: JSBSimAircraft, where: str, V_fps: float, h_ft: float, gamma_rad: float,
+                    alpha_max_rad: float, pitch_limits_deg: tuple[float, float], settings: dict[str, float]) -> None:
+    """Trim a freshly loaded FDM at ``(V, h, gamma)`` with the blade angle held at the value
+    that turns the engine at the governor's speed; the governor is left off.
+
+    Each start loads the aircraft anew with ``settings`` (property -> value, the faults),
+    sets the initial condition over the terrain, freezes the fuel, caps the trim's angle of
+    attack at ``alpha_max_rad`` and starts the engine; the blade-angle iteration starts at
+    2 deg above the fine pitch stop, then (fallbacks only: with the propeller's ixx, see its
+    file, the first start trims the envelope) mid-range and 2 deg below the coarse stop.
+
+    Raises
+    ------
+    PlantTrimError
+        When no start trims; ``where`` names the flight condition in the message.
+    PlantError
+        When JSBSim's ``run_ic`` fails.
+    """
+    lo, hi = pitch_limits_deg
+    for attempt, blade_deg in enumerate((lo + 2.0, 0.5 * (lo + hi), hi - 2.0)):
+        aircraft.load(settings)
+        aircraft.set(jp.IC_TERRAIN, TERRAIN_FT)
+        aircraft.set(jp.IC_ALTITUDE, h_ft)
+        aircraft.set(jp.IC_AIRSPEED, V_fps)
+        aircraft.set(jp.IC_GAMMA, gamma_rad)
+        if not aircraft.fdm.run_ic():
+            raise PlantError(f"{where}: JSBSim run_ic failed")
+        aircraft.set(jp.FUEL_FREEZE, 1.0)
+        aircraft.set(jp.ALPHA_MAX, alpha_max_rad)
+        aircraft.set(jp.CONSTANT_SPEED, 0.0)
+        aircraft.set(jp.BLADE_ANGLE, blade_deg)
+        aircraft.set(jp.SET_RUNNING, -1.0)
+        try:
+            _trim_blade_angle(aircraft, where, pitch_limits_deg)
+            return
+        except PlantTrimError:
+            if attempt == 2:
+                raise
+
+
+def _full_trim(aircraft: JSBSimAircraft, where: str) -> float:
+    """One JSBSim full trim at the current blade angle; returns the engine rpm.
+
+    JSBSim's trimmer prints its failures to the process's standard output whatever the
+    debug level; they become the typed error below, so the output is silenced here.
+    """
+    try:
+        with quiet_stdout():
+            aircraft.set(jp.DO_TRIM, 1.0)
+    except jsbsim.TrimFailureError:
+        raise PlantTrimError(f"{where}: JSBSim's full trim did not converge (outside the flight envelope?)") from None
+    return aircraft.get(jp.ENGINE_RPM)
+
+
+def _trim_blade_angle(aircraft: JSBSimAircraft, where: str, pitch_limits_deg: tuple[float, float]) -> None:
+    """Secant iteration on the blade angle so that the trimmed rpm equals the governor's."""
+    target = aircraft.get(jp.GOVERNOR_RPM)
+    lo, hi = pitch_limits_deg
+    b0 = aircraft.get(jp.BLADE_ANGLE)
+    r0 = _full_trim(aircraft, where)
+    b1 = min(b0 + 2.0, hi)
+    for _ in range(_MAX_PITCH_ITERATIONS):
+        aircraft.set(jp.BLADE_ANGLE, b1)
+        r1 = _full_trim(aircraft, where)
+        if abs(r1 - target) < RPM_TOLERANCE:
+            return
+        if (b1 <= lo and r1 < target) or (b1 >= hi and r1 > target):
+            return  # governor on its stop: it would hold this blade angle too
+        slope = (r1 - r0) / (b1 - b0) if b1 != b0 else -100.0
+        b0, r0 = b1, r1
+        b1 = min(max(b1 - (r1 - target) / (slope if slope < 0 else -100.0), lo), hi)
+    raise PlantTrimError(f"{where}: engine speed {r1:.0f} rpm did not reach the governor's {target:.0f} rpm")
