@@ -83,14 +83,8 @@ class JSBSimPlant:
         return self._aircraft.get_property(name)
 
     def set_property(self, name: str, value: float) -> None:
-        """Write an existing JSBSim property.
-
-        Raises
-        ------
-        UnknownPropertyError
-            When the property does not exist (JSBSim would silently create it), or when it is
-            in the bridge's catalogue but not marked writable.
-        """
+        """Write an existing JSBSim property; raises UnknownPropertyError when it does not exist
+        or the bridge's catalogue marks it read-only (:meth:`JSBSimAircraft.set_property`)."""
         self._aircraft.set_property(name, value)
 
     def _set(self, prop: jp.JSBSimProperty, value: float) -> None:
