@@ -25,7 +25,8 @@ from controller.laws.registry import LAW_NAMES
 from fdm_bridge.campaigns.campaign import run_campaign
 from fdm_bridge.campaigns.campaign_file import parse_campaign
 from fdm_bridge.flight.loop import run_scenario
-from fdm_bridge.flight.scenario import PLANT_KINDS, parse_scenario
+from fdm_bridge.flight.scenario import parse_scenario
+from fdm_bridge.plants.factory import PLANT_KINDS
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE1 = ROOT / "scenarios" / "thesis" / "case1_elevator.toml"

@@ -62,7 +62,8 @@ def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
     from controller.design.aircraft import aircraft_design
     from controller.laws.registry import LAW_NAMES
     from fdm_bridge.flight.flights import check_choice
-    from fdm_bridge.flight.scenario import PLANT_KINDS, load_scenario
+    from fdm_bridge.flight.scenario import load_scenario
+    from fdm_bridge.plants.factory import PLANT_KINDS
 
     for law in laws:
         check_choice("--law", law, LAW_NAMES)

@@ -16,8 +16,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from fdm_bridge.campaigns.campaign import RUN_FOLDER, run_campaign
+from fdm_bridge.campaigns.campaign import run_campaign
 from fdm_bridge.campaigns.campaign_file import CampaignError, Run, load_campaign
+from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER
 from fdm_bridge.cli import main
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -177,9 +178,9 @@ def test_a_folder_of_another_campaign_is_refused(small, one_worker):
 
 
 def test_a_folder_flown_by_other_code_is_refused(small, one_worker, monkeypatch):
-    import fdm_bridge.campaigns.campaign as campaign
+    import fdm_bridge.campaigns.campaign_plan as campaign_plan
 
-    monkeypatch.setattr(campaign, "code_digest", lambda: "another version of acfc")
+    monkeypatch.setattr(campaign_plan, "code_digest", lambda: "another version of acfc")
     with pytest.raises(CampaignError, match="or of acfc"):
         run_campaign(load_campaign(small), one_worker.parent, workers=1, progress=False)
 

@@ -16,7 +16,8 @@ import pandas as pd
 import pytest
 from contract_helpers import CAMPAIGN, ROOT, SHORT, assert_bad_input, assert_complete_run, cli, write
 
-from fdm_bridge.campaigns.campaign import PLAN_FILE, worker_count
+from fdm_bridge.campaigns.campaign_engines import worker_count
+from fdm_bridge.campaigns.campaign_plan import PLAN_FILE
 from fdm_bridge.flight.logs import atomic_write, atomic_write_text
 from fdm_bridge.flight.output_folder import claimed_folder
 

@@ -32,8 +32,7 @@ MAX_LINES = 300
 #: The others were over the limit when this test was written and are still to be split
 #: (lines then: model 302, scenario 307, campaign 354, campaign_file 361). Empty this list.
 KNOWN_LONG = {
-    "fdm_bridge/plants/jsbsim_plant.py", "controller/assumed/model.py", "fdm_bridge/campaigns/campaign.py",
-    "fdm_bridge/campaigns/campaign_file.py", "fdm_bridge/flight/scenario.py",
+    "fdm_bridge/plants/jsbsim_plant.py", "controller/assumed/model.py",
 }
 
 

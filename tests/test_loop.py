@@ -13,7 +13,8 @@ from fdm_bridge.flight.commands import ReferenceGenerator, profile
 from fdm_bridge.flight.flight_log import EXTRA_COLUMNS, LOG_COLUMNS
 from fdm_bridge.flight.loop import fly, run_scenario
 from fdm_bridge.flight.metrics import summarize
-from fdm_bridge.flight.scenario import Command, parse_scenario
+from fdm_bridge.flight.scenario import parse_scenario
+from fdm_bridge.flight.scenario_schema import Command
 from fdm_bridge.flight.setup import FlightSetup
 
 V0, H0 = 181.23, 3000.0

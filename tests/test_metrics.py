@@ -7,7 +7,7 @@ import pytest
 from fdm_bridge.flight.commands import ReferenceGenerator
 from fdm_bridge.flight.loop import Flight
 from fdm_bridge.flight.metrics import SUMMARY_KEYS, overshoot_pct, settling_time_s, steady_state_error, summarize
-from fdm_bridge.flight.scenario import Command
+from fdm_bridge.flight.scenario_schema import Command
 
 T = np.arange(0, 10.0001, 0.05)
 

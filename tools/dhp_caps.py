@@ -17,7 +17,8 @@ from pathlib import Path
 from controller.design.aircraft import aircraft_design
 from controller.online.dhp import DHPConfig
 from fdm_bridge.flight.loop import run_scenario
-from fdm_bridge.flight.scenario import DHPSettings, LawSection, load_scenario
+from fdm_bridge.flight.scenario import load_scenario
+from fdm_bridge.flight.scenario_schema import DHPSettings, LawSection
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ("case1_elevator", "case2_thrust", "case3_cm", "case3_cdk")

@@ -49,175 +49,31 @@ Rules (decisions written down here):
   reject is an error of the campaign file naming the run and the key.
 
 Errors are :class:`CampaignError`, one line naming the file and the key (``vary[1].low``).
+The schema's models are ``fdm_bridge.campaigns.campaign_schema``; this module draws the runs.
 """
 
 from __future__ import annotations
 
 import copy
 import itertools
-import re
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic import ValidationError
 
 from controller.assumed.params import ModelParams, load_params
 from controller.errors import ParameterError
-from controller.laws.registry import LAW_NAMES
-from fdm_bridge.flight.scenario import (
-    MAX_NAME_LENGTH,
-    PLANT_KINDS,
-    Scenario,
-    ScenarioError,
-    load_scenario,
-    parse_scenario,
-)
+from fdm_bridge.campaigns.campaign_schema import ITEM_KEY, SECTION_KEY, CampaignFile, allowed_keys
+from fdm_bridge.flight.scenario import ScenarioError, load_scenario, parse_scenario
+from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.flight.tomlio import pydantic_message, read_toml
-from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
 
-DISTRIBUTIONS = ("uniform", "normal", "choice", "grid")
 SEED_LIMIT = 2**31  # scenario seeds are in 0 .. 2**31 - 1
-_MAX_REDRAWS = 1000
-MAX_RUNS = 10_000
-MAX_VARY = 20
-
-_SECTION_KEY = re.compile(r"^(initial|plant)\.(\w+)$")
-_ITEM_KEY = re.compile(r"^(command|fault)\[(\d+)\]\.(\w+)$")
-_NUMERIC_LEAVES = {"initial": ("V_fps", "h_ft", "gamma_deg"), "command": ("delta", "t_s"),
-                   "fault": ("scale", "deg", "t_s")}
-ALLOWED_KEYS = ("initial.V_fps", "initial.h_ft", "initial.gamma_deg", "command[i].delta", "command[i].t_s",
-                "fault[i].scale", "fault[i].deg", "fault[i].t_s", "plant.turbulence", "plant.seed")
 
 
 class CampaignError(ParameterError):
     """A campaign file that cannot be read or is invalid (a ``ValueError``)."""
-
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
-
-
-class Vary(_Strict):
-    """One quantity that changes from run to run, and how."""
-
-    key: str
-    distribution: Literal[DISTRIBUTIONS]
-    low: float | None = None
-    high: float | None = None
-    mean: float | None = None
-    std: Annotated[float, Field(gt=0)] | None = None
-    n: Annotated[int, Field(ge=1, le=MAX_RUNS)] | None = None
-    values: Annotated[list[float | int | str], Field(min_length=1, max_length=MAX_RUNS)] | None = None
-
-    @field_validator("key")
-    @classmethod
-    def _known_key(cls, v: str) -> str:
-        section = _SECTION_KEY.match(v)
-        item = _ITEM_KEY.match(v)
-        ok = (section is not None and (section[2] in _NUMERIC_LEAVES.get(section[1], ())
-                                       or (section[1] == "plant" and section[2] in ("turbulence", "seed"))))
-        ok = ok or (item is not None and item[3] in _NUMERIC_LEAVES[item[1]])
-        if not ok:
-            raise ValueError(f"'{v}' cannot vary; allowed: {', '.join(ALLOWED_KEYS)}")
-        return v
-
-    @model_validator(mode="after")
-    def _parameters_of_the_distribution(self):
-        d = self.distribution
-        needs = {"uniform": ("low", "high"), "normal": ("mean", "std"), "choice": ("values",)}.get(d)
-        if d == "grid":
-            needs = ("values",) if self.values is not None else ("low", "high", "n")
-        optional = ("low", "high") if d == "normal" else ()
-        for name in ("low", "high", "mean", "std", "n", "values"):
-            given = getattr(self, name) is not None
-            if name in needs and not given:
-                raise ValueError(f"distribution '{d}' needs '{name}'")
-            if given and name not in needs and name not in optional:
-                raise ValueError(f"distribution '{d}' takes {', '.join(needs + optional)}, not '{name}'")
-        if self.low is not None and self.high is not None and not self.low < self.high:
-            raise ValueError(f"needs low < high, got low = {self.low}, high = {self.high}")
-        if self.is_text and (d in ("uniform", "normal") or self.values is None):
-            raise ValueError(f"'{self.key}' takes a choice or a grid of values, not '{d}'")
-        if self.values is not None:
-            want = str if self.key == "plant.turbulence" else (int if self.key == "plant.seed" else (int, float))
-            bad = [v for v in self.values if not isinstance(v, want) or isinstance(v, bool)]
-            if self.key == "plant.turbulence":
-                bad += [v for v in self.values if isinstance(v, str) and v not in TURBULENCE_NAMES]
-            if bad:
-                allowed = {"plant.turbulence": ", ".join(TURBULENCE_NAMES), "plant.seed": "integers"}.get(
-                    self.key, "numbers")
-                raise ValueError(f"value {bad[0]!r} is not allowed for '{self.key}'; allowed: {allowed}")
-        return self
-
-    @property
-    def is_text(self) -> bool:
-        """Whether the quantity takes names or integers rather than real numbers."""
-        return self.key in ("plant.turbulence", "plant.seed")
-
-    def _typed(self, value):
-        return value if self.is_text else float(value)
-
-    def grid_values(self) -> list:
-        """The grid's values, in order."""
-        if self.values is not None:
-            return [self._typed(v) for v in self.values]
-        return [float(v) for v in np.linspace(self.low, self.high, self.n)]
-
-    def draw(self, rng: np.random.Generator, runs: int) -> list:
-        """``runs`` random values (not for grids)."""
-        if self.distribution == "uniform":
-            return [float(v) for v in rng.uniform(self.low, self.high, runs)]
-        if self.distribution == "choice":
-            return [self._typed(self.values[i]) for i in rng.integers(0, len(self.values), runs)]
-        values = rng.normal(self.mean, self.std, runs)
-        lo = -np.inf if self.low is None else self.low
-        hi = np.inf if self.high is None else self.high
-        for _ in range(_MAX_REDRAWS):
-            outside = (values < lo) | (values > hi)
-            if not outside.any():
-                return [float(v) for v in values]
-            values[outside] = rng.normal(self.mean, self.std, int(outside.sum()))
-        raise ValueError(f"'{self.key}': a normal({self.mean}, {self.std}) almost never falls in [{lo}, {hi}]")
-
-
-class CampaignFile(_Strict):
-    """The validated top level of a campaign file."""
-
-    name: Annotated[str, Field(pattern=r"^[a-z0-9-]+$", max_length=MAX_NAME_LENGTH)]
-    description: str = ""
-    scenario: str
-    laws: Annotated[list[str], Field(min_length=1)]
-    plant: Literal[PLANT_KINDS] | None = None
-    runs: Annotated[int, Field(ge=1, le=MAX_RUNS)]
-    seed: Annotated[int, Field(ge=0, lt=2**63)]
-    duration_s: Annotated[float, Field(gt=0)] | None = None
-    vary: Annotated[list[Vary], Field(max_length=MAX_VARY)] = []
-
-    @field_validator("laws")
-    @classmethod
-    def _known_laws(cls, v: list[str]) -> list[str]:
-        for law in v:
-            if law not in LAW_NAMES:
-                raise ValueError(f"unknown law '{law}'; allowed: {', '.join(LAW_NAMES)}")
-        if len(set(v)) != len(v):
-            raise ValueError(f"a law is listed twice: {v}")
-        return v
-
-    @field_validator("vary")
-    @classmethod
-    def _each_key_once(cls, v: list[Vary]) -> list[Vary]:
-        keys = [item.key for item in v]
-        for key in keys:
-            if keys.count(key) > 1:
-                raise ValueError(f"'{key}' varies twice; give each key one [[vary]]")
-        cells = 1
-        for item in v:
-            cells *= len(item.grid_values()) if item.distribution == "grid" else 1
-            if cells > MAX_RUNS:
-                raise ValueError(f"the grids make more than {MAX_RUNS} combinations; allowed at most {MAX_RUNS}")
-        return v
 
 
 @dataclass(frozen=True)
@@ -262,24 +118,20 @@ class Campaign:
         return list(self.spec.laws)
 
 
-def _allowed_keys(parent_loc) -> str:
-    return ", ".join((CampaignFile if not parent_loc else Vary).model_fields)
-
-
 def _set_value(data: dict, key: str, value) -> None:
     """Write ``value`` at the scenario key path ``key`` of the scenario dict ``data``."""
-    section = _SECTION_KEY.match(key)
+    section = SECTION_KEY.match(key)
     if section is not None:
         data.setdefault(section[1], {})[section[2]] = value
         return
-    item = _ITEM_KEY.match(key)
+    item = ITEM_KEY.match(key)
     data[item[1]][int(item[2])][item[3]] = value
 
 
 def _missing_items(spec: CampaignFile, base: dict):
     """``(key, message)`` for each varied command or fault that the base scenario lacks."""
     for i, v in enumerate(spec.vary):
-        item = _ITEM_KEY.match(v.key)
+        item = ITEM_KEY.match(v.key)
         n = len(base.get(item[1], [])) if item is not None else 0
         if item is not None and int(item[2]) >= n:
             has = f"indices 0..{n - 1}" if n else "none"
@@ -316,7 +168,7 @@ def parse_campaign(data: dict, source: Path, params: ModelParams | None = None) 
     try:
         spec = CampaignFile.model_validate(data)
     except ValidationError as exc:
-        key, msg = pydantic_message(exc.errors()[0], _allowed_keys)
+        key, msg = pydantic_message(exc.errors()[0], allowed_keys)
         raise CampaignError(f"{source}: '{key}': {msg}") from None
     params = params if params is not None else load_params()
     base_path = (source.parent / spec.scenario).resolve()

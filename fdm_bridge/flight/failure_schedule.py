@@ -10,7 +10,7 @@ from __future__ import annotations
 from controller.assumed.failures import FAILURES, apply_failures
 from controller.assumed.params import ModelParams
 from fdm_bridge.flight.commands import TIME_TOLERANCE_S
-from fdm_bridge.flight.scenario import Fault
+from fdm_bridge.flight.scenario_schema import Fault
 
 
 def fault_column(f: Fault) -> str:

@@ -30,8 +30,10 @@ from fdm_bridge.flight.logs import remove_stale_temporaries, run_stem, write_com
 from fdm_bridge.flight.loop import run_scenario
 from fdm_bridge.flight.metrics import summarize
 from fdm_bridge.flight.output_folder import claimed_folder
-from fdm_bridge.flight.scenario import PLANT_KINDS, Scenario, ScenarioError
+from fdm_bridge.flight.scenario import ScenarioError
+from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.flight.yardstick import known_failures
+from fdm_bridge.plants.factory import PLANT_KINDS
 
 
 def check_choice(option: str, value: str, allowed) -> str:

@@ -25,7 +25,7 @@ from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE,
 from controller.design.phase import Design
 from controller.laws.registry import ControlLaw
 from fdm_bridge.errors import PlantError
-from fdm_bridge.flight.scenario import Scenario
+from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.flight.setup import FlightSetup, set_up_flight
 from fdm_bridge.flight.stop_rules import Measured
 from fdm_bridge.plants.plant import Plant

@@ -19,7 +19,7 @@ from controller.online.cost import CostMeter
 from fdm_bridge.flight.commands import ReferenceGenerator
 from fdm_bridge.flight.failure_schedule import FaultSchedule
 from fdm_bridge.flight.flight_log import FlightLog
-from fdm_bridge.flight.scenario import Scenario
+from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.flight.stop_rules import StopRules
 from fdm_bridge.flight.yardstick import cost_meter, known_failures
 from fdm_bridge.plants.factory import make_plant

@@ -13,7 +13,7 @@ from controller.design.phase import Design, design_at
 from controller.laws.oracle import KnownFailure
 from controller.laws.setpoint import TrimSetPoint
 from controller.online.cost import CostMeter
-from fdm_bridge.flight.scenario import Scenario
+from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.plants.factory import make_plant
 from fdm_bridge.plants.reference import PlantEquilibrium
 

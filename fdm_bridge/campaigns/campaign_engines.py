@@ -1,0 +1,156 @@
+"""A campaign's engines: the flight of one task in a worker, the local process pool (spawned,
+single-threaded BLAS, workers that end when the campaign's process is gone) and the Dask
+distributed cluster, each yielding ``(task, result)`` as tasks finish.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import re
+import socket
+import threading
+import time
+import traceback
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+from fdm_bridge.campaigns.campaign_file import CampaignError
+from fdm_bridge.campaigns.campaign_plan import Task
+
+SCHEDULER_TIMEOUT_S = 10.0
+PARENT_POLL_S = 0.5  # how often a worker checks that the campaign's process is alive
+EXIT_ORPHANED = 3  # a worker's exit code when the campaign's process is gone
+BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def fly_task(scenario, law: str, plant: str) -> dict:
+    """Fly one task in a worker; never raises (an exception becomes a failed result).
+
+    Returns
+    -------
+    dict
+        ``{"status": "ok", "summary": {...}, "wall_time_s": ...}`` or
+        ``{"status": "failed", "error": "<Type>: <message>", "traceback": "..."}``.
+    """
+    from controller.design.aircraft import aircraft_design
+    from fdm_bridge.flight.flights import fly_one
+
+    start = time.perf_counter()
+    try:
+        _, summary = fly_one(scenario, law, plant, aircraft_design())
+        summary.pop("wall_time_s")
+    except Exception as exc:  # recorded as the run's result: the campaign goes on
+        return {"status": "failed", "error": f"{type(exc).__name__}: {exc}", "traceback": traceback.format_exc()}
+    return {"status": "ok", "summary": summary, "wall_time_s": time.perf_counter() - start}
+
+
+@contextlib.contextmanager
+def _single_threaded_math():
+    """Environment in which new processes run numpy's BLAS on one thread (unless the user
+    chose a thread count): the laws' arrays are small, and BLAS threads only fight the other
+    workers for the cores (measured: an adaptive run on JSBSim 1.7x faster on one thread)."""
+    saved = {name: os.environ.get(name) for name in BLAS_THREAD_VARIABLES}
+    for name in BLAS_THREAD_VARIABLES:
+        os.environ.setdefault(name, "1")
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+def _exit_with_parent(parent_pid: int) -> None:
+    """Worker initializer: a thread that ends the worker when the campaign's process is gone
+    (killed with SIGKILL, a pool's workers would otherwise fly on, orphaned)."""
+
+    def watch():
+        while os.getppid() == parent_pid:
+            time.sleep(PARENT_POLL_S)
+        os._exit(EXIT_ORPHANED)
+
+    threading.Thread(target=watch, daemon=True, name="acfc-parent-watch").start()
+
+
+def worker_count(workers: int | None, tasks: int) -> tuple[int, str | None]:
+    """Local worker processes for ``tasks`` tasks and the note to print when ``workers`` was capped.
+
+    At most one process per core (more only fight for the cores: each task is CPU-bound) and
+    per task.
+    """
+    cores = os.cpu_count() or 1
+    n = min(workers or cores, cores, max(tasks, 1))
+    note = None
+    if workers is not None and workers > n:
+        limit = f"{cores} cores" if n == cores else f"{tasks} tasks to fly"
+        note = f"acfc: --workers {workers} capped to {n} ({limit})"
+    return n, note
+
+
+def local_results(work: list[tuple[Task, object]], plant: str, workers: int):
+    """Yield ``(task, result)`` as a local process pool finishes them."""
+    context = multiprocessing.get_context("spawn")  # no state inherited from the parent
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_exit_with_parent,
+                               initargs=(os.getpid(),))
+    try:
+        with _single_threaded_math():  # the workers start during the submissions
+            futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
+        for future in as_completed(futures):
+            yield futures[future], future.result()  # a lost worker (BrokenProcessPool) stops the campaign
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def dask_results(work: list[tuple[Task, object]], plant: str, address: str):
+    """Yield ``(task, result)`` as the Dask cluster at ``address`` finishes them."""
+    from dask.distributed import KilledWorker
+    from dask.distributed import as_completed as dask_as_completed
+
+    with connect(address) as client:
+        futures = {}
+        for task, scenario in work:
+            futures[client.submit(fly_task, scenario, task.law, plant, pure=False)] = task
+        try:
+            for future in dask_as_completed(list(futures)):
+                try:
+                    result = future.result()
+                except KilledWorker as exc:  # this task killed every worker that tried it
+                    result = {"status": "failed", "error": f"KilledWorker: {exc}", "traceback": ""}
+                yield futures[future], result
+        finally:
+            client.cancel(list(futures))
+
+
+def _address(address: str) -> tuple[str, int]:
+    """``tcp://host:port`` (or ``host:port``) -> ``(host, port)``; anything else is bad input."""
+    match = re.fullmatch(r"(?:tcp://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9.-]+):(\d{1,5})", address)
+    if match is None or not 0 < int(match[2]) < 65536:
+        raise CampaignError(f"--scheduler '{address}': not an address; allowed: tcp://HOST:PORT, e.g. tcp://host:8786")
+    return match[1].strip("[]"), int(match[2])
+
+
+def connect(address: str):
+    """A ``dask.distributed.Client`` of the scheduler at ``address``.
+
+    Raises
+    ------
+    CampaignError
+        When the address is malformed, nothing listens there, or what answers is not a Dask
+        scheduler (within ``SCHEDULER_TIMEOUT_S``).
+    """
+    from dask.distributed import Client
+
+    host, port = _address(address)
+    try:
+        socket.create_connection((host, port), timeout=SCHEDULER_TIMEOUT_S).close()
+    except OSError as exc:
+        raise CampaignError(f"--scheduler {address}: nothing answers there ({exc.strerror or exc}); "
+                            f"start a Dask scheduler or use --workers") from None
+    try:
+        return Client(address, timeout=SCHEDULER_TIMEOUT_S)
+    except (OSError, ValueError, TypeError, MemoryError, TimeoutError) as exc:  # TimeoutError: asyncio.TimeoutError
+        raise CampaignError(f"--scheduler {address}: not a Dask scheduler, or it did not answer within "
+                            f"{SCHEDULER_TIMEOUT_S:g} s ({type(exc).__name__})") from None

@@ -1,0 +1,84 @@
+"""A campaign's plan and its folder: the tasks (a run flown by one law), the digest of the code,
+the drawn plan with its fingerprint, the claim of a folder by one plan (``PLAN_FILE``) and the
+finished tasks' files (``RUN_FOLDER``) that resuming skips.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from fdm_bridge.campaigns.campaign_file import Campaign, CampaignError
+from fdm_bridge.flight.logs import atomic_write_text, remove_stale_temporaries
+
+RUN_FOLDER = "runs"
+PLAN_FILE = "campaign.json"
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run flown by one law."""
+
+    index: int
+    law: str
+
+    @property
+    def stem(self) -> str:
+        """File stem of its result: ``<index>-<law>`` (index zero-padded, so files sort)."""
+        return f"{self.index:05d}-{self.law}"
+
+
+@functools.lru_cache(maxsize=1)
+def code_digest() -> str:
+    """SHA-256 of the code and aircraft data the runs depend on (the ``controller``,
+    ``fdm_bridge`` and ``aircraft`` packages' sources, XML and TOML files), so that a
+    folder's results are only ever resumed by the code that flew them."""
+    import aircraft
+    import controller
+    import fdm_bridge
+
+    digest = hashlib.sha256()
+    for package in (aircraft, controller, fdm_bridge):
+        root = next(Path(p).resolve() for p in package.__path__ if Path(p).is_dir())  # namespace-safe
+        for path in sorted(root.rglob("*")):
+            if path.suffix in {".py", ".xml", ".toml"} and "__pycache__" not in path.parts:
+                digest.update(path.relative_to(root.parent).as_posix().encode())
+                digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def plan(campaign: Campaign) -> dict:
+    """The drawn plan (what a folder's results belong to) with its fingerprint, which covers
+    the code (:func:`code_digest`) as well as the drawn runs."""
+    body = {"name": campaign.name, "source": str(campaign.source), "code": code_digest(), "plant": campaign.plant,
+            "laws": campaign.laws, "keys": campaign.keys,
+            "runs": [{"run": r.index, "values": r.values, "scenario": r.scenario.model_dump(mode="json")}
+                     for r in campaign.runs]}
+    digest = hashlib.sha256(json.dumps({k: v for k, v in body.items() if k != "source"},
+                                       sort_keys=True).encode()).hexdigest()
+    return {"fingerprint": digest, **body}
+
+
+def claim_folder(folder: Path, campaign: Campaign) -> None:
+    """Write the plan into a new folder, or check that an existing folder holds the same plan."""
+    drawn = plan(campaign)
+    path = folder / PLAN_FILE
+    if path.is_file():
+        try:
+            existing = json.loads(path.read_text()).get("fingerprint")
+        except json.JSONDecodeError:
+            existing = None
+        if existing != drawn["fingerprint"]:
+            raise CampaignError(f"{campaign.source}: 'name': {folder} holds the results of a different campaign "
+                                f"(or another version of this one, or of acfc); use another --out or remove that folder")
+        return
+    atomic_write_text(path, json.dumps(drawn, indent=1) + "\n")
+
+
+def finished_stems(folder: Path) -> set[str]:
+    """Stems of the finished tasks; removes temporary files a killed campaign left behind."""
+    remove_stale_temporaries(folder / RUN_FOLDER)
+    return {p.stem for p in (folder / RUN_FOLDER).glob("*.json")}
