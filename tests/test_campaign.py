@@ -16,8 +16,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from fdm_bridge.campaigns.campaign import RUN_FOLDER, run_campaign
+from fdm_bridge.campaigns.campaign import run_campaign
 from fdm_bridge.campaigns.campaign_file import CampaignError, Run, load_campaign
+from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER
 from fdm_bridge.cli import main
 
 SCENARIOS = Path(__file__).resolve().parents[1] / "scenarios"
@@ -85,7 +86,7 @@ def test_outputs_of_a_campaign(one_worker):
     summary = pd.read_csv(one_worker / "campaign_summary.csv")
     assert list(summary["law"]) == ["pinn", "adaptive"]
     pinn = table[table["law"] == "pinn"]
-    # the summary is written to 6 significant digits (campaign.py, "%.6g"): half a unit of the
+    # the summary is written to 6 significant digits (campaign_tables.py, "%.6g"): half a unit of the
     # 6th digit is up to 5e-6 relative
     assert summary.loc[0, "cost_median"] == pytest.approx(pinn["cost_total"].median(), rel=5e-6)
     assert summary.loc[0, "cost_p90"] == pytest.approx(pinn["cost_total"].quantile(0.9), rel=5e-6)
@@ -179,9 +180,9 @@ def test_a_folder_of_another_campaign_is_refused(small, one_worker):
 
 
 def test_a_folder_flown_by_other_code_is_refused(small, one_worker, monkeypatch):
-    import fdm_bridge.campaigns.campaign as campaign
+    import fdm_bridge.campaigns.campaign_plan as campaign_plan
 
-    monkeypatch.setattr(campaign, "code_digest", lambda: "another version of acfc")
+    monkeypatch.setattr(campaign_plan, "code_digest", lambda: "another version of acfc")
     with pytest.raises(CampaignError, match="or of acfc"):
         run_campaign(load_campaign(small), one_worker.parent, workers=1, progress=False)
 

@@ -27,11 +27,6 @@ CHAIN = {
     "fdm_bridge": {"errors": -1, "plants": 0, "flight": 1, "campaigns": 2, "reports": 2, "cli": 3},
 }
 MAX_LINES = 300
-#: Modules over MAX_LINES, known and listed so that no other module grows past it unseen. The
-#: three are being split on another branch (issue 12): the lead empties the list after merging.
-KNOWN_LONG = {
-    "fdm_bridge/campaigns/campaign.py", "fdm_bridge/campaigns/campaign_file.py", "fdm_bridge/flight/scenario.py",
-}
 
 
 def _modules():
@@ -123,8 +118,6 @@ def test_every_import_follows_the_chain(package):
 
 def test_every_module_is_at_most_300_lines():
     lengths = {p.relative_to(ROOT).as_posix(): len(p.read_text().splitlines()) for p in _modules()}
-    over = {name: n for name, n in lengths.items() if n > MAX_LINES and name not in KNOWN_LONG}
+    assert len(lengths) > 50  # every module is seen
+    over = {name: n for name, n in lengths.items() if n > MAX_LINES}
     assert not over, over
-    assert KNOWN_LONG <= set(lengths), "a known long module was renamed or removed: update KNOWN_LONG"
-    fixed = {name for name in KNOWN_LONG if lengths[name] <= MAX_LINES}
-    assert not fixed, f"now at most {MAX_LINES} lines: remove from KNOWN_LONG {sorted(fixed)}"
