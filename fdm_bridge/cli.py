@@ -89,13 +89,28 @@ def _print_table(table, folder: Path) -> None:
     print(f"wrote {folder}")
 
 
+def _flightgear_stream(args: argparse.Namespace, plant: str):
+    """The FlightGear stream of ``--flightgear`` and ``--flightgear-rate`` (None without them)."""
+    if args.flightgear is None:
+        if args.flightgear_rate is not None:
+            raise ParameterError("--flightgear-rate needs --flightgear [HOST:]PORT")
+        return None
+    if plant != "jsbsim":
+        raise ParameterError(f"--flightgear: streams JSBSim's own FlightGear output; the '{plant}' plant has none; "
+                             f"allowed: --plant jsbsim")
+    from fdm_bridge.plants.flightgear import DEFAULT_RATE_HZ, parse_stream
+
+    return parse_stream(args.flightgear, DEFAULT_RATE_HZ if args.flightgear_rate is None else args.flightgear_rate)
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from controller.laws.registry import LAW_NAMES
     from fdm_bridge.flight.flights import run_one
 
     scenario, plant, design = _load_flight_inputs(args, [args.law] if args.law else [])
+    stream = _flightgear_stream(args, plant)
     law = args.law or (scenario.law.kind if scenario.law is not None else LAW_NAMES[0])
-    summary = run_one(scenario, law, plant, design, Path(args.out), args.scenario)
+    summary = run_one(scenario, law, plant, design, Path(args.out), args.scenario, stream)
     _print_table([summary], Path(args.out) / scenario.name)
     return EXIT_OK
 
@@ -197,6 +212,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", help="scenario file (TOML)")
     run.add_argument("--law", help="control law (default: the file's [law] kind, else lqr)")
     run.add_argument("--plant", help=plant_help)
+    run.add_argument("--flightgear", metavar="[HOST:]PORT",
+                     help="send the flight to FlightGear (jsbsim plant; HOST default 127.0.0.1), started with "
+                          "--fdm=null --native-fdm=socket,in,30,,PORT,udp")
+    run.add_argument("--flightgear-rate", metavar="HZ", type=float,
+                     help="packets a second to FlightGear, 0 < HZ <= 120 (default 30)")
     comp = command("compare", "fly a scenario file with several laws and compare them", _cmd_compare)
     comp.add_argument("scenario", help="scenario file (TOML)")
     comp.add_argument("--laws", help="comma-separated laws (default: every law)")

@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -27,13 +28,17 @@ from controller.errors import ParameterError
 from controller.laws.registry import LAW_NAMES
 from fdm_bridge.errors import PlantTrimError
 from fdm_bridge.flight.logs import remove_stale_temporaries, run_stem, write_comparison, write_log, write_summary
-from fdm_bridge.flight.loop import run_scenario
+from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.metrics import summarize
 from fdm_bridge.flight.output_folder import claimed_folder
 from fdm_bridge.flight.scenario import ScenarioError
 from fdm_bridge.flight.scenario_schema import Scenario
+from fdm_bridge.flight.setup import set_up_flight
 from fdm_bridge.flight.yardstick import known_failures
 from fdm_bridge.plants.factory import PLANT_KINDS
+
+if TYPE_CHECKING:
+    from fdm_bridge.plants.flightgear import FlightGearStream
 
 
 def check_choice(option: str, value: str, allowed) -> str:
@@ -65,8 +70,10 @@ def yardstick_note(scenario: Scenario, params: ModelParams) -> str | None:
             "unfailed aircraft's")
 
 
-def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: str = "scenario") -> tuple[pd.DataFrame, dict]:
-    """Fly one law; return its log and summary (with the yardstick note, if any).
+def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: str = "scenario",
+            stream: FlightGearStream | None = None) -> tuple[pd.DataFrame, dict]:
+    """Fly one law (sent to FlightGear by ``stream``, if given); return its log and summary
+    (with the yardstick note, if any).
 
     Raises
     ------
@@ -75,7 +82,7 @@ def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: st
     """
     start = time.perf_counter()
     try:
-        flight = run_scenario(scenario, law, plant, design)
+        flight = fly(set_up_flight(scenario, law, plant, design, stream=stream))
     except PlantTrimError as exc:  # the assumed model trims there (validated): this plant does not
         raise ScenarioError(f"{source}: 'initial': the {plant} plant has no trim at the initial condition ({exc}); "
                             f"choose initial values that this plant trims") from None
@@ -88,15 +95,17 @@ def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: st
 
 
 def fly_laws(scenario: Scenario, laws: list[str], plant: str, design: Design, folder: Path,
-             source: str = "scenario", stale: tuple[str, ...] = ()) -> tuple[dict, list[dict]]:
-    """Fly each law, write its log and summary into ``folder``; return the logs by law and the summaries.
+             source: str = "scenario", stale: tuple[str, ...] = (),
+             stream: FlightGearStream | None = None) -> tuple[dict, list[dict]]:
+    """Fly each law (sent to FlightGear by ``stream``, if given), write its log and summary
+    into ``folder``; return the logs by law and the summaries.
 
     The files named in ``stale`` are removed before the first write (after the first flight,
     so that bad input found by the plant's trim leaves the folder as it was).
     """
     logs, summaries = {}, []
     for law in laws:
-        log, summary = fly_one(scenario, law, plant, design, source)
+        log, summary = fly_one(scenario, law, plant, design, source, stream)
         if not logs:
             remove_stale_temporaries(folder)
             for name in stale:
@@ -116,13 +125,14 @@ def _check(laws: list[str], plant: str) -> None:
     check_choice("plant", plant, PLANT_KINDS)
 
 
-def run_one(scenario: Scenario, law: str, plant: str, design: Design, out: Path, source: str = "scenario") -> dict:
-    """``acfc run``: one law; returns its summary."""
+def run_one(scenario: Scenario, law: str, plant: str, design: Design, out: Path, source: str = "scenario",
+            stream: FlightGearStream | None = None) -> dict:
+    """``acfc run``: one law (sent to FlightGear by ``stream``, if given); returns its summary."""
     from fdm_bridge.flight.plots import write_figures
 
     _check([law], plant)
     with claimed_folder(Path(out) / scenario.name) as folder:
-        logs, summaries = fly_laws(scenario, [law], plant, design, folder, source)
+        logs, summaries = fly_laws(scenario, [law], plant, design, folder, source, stream=stream)
         write_figures(logs, folder, run_stem(law, plant), f"{scenario.name} ({law}, {plant})")
     return summaries[0]
 

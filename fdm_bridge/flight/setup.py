@@ -2,7 +2,8 @@
 schedule, stop rules and log, assembled in that order from a scenario and a design.
 
 The plant is trimmed at the scenario's initial condition on the unfailed aircraft, in the
-scenario's turbulence (``[plant] turbulence`` and ``seed``) from the end of its still-air trim;
+scenario's turbulence (``[plant] turbulence`` and ``seed``) from the end of its still-air trim
+(and, on request, sending its flown frames to FlightGear: ``fdm_bridge.plants.flightgear``);
 the law is built there (the oracle told the scenario's failures) and reset; the cost is scored
 on the yardstick's weights (``fdm_bridge.flight.yardstick``).
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from controller.assumed.params import ModelParams
 from controller.design.phase import Design
@@ -24,6 +26,9 @@ from fdm_bridge.flight.stop_rules import StopRules
 from fdm_bridge.flight.yardstick import cost_meter, known_failures
 from fdm_bridge.plants.factory import make_plant
 from fdm_bridge.plants.plant import Plant
+
+if TYPE_CHECKING:
+    from fdm_bridge.plants.flightgear import FlightGearStream
 
 
 @dataclass
@@ -76,12 +81,12 @@ class FlightSetup:
 
 
 def set_up_flight(scenario: Scenario, law_name: str, plant_kind: str, design: Design,
-                  yardstick: Design | None = None) -> FlightSetup:
+                  yardstick: Design | None = None, stream: FlightGearStream | None = None) -> FlightSetup:
     """The set-up of ``scenario`` flown by the law ``law_name`` of ``design`` on ``plant_kind``
     (see the module docstring); the cost is scored with ``yardstick``'s weights (default
-    ``design``'s)."""
+    ``design``'s); ``stream``: send the flight to FlightGear (``jsbsim`` only)."""
     init = scenario.initial
-    plant = make_plant(plant_kind, design.params)
+    plant = make_plant(plant_kind, design.params, stream)
     plant.set_turbulence(scenario.plant.turbulence, scenario.plant.seed)
     plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
     dhp = scenario.law.dhp.config() if scenario.law is not None and scenario.law.dhp is not None else None

@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from controller.assumed.params import ModelParams
 from fdm_bridge.plants.plant import Plant
+
+if TYPE_CHECKING:
+    from fdm_bridge.plants.flightgear import FlightGearStream
 
 #: The plants a scenario can fly (interfaces.md, ``[plant] kind``).
 PLANT_KINDS = ("jsbsim", "model")
 
 
-def make_plant(kind: str, params: ModelParams) -> Plant:
+def make_plant(kind: str, params: ModelParams, stream: FlightGearStream | None = None) -> Plant:
     """A fresh plant of ``PLANT_KINDS`` (JSBSim imported only when asked for).
 
     Parameters
@@ -18,12 +23,18 @@ def make_plant(kind: str, params: ModelParams) -> Plant:
         ``"jsbsim"`` (the JSBSim Bonanza) or ``"model"`` (the assumed model integrated).
     params : ModelParams
         The design's assumed model: the parameters the ``model`` plant integrates.
+    stream : FlightGearStream, optional
+        Send the flight to FlightGear (``jsbsim`` only: JSBSim's own FlightGear output).
     """
     if kind == "jsbsim":
         from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 
-        return JSBSimPlant()
+        plant = JSBSimPlant()
+        plant.stream_to_flightgear(stream)
+        return plant
     if kind == "model":
+        if stream is not None:
+            raise ValueError("streaming to FlightGear needs the jsbsim plant (JSBSim's own FlightGear output)")
         from fdm_bridge.plants.model_plant import ModelPlant
 
         return ModelPlant(params)

@@ -15,6 +15,7 @@ import sys
 import xml.etree.ElementTree as ET
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import jsbsim
 
@@ -22,6 +23,9 @@ from controller.assumed.params import aircraft_dir
 from controller.errors import ParameterError
 from fdm_bridge.errors import AircraftNotFoundError, PlantError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
+
+if TYPE_CHECKING:
+    from fdm_bridge.plants.flightgear import FlightGearStream
 
 FRAME_DT_S = 1.0 / 120.0  # JSBSim's default integration step
 TERRAIN_FT = -1000.0  # terrain elevation (ft above sea level): the gear is clear at h = 0
@@ -53,7 +57,7 @@ def propeller_pitch_limits_deg(folder: Path, name: str) -> tuple[float, float]:
 
 class JSBSimAircraft:
     """A JSBSim aircraft definition and its loaded ``FGFDMExec`` (``fdm``, ``None`` until
-    :meth:`load`).
+    :meth:`load`), and the FlightGear output each load adds (``stream``, ``None``: none).
 
     Parameters
     ----------
@@ -76,11 +80,12 @@ class JSBSimAircraft:
             raise AircraftNotFoundError(f"{self.folder}: no JSBSim definition {name}.xml")
         self.name = name
         self.fdm = None
+        self.stream: FlightGearStream | None = None
         self._nodes: dict[str, object] = {}
 
     def load(self, settings: dict[str, float]) -> None:
-        """Load a fresh FGFDMExec at JSBSim's frame step and write ``settings`` (property ->
-        value) into it.
+        """Load a fresh FGFDMExec at JSBSim's frame step, add ``stream``'s FlightGear output
+        (switched off) and write ``settings`` (property -> value) into it.
 
         Raises
         ------
@@ -99,6 +104,8 @@ class JSBSimAircraft:
         if not loaded:
             raise PlantError(f"JSBSim could not load {self.folder / self.name}.xml")
         fdm.set_dt(FRAME_DT_S)
+        if self.stream is not None:
+            self.stream.attach(fdm)
         self.fdm, self._nodes = fdm, {}
         for name, value in settings.items():
             self.set_property(name, value)

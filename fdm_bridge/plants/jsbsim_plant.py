@@ -14,7 +14,9 @@ Conventions (set by ``bonanza.xml``; see ``properties.py``):
 * fuel burn frozen, so the weight stays 3,400 lb;
 * turbulence (:meth:`JSBSimPlant.set_turbulence`): JSBSim's Milspec model
   (``atmosphere/turb-type`` 3) at the intensities of ``fdm_bridge.plants.turbulence``, seeded
-  through ``simulation/randomseed``, switched on after the trim (which is in still air).
+  through ``simulation/randomseed``, switched on after the trim (which is in still air);
+* FlightGear (:meth:`JSBSimPlant.stream_to_flightgear`): JSBSim's own FlightGear output
+  (``fdm_bridge.plants.flightgear``), switched on after the trim.
 
 Trim: JSBSim's full trim with the blade angle iterated to the governor's speed
 (``jsbsim_trim``); loading and property access: ``jsbsim_aircraft``.
@@ -30,6 +32,7 @@ from controller.assumed.vectors import State
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.faults import jsbsim_writes, validate, value_in_force
+from fdm_bridge.plants.flightgear import FlightGearStream
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft, propeller_pitch_limits_deg
 from fdm_bridge.plants.jsbsim_trim import trim_blade_held
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
@@ -124,6 +127,8 @@ class JSBSimPlant:
                         self._get(jp.THROTTLE_CMD), elevator_rad)
         if info.alpha_rad > self._alpha_stall_rad() + 1e-6:
             raise PlantTrimError(f"{where}: needs alpha {math.degrees(info.alpha_rad):.1f} deg, past the stall")
+        if self._aircraft.stream is not None:
+            self._aircraft.fdm.enable_output()
         self._trimmed = True
         return info
 
@@ -176,6 +181,14 @@ class JSBSimPlant:
             For an unknown level.
         """
         self._turbulence = turbulence_setting(level, seed)
+
+    def stream_to_flightgear(self, stream: FlightGearStream | None) -> None:
+        """Send the flown frames to FlightGear through JSBSim's FlightGear output (``None``:
+        stop). Takes effect at the next :meth:`trim`: each trim start loads a fresh FDM with
+        the output added and held off, and the output is switched on once trimmed, so the
+        trim's own iterations send nothing and the first packet is the first flown frame's.
+        """
+        self._aircraft.stream = stream
 
     # --- faults -----------------------------------------------------------------------------
     def apply_fault(self, kind: str, value: float | None = None) -> None:
