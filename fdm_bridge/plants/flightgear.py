@@ -8,7 +8,9 @@ every ``round(120 Hz / rate_hz)`` JSBSim frames. FlightGear shows the flight whe
 
 JSBSim opens the output's socket when the FDM is first initialised (its first ``run_ic``), so
 the output is added to each freshly loaded FDM (:meth:`FlightGearStream.attach`), held off
-during the trim, and switched on by the plant once trimmed (``JSBSimPlant.stream_to_flightgear``).
+during the trim, and switched on by the plant once trimmed (``JSBSimPlant.stream_to_flightgear``),
+which then holds the flight to the wall clock (:class:`RealTimePacer`): JSBSim alone runs it
+many times faster than real time.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from __future__ import annotations
 import math
 import socket
 import tempfile
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -67,6 +70,24 @@ class FlightGearStream:
             if not fdm.set_output_directive(str(path)):
                 raise PlantError(f"JSBSim refused the FlightGear output to {self.host}:{self.port}")
         fdm.disable_output()
+
+
+class RealTimePacer:
+    """Holds a simulation to the wall clock: :meth:`wait` returns once as much wall time has
+    passed since its first call as simulated time (a simulation slower than real time is not
+    waited for)."""
+
+    def __init__(self) -> None:
+        self._origin_s: float | None = None  # wall-clock time of simulated time 0
+
+    def wait(self, sim_time_s: float) -> None:
+        """Sleep until the wall clock reaches simulated time ``sim_time_s``."""
+        now_s = time.monotonic()
+        if self._origin_s is None:
+            self._origin_s = now_s - sim_time_s
+        delay_s = self._origin_s + sim_time_s - now_s
+        if delay_s > 0.0:
+            time.sleep(delay_s)
 
 
 def parse_stream(text: str, rate_hz: float = DEFAULT_RATE_HZ) -> FlightGearStream:

@@ -32,7 +32,7 @@ from controller.assumed.vectors import State
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.faults import jsbsim_writes, validate, value_in_force
-from fdm_bridge.plants.flightgear import FlightGearStream
+from fdm_bridge.plants.flightgear import FlightGearStream, RealTimePacer
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft, propeller_pitch_limits_deg
 from fdm_bridge.plants.jsbsim_trim import trim_blade_held
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
@@ -73,6 +73,7 @@ class JSBSimPlant:
         self._faults: dict[str, float] = {}  # property -> value, re-applied on every trim
         self._in_force: dict[str, float] = {}  # kind -> value (failures_in_force)
         self._turbulence: tuple[str, int] | None = None  # (level, seed), switched on after every trim
+        self._pacer: RealTimePacer | None = None  # holds a flight sent to FlightGear to the wall clock
         self._trimmed = False
         self._aircraft.load(self._faults)
 
@@ -129,6 +130,7 @@ class JSBSimPlant:
             raise PlantTrimError(f"{where}: needs alpha {math.degrees(info.alpha_rad):.1f} deg, past the stall")
         if self._aircraft.stream is not None:
             self._aircraft.fdm.enable_output()
+            self._pacer = RealTimePacer()
         self._trimmed = True
         return info
 
@@ -169,6 +171,8 @@ class JSBSimPlant:
         for _ in range(self._frames):
             if not self._aircraft.fdm.run():
                 raise PlantError(f"JSBSim run() failed at t = {self.time_s:.3f} s")
+            if self._pacer is not None:
+                self._pacer.wait(self.time_s)
 
     def set_turbulence(self, level: str, seed: int) -> None:
         """Fly in JSBSim's Milspec turbulence of ``level`` (``light``, ``moderate``, ``severe``)
@@ -183,12 +187,15 @@ class JSBSimPlant:
         self._turbulence = turbulence_setting(level, seed)
 
     def stream_to_flightgear(self, stream: FlightGearStream | None) -> None:
-        """Send the flown frames to FlightGear through JSBSim's FlightGear output (``None``:
-        stop). Takes effect at the next :meth:`trim`: each trim start loads a fresh FDM with
-        the output added and held off, and the output is switched on once trimmed, so the
-        trim's own iterations send nothing and the first packet is the first flown frame's.
+        """Send the flown frames to FlightGear through JSBSim's FlightGear output, in real
+        time (``None``: stop). Takes effect at the next :meth:`trim`: each trim start loads a
+        fresh FDM with the output added and held off, and the output is switched on once
+        trimmed, so the trim's own iterations send nothing and the first packet is the first
+        flown frame's; from there every frame waits for the wall clock (:class:`RealTimePacer`)
+        so that FlightGear shows the flight at its own pace.
         """
         self._aircraft.stream = stream
+        self._pacer = None
 
     # --- faults -----------------------------------------------------------------------------
     def apply_fault(self, kind: str, value: float | None = None) -> None:
