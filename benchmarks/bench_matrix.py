@@ -33,8 +33,9 @@ try:
     from controller.design.phase import run_design
     from controller.laws.registry import LAW_NAMES
     from controller.laws.trim_map import shared_trims
-    from fdm_bridge.flight.loop import make_plant, run_scenario
+    from fdm_bridge.flight.loop import run_scenario
     from fdm_bridge.flight.scenario import parse_scenario
+    from fdm_bridge.plants.factory import make_plant
 except ImportError:  # the tree before the regrouping into subpackages (before/after figures)
     from controller.config import load_design_config
     from controller.params import load_params
@@ -103,12 +104,12 @@ def flight_cpu_s(law: str, plant: str, shape: str, design, repeat: int) -> tuple
     return best[LONG_S] - best[SHORT_S], trimmed
 
 
-def bare_cpu_s(plant_kind: str) -> float:
+def bare_cpu_s(plant_kind: str, params) -> float:
     """CPU seconds of the bare plant held at its trim for ``LONG_S - SHORT_S``."""
-    plant = make_plant(plant_kind)
+    plant = make_plant(plant_kind, params)
     info = plant.trim(V_FPS, H_FT, 0.0)
     start = time.process_time()
-    for _ in range(int(round((LONG_S - SHORT_S) / plant.dt_s))):
+    for _ in range(round((LONG_S - SHORT_S) / plant.dt_s)):
         plant.step(info.throttle_norm, info.elevator_rad)
     return time.process_time() - start
 
@@ -140,7 +141,7 @@ def main(argv: list[str] | None = None) -> None:
     design = run_design(load_params(), load_design_config())
     window = LONG_S - SHORT_S
     for plant in args.plants:
-        bare = bare_cpu_s(plant)
+        bare = bare_cpu_s(plant, design.params)
         print(f"\n{plant}: bare plant {window / bare:8.0f} x real time (CPU); flights at {V_FPS:.0f} ft/s, {H_FT:.0f} ft:")
         print(f"  {'law':12s}" + "".join(f"{s:>22s}" for s in args.shapes))
         print(f"  {'':12s}" + "".join(f"{'x real  /bare  /step':>22s}" for _ in args.shapes))

@@ -173,3 +173,24 @@ def test_jsbsim_yardstick_trims_held_commands_exactly_and_falls_back_where_jsbsi
     x_model, u_model = TrimSetPoint(P)(steep, 3040.0)
     np.testing.assert_array_equal(x, x_model)
     np.testing.assert_array_equal(u, u_model)
+
+
+@pytest.mark.jsbsim
+def test_yardsticks_of_one_plant_identity_share_their_exact_trims_which_equal_a_fresh_plants():
+    from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
+    from fdm_bridge.plants.reference import PlantEquilibrium, PlantTrimMap
+
+    identity = ("jsbsim", (("test-shared-exact-trims", 1.0),))
+    first = PlantTrimMap(JSBSimPlant(), TrimSetPoint(P), identity)
+    second = PlantTrimMap(JSBSimPlant(), TrimSetPoint(P), identity)
+    other = PlantTrimMap(JSBSimPlant(), TrimSetPoint(P), ("jsbsim", (("test-other-identity", 1.0),)))
+    yc = np.array([183.0, math.radians(0.5)])
+    x1, u1 = first(yc, 3010.0)
+    x2, u2 = second(yc, 3010.0)
+    assert x2 is x1 and u2 is u1  # the second yardstick did not trim again
+    x3, u3 = other(yc, 3010.0)
+    assert x3 is not x1
+    x0, u0 = PlantEquilibrium(JSBSimPlant(), TrimSetPoint(P))(yc, 3010.0)  # each trim loads a fresh FDM
+    for shared, own, fresh in ((x1, x3, x0), (u1, u3, u0)):
+        np.testing.assert_array_equal(shared, fresh)
+        np.testing.assert_array_equal(own, fresh)

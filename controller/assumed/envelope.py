@@ -25,9 +25,13 @@ SERVICE_CEILING_ROC_FPS = 100.0 / 60.0  # 100 ft/min, the service-ceiling defini
 _V_SEARCH_MAX_FPS = 600.0
 
 
-def stall_speed_fps(h_ft, p: ModelParams):
-    """Stall speed ``sqrt(2 W / (rho S CL_max))`` (eq 72), ft/s true airspeed."""
-    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2 * cl_max(p)))
+def stall_speed_fps(h_ft, p: ModelParams, CL_max: float | None = None):
+    """Stall speed ``sqrt(2 W / (rho S CL_max))`` (eq 72), ft/s true airspeed.
+
+    ``CL_max``: ``cl_max(p)`` when given (a caller evaluating many altitudes of one model).
+    """
+    CL_max = cl_max(p) if CL_max is None else CL_max
+    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2 * CL_max))
 
 
 def min_thrust_speed_fps(h_ft, p: ModelParams):

@@ -7,7 +7,7 @@ package comes from these tuples, never from literal slices.
 
 from __future__ import annotations
 
-from dataclasses import astuple, dataclass, fields
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -45,7 +45,7 @@ class _Packed:
     """Mixin: round-trip a frozen dataclass to and from a numpy array in field order."""
 
     def to_array(self) -> np.ndarray:
-        return np.array(astuple(self), dtype=float)
+        return np.array([getattr(self, f.name) for f in fields(self)], dtype=float)
 
     @classmethod
     def from_array(cls, values):

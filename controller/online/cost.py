@@ -53,6 +53,7 @@ class CostMeter:
         self.phases = list(set_points) if isinstance(set_points, (list, tuple)) else [(0.0, set_points)]
         self.dt_s = dt_s
         self.xi = np.zeros(len(OUTPUT_STATE_INDEX))
+        self._outputs = np.array(OUTPUT_STATE_INDEX)
         self.total = 0.0
 
     def step(self, t_s: float, x, h_ft: float, yc, u) -> CostStep:
@@ -61,7 +62,7 @@ class CostMeter:
         xc, uc = set_point(yc, h_ft)
         xa = np.concatenate([np.asarray(x, float) - xc, self.xi])
         self.total += utility(xa, np.asarray(u, float) - uc, self.Qa, self.Ma, self.Ra)
-        self.xi = self.xi + self.dt_s * (np.asarray(x, float)[list(OUTPUT_STATE_INDEX)] - np.asarray(yc, float))
+        self.xi = self.xi + self.dt_s * (np.asarray(x, float)[self._outputs] - np.asarray(yc, float))
         return CostStep(self.total, self.xi)
 
 

@@ -1,15 +1,16 @@
 """The flight log's named columns, kept in preallocated arrays and turned into a table once.
 
-``LOG_COLUMNS`` then ``EXTRA_COLUMNS`` (interfaces.md, "Flight log"), then one column per
-fault kind of the scenario (the value in force, ``fdm_bridge.flight.failure_schedule``), then
-the law's learning diagnostics (the names of its first step's ``diagnostics()``; NaN where a
-later step lacks one).
+``LOG_COLUMNS`` then ``EXTRA_COLUMNS`` (interfaces.md, "Flight log"; one :class:`LogRow` a
+step, built by name), then one column per fault kind of the scenario (the value in force,
+``fdm_bridge.flight.failure_schedule``), then the law's learning diagnostics (the names of its
+first step's ``diagnostics()``; NaN where a later step lacks one).
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -23,9 +24,13 @@ LOG_COLUMNS = (
 #: the cost (``xi``, eq 108) and the stall angle in force.
 EXTRA_COLUMNS = ("elevator_actual_deg", "xi_V_ft", "xi_gamma_deg_s", "alpha_stall_deg")
 
+#: One step's values of ``LOG_COLUMNS`` and ``EXTRA_COLUMNS``, by name (a missing or unknown
+#: column is a TypeError where the row is built).
+LogRow = NamedTuple("LogRow", [(name, float) for name in (*LOG_COLUMNS, *EXTRA_COLUMNS)])
+
 
 class FlightLog:
-    """One row per control step, recorded by column name.
+    """One row per control step: a :class:`LogRow`, the fault values and the diagnostics.
 
     Parameters
     ----------
@@ -36,32 +41,35 @@ class FlightLog:
     """
 
     def __init__(self, n_rows: int, fault_columns: Sequence[str]):
-        self._recorded = (*LOG_COLUMNS, *EXTRA_COLUMNS, *fault_columns)
-        self._columns = {name: np.empty(n_rows) for name in self._recorded}
-        self._diagnostics: tuple[str, ...] | None = None
+        self._recorded = (*LogRow._fields, *fault_columns)
+        self._table = np.empty((n_rows, len(self._recorded)))
+        self._diagnostics: dict[str, np.ndarray] | None = None
         self.rows = 0
 
-    def record(self, values: Mapping[str, float], diagnostics: Mapping[str, float]) -> None:
-        """Append a row: ``values`` names every recorded column; ``diagnostics`` the law's.
+    def record(self, row: LogRow, fault_values: Sequence[float], diagnostics: Mapping[str, float]) -> None:
+        """Append a row: ``row``, the value in force of each fault column (in order) and the
+        law's ``diagnostics``.
 
         Raises
         ------
-        KeyError
-            When ``values`` lacks a column or names one the log does not have.
+        ValueError
+            When ``fault_values`` does not have one value per fault column.
         """
-        if set(values) != set(self._recorded):
-            raise KeyError(f"a log row needs exactly the columns {self._recorded}, got {tuple(values)}")
+        if len(row) + len(fault_values) != len(self._recorded):
+            raise ValueError(f"a log row needs exactly the columns {self._recorded}, "
+                             f"got {len(fault_values)} fault values")
         if self._diagnostics is None:
-            self._diagnostics = tuple(diagnostics)
-            n = len(self._columns[LOG_COLUMNS[0]])
-            self._columns.update({name: np.empty(n) for name in self._diagnostics})
+            self._diagnostics = {name: np.empty(len(self._table)) for name in diagnostics}
         k = self.rows
-        for name, value in values.items():
-            self._columns[name][k] = value
-        for name in self._diagnostics:
-            self._columns[name][k] = diagnostics.get(name, math.nan)
+        line = self._table[k]
+        line[: len(row)] = row
+        line[len(row):] = fault_values
+        for name, column in self._diagnostics.items():
+            column[k] = diagnostics.get(name, math.nan)
         self.rows += 1
 
     def frame(self) -> pd.DataFrame:
         """The rows recorded so far, as a table with the columns in log order."""
-        return pd.DataFrame({name: column[: self.rows] for name, column in self._columns.items()})
+        columns = {name: self._table[: self.rows, i].copy() for i, name in enumerate(self._recorded)}
+        columns.update({name: column[: self.rows] for name, column in (self._diagnostics or {}).items()})
+        return pd.DataFrame(columns)

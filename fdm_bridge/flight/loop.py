@@ -25,6 +25,7 @@ from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE,
 from controller.design.phase import Design
 from controller.laws.registry import ControlLaw
 from fdm_bridge.errors import PlantError
+from fdm_bridge.flight.flight_log import LogRow
 from fdm_bridge.flight.scenario import Scenario
 from fdm_bridge.flight.setup import FlightSetup, set_up_flight
 from fdm_bridge.flight.stop_rules import Measured
@@ -68,15 +69,14 @@ def _step(s: FlightSetup, k: int, t: float) -> str | None:
         return f"law '{s.law.name}' gave a non-finite control at t = {t:.2f} s"
     cost = s.meter.step(t, m.x, m.h_ft, yc, u)
     x = m.x
-    s.log.record({
-        "time_s": t, "V_fps": x[IV], "gamma_deg": math.degrees(x[IGAMMA]), "q_dps": math.degrees(x[IQ]),
-        "theta_deg": math.degrees(x[ITHETA]), "alpha_deg": math.degrees(m.alpha_rad), "h_ft": m.h_ft,
-        "throttle_norm": u[ITHROTTLE], "elevator_deg": math.degrees(u[IELEVATOR]), "V_cmd_fps": yc[IY_V],
-        "gamma_cmd_deg": math.degrees(yc[IY_GAMMA]), "cost": cost.J,
-        "elevator_actual_deg": math.degrees(s.plant.elevator_rad), "xi_V_ft": cost.xi[IY_V],
-        "xi_gamma_deg_s": math.degrees(cost.xi[IY_GAMMA]), "alpha_stall_deg": math.degrees(s.faults.alpha_stall_rad),
-        **dict(zip(s.faults.columns, s.faults.values_in_force(s.plant))),
-    }, s.law.diagnostics())
+    s.log.record(LogRow(
+        time_s=t, V_fps=x[IV], gamma_deg=math.degrees(x[IGAMMA]), q_dps=math.degrees(x[IQ]),
+        theta_deg=math.degrees(x[ITHETA]), alpha_deg=math.degrees(m.alpha_rad), h_ft=m.h_ft,
+        throttle_norm=u[ITHROTTLE], elevator_deg=math.degrees(u[IELEVATOR]), V_cmd_fps=yc[IY_V],
+        gamma_cmd_deg=math.degrees(yc[IY_GAMMA]), cost=cost.J,
+        elevator_actual_deg=math.degrees(s.plant.elevator_rad), xi_V_ft=cost.xi[IY_V],
+        xi_gamma_deg_s=math.degrees(cost.xi[IY_GAMMA]), alpha_stall_deg=math.degrees(s.faults.alpha_stall_rad),
+    ), s.faults.values_in_force(s.plant), s.law.diagnostics())
     reason = s.stops.check(t, m, s.faults)
     if reason is None and k < s.n_steps:
         s.plant.step(float(u[ITHROTTLE]), float(u[IELEVATOR]))

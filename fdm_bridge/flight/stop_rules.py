@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
+from controller.assumed.model import cl_max
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IGAMMA, ITHETA, IV
 from fdm_bridge.flight import limits
@@ -75,6 +76,7 @@ class StopRules:
     def __init__(self, V_over_fps: float):
         self.V_over_fps = V_over_fps
         self.alpha_watch, self.speed_watch = StallWatch(), StallWatch()
+        self._stall_model: tuple[ModelParams | None, float] = (None, math.nan)  # (model, its CL_max)
 
     @classmethod
     def for_flight(cls, h0_ft: float, params: ModelParams) -> StopRules:
@@ -87,13 +89,19 @@ class StopRules:
         """Whether the angle of attack went past the stall angle in force at any step."""
         return self.alpha_watch.ever
 
+    def _cl_max(self, params: ModelParams) -> float:
+        """``cl_max(params)``, evaluated again only when the model in force changes."""
+        if self._stall_model[0] is not params:
+            self._stall_model = (params, cl_max(params))
+        return self._stall_model[1]
+
     def check(self, t_s: float, measured: Measured, faults: FaultSchedule) -> str | None:
         """The first rule that the step at ``t_s`` breaks, or None; the stall angle and
         stall speed are those in force (``faults``)."""
         x, h_ft = measured.x, measured.h_ft
         alpha_s = faults.alpha_stall_rad
         past_alpha = self.alpha_watch.update(measured.alpha_rad > alpha_s, t_s)
-        V_stall = float(stall_speed_fps(max(h_ft, 0.0), faults.params))
+        V_stall = float(stall_speed_fps(max(h_ft, 0.0), faults.params, self._cl_max(faults.params)))
         past_speed = self.speed_watch.update(x[IV] < V_stall, t_s)
         if h_ft < 0.0:
             return f"hit the ground at t = {t_s:.2f} s"

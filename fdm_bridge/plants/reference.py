@@ -21,6 +21,9 @@ from fdm_bridge.errors import PlantError
 
 H_QUANTUM_FT = 20.0  # altitude band of the cached trims (density changes 0.06 % per 20 ft)
 
+#: The process's exact trims of each plant identity (``PlantTrimMap``), like its shared grids.
+_EXACT_TRIMS: dict[tuple, dict] = {}
+
 
 class PlantEquilibrium:
     """Set point ``(yc, h_ft) -> (xc, uc)`` from a plant's own trim.
@@ -31,18 +34,26 @@ class PlantEquilibrium:
         A plant used only for trimming (not the one flown), with its failures applied.
     fallback : callable
         Set point used where the plant has no trim at the command.
+    trims : dict, optional
+        The plant's trims so far, ``(V_fps, gamma_rad, altitude band) -> (x0, u0)`` or None
+        where it has none; shared by the instances of one plant identity (each trim loads a
+        fresh FDM, so it depends only on the plant's identity and the command). Default: this
+        instance's own.
     """
 
-    def __init__(self, plant, fallback):
+    def __init__(self, plant, fallback, trims: dict | None = None):
         self.plant = plant
         self.fallback = fallback
+        self._trims = {} if trims is None else trims
         self._cache = {}
 
     def __call__(self, yc, h_ft: float):
         Vc, gc = float(yc[IY_V]), float(yc[IY_GAMMA])
         key = (Vc, gc, round(h_ft / H_QUANTUM_FT))
         if key not in self._cache:
-            value = plant_equilibrium(self.plant, Vc, gc, key[2] * H_QUANTUM_FT)
+            if key not in self._trims:
+                self._trims[key] = plant_equilibrium(self.plant, Vc, gc, key[2] * H_QUANTUM_FT)
+            value = self._trims[key]
             self._cache[key] = value if value is not None else self.fallback(yc, h_ft)
         return self._cache[key]
 
@@ -64,13 +75,13 @@ class PlantTrimMap(PlantEquilibrium):
         As for ``PlantEquilibrium``.
     identity : hashable
         Names the plant and the failures set on it (e.g. ``("jsbsim", (("thrust", 0.6),))``):
-        plants of one identity share the process's grid.
+        plants of one identity share the process's grid and exact trims.
     grid : TrimGrid, optional
         Default: the process's shared grid of ``identity``.
     """
 
     def __init__(self, plant, fallback, identity, grid: TrimGrid | None = None):
-        super().__init__(plant, fallback)
+        super().__init__(plant, fallback, _EXACT_TRIMS.setdefault(("plant", identity), {}))
         self.grid = grid if grid is not None else shared_grid(
             ("plant", identity), lambda V, g, h: plant_equilibrium(plant, V, g, h))
         self._previous = (None, None)  # the commands of the last two calls, latest first
