@@ -1,5 +1,8 @@
 """Shared fixtures: the shipped aircraft's parameters and its design (built once).
 
+The on-disk design cache (``controller.design.design_cache``) of the session is a folder under
+pytest's temporary root (``ACFC_CACHE_DIR``, inherited by the CLI run in subprocesses).
+
 And a guard: a test that creates a JSBSim ``FGFDMExec`` (in its set-up, its body or a fixture
 it is the first to use) without ``@pytest.mark.jsbsim`` fails, so that ``pytest -m "not
 jsbsim"`` never flies JSBSim. JSBSim flown in a subprocess (the CLI) is not seen by it.
@@ -13,6 +16,7 @@ import pytest
 from controller.assumed.params import load_params
 from controller.design.aircraft import aircraft_design
 from controller.design.config import load_design_config
+from controller.design.design_cache import CACHE_DIR_ENV
 
 _FGFDMExec = jsbsim.FGFDMExec
 _running: list[pytest.Item] = []
@@ -40,6 +44,15 @@ def pytest_runtest_protocol(item, nextitem):
         yield
     finally:
         _running.pop()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def design_cache_dir(tmp_path_factory):
+    """The session's design cache folder (never the user's)."""
+    with pytest.MonkeyPatch.context() as patch:
+        folder = tmp_path_factory.mktemp("acfc-cache")
+        patch.setenv(CACHE_DIR_ENV, str(folder))
+        yield folder
 
 
 @pytest.fixture(scope="session")

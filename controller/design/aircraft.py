@@ -1,5 +1,6 @@
 """The design of a shipped aircraft: its ``assumed_model.toml`` and ``design.toml`` loaded and
-the design phase run on them, once per aircraft and content of those files."""
+the design phase run on them, once per aircraft and content of those files (in the process,
+and on disk across processes: ``controller.design.design_cache``)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import hashlib
 
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir, load_params
 from controller.design.config import load_design_config
+from controller.design.design_cache import entry_path, load_design, save_design
 from controller.design.phase import Design, run_design
 
 #: The files of ``aircraft/<name>/`` that a design is made from.
@@ -18,7 +20,9 @@ def aircraft_design(aircraft: str = DEFAULT_AIRCRAFT) -> Design:
     """The design phase's result for the shipped ``aircraft`` (``controller.design.phase.run_design``).
 
     Memoised on the aircraft's name and a digest of its :data:`DESIGN_FILES`: an edited file
-    is designed again, an unchanged one is not.
+    is designed again, an unchanged one is not. Across processes the design is read from
+    the on-disk cache (``controller.design.design_cache``), built and written there on first
+    use of those files' content and of the design code.
 
     Raises
     ------
@@ -38,4 +42,10 @@ def aircraft_design(aircraft: str = DEFAULT_AIRCRAFT) -> Design:
 def _design(aircraft: str, digest: str) -> Design:
     """The design of ``aircraft`` whose files have the content ``digest`` (the cache key)."""
     folder = aircraft_dir(aircraft)
-    return run_design(load_params(folder / DESIGN_FILES[0]), load_design_config(folder / DESIGN_FILES[1]))
+    params, config = load_params(folder / DESIGN_FILES[0]), load_design_config(folder / DESIGN_FILES[1])
+    path, key = entry_path(aircraft, digest)
+    design = load_design(path, key, params, config)
+    if design is None:
+        design = run_design(params, config)
+        save_design(path, key, design)
+    return design

@@ -1,0 +1,130 @@
+"""The design read from the on-disk cache equals the built one; a changed, corrupt or foreign
+entry is built again (controller.design.design_cache)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from controller.assumed.params import aircraft_dir
+from controller.design import aircraft
+from controller.design.aircraft import DESIGN_FILES, aircraft_design
+from controller.design.design_cache import CACHE_DIR_ENV, cache_dir
+
+
+def assert_same(a, b, where="design"):
+    """Every field of two design values equal to the bit, with the same types and shapes."""
+    assert type(a) is type(b), where
+    if dataclasses.is_dataclass(a):
+        for f in dataclasses.fields(a):
+            assert_same(getattr(a, f.name), getattr(b, f.name), f"{where}.{f.name}")
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape, where
+        assert np.array_equal(a, b) and a.tobytes() == b.tobytes(), where
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b)):
+            assert_same(x, y, f"{where}[{i}]")
+    else:
+        assert a == b, where
+
+
+def assert_same_design(a, b):
+    assert_same(a.points, b.points, "points")
+    assert_same(a.Fm, b.Fm, "Fm")
+    assert_same(a.regions.points, b.regions.points, "regions.points")
+    assert a.params == b.params and a.config == b.config
+    V, h = 190.0, 4200.0  # the rebuilt regions classify as the built ones
+    assert a.regions.classify(V, h) == b.regions.classify(V, h)
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """An empty cache folder, a copy of the shipped aircraft's files as ``copy``, no memo."""
+    folder = tmp_path / "copy"
+    folder.mkdir()
+    for name in DESIGN_FILES:
+        shutil.copy(aircraft_dir() / name, folder / name)
+    monkeypatch.setattr(aircraft, "aircraft_dir", lambda name: folder)
+    monkeypatch.setenv(CACHE_DIR_ENV, str(tmp_path / "cache"))
+    aircraft._design.cache_clear()
+    yield folder
+    aircraft._design.cache_clear()
+
+
+def entries():
+    return sorted(cache_dir().glob("design-copy-*.json"))
+
+
+def load_again():
+    """The design as a new process sees it: the in-process memo cleared."""
+    aircraft._design.cache_clear()
+    return aircraft_design("copy")
+
+
+def test_the_cache_folder_is_the_environment_variables(tmp_path, monkeypatch):
+    monkeypatch.setenv(CACHE_DIR_ENV, str(tmp_path / "mine"))
+    assert cache_dir() == tmp_path / "mine"
+    monkeypatch.delenv(CACHE_DIR_ENV)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache_dir() == tmp_path / "xdg" / "acfc"
+
+
+def test_a_second_load_reads_the_entry_and_equals_the_first(cache, design):
+    first = aircraft_design("copy")
+    (entry,) = entries()
+    assert json.loads(entry.read_text())["points"]
+    second = load_again()
+    assert second is not first
+    assert_same_design(second, first)
+    assert_same_design(second, design)  # the session's design, built or read elsewhere
+    assert entries() == [entry]
+
+
+def test_a_changed_file_is_designed_again_into_a_new_entry(cache):
+    first = aircraft_design("copy")
+    text = (cache / "design.toml").read_text()
+    lines = [line if not line.strip().startswith("zeta_phugoid") else "zeta_phugoid = 0.9" for line in text.splitlines()]
+    (cache / "design.toml").write_text("\n".join(lines) + "\n")
+    second = load_again()
+    assert len(entries()) == 2
+    assert second.config.ideal_model.zeta_phugoid == 0.9 and not (second.Fm == first.Fm).all()
+    assert_same_design(load_again(), second)
+
+
+@pytest.mark.parametrize("damage", ["garbage", "truncated", "foreign class", "other key", "wrong grid"])
+def test_a_corrupt_entry_is_built_again_and_rewritten(cache, damage):
+    first = aircraft_design("copy")
+    (entry,) = entries()
+    text = entry.read_text()
+    data = json.loads(text)
+    if damage == "garbage":
+        entry.write_bytes(b"\x00\xffnot json")
+    elif damage == "truncated":
+        entry.write_text(text[: len(text) // 2])
+    elif damage == "foreign class":
+        data["points"][0]["class"] = "Popen"
+        entry.write_text(json.dumps(data))
+    elif damage == "other key":
+        data["key"] = "0" * 64
+        data["Fm"]["array"][0][0] += 1.0  # a stale entry's numbers are never used
+        entry.write_text(json.dumps(data))
+    else:
+        data["grid"]["shape"] = [1, 2]
+        data["grid"]["array"] = data["grid"]["array"][:1]
+        entry.write_text(json.dumps(data))
+    rebuilt = load_again()
+    assert_same_design(rebuilt, first)
+    assert json.loads(entry.read_text()) == json.loads(text)  # rewritten whole
+    assert_same_design(load_again(), first)
+
+
+def test_an_unwritable_cache_folder_still_gives_the_design(cache, tmp_path, monkeypatch, design):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("")
+    monkeypatch.setenv(CACHE_DIR_ENV, str(blocker / "cache"))  # under a file: cannot be made
+    assert_same_design(aircraft_design("copy"), design)
