@@ -9,6 +9,7 @@ from the model's own trim, so it includes the alpha dependence of lift and thrus
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,10 +58,12 @@ def _level_throttle(V_fps: float, h_ft: float, p: ModelParams) -> float:
     return float(z[1]) if np.max(np.abs(res)) < 1e-8 else float("nan")
 
 
+@functools.lru_cache(maxsize=256)
 def max_level_speed_fps(h_ft: float, p: ModelParams) -> float:
     """Maximum level speed: where the trimmed throttle reaches 1 (model trim, eq 74's role).
 
-    Returns NaN above the absolute ceiling (no speed with trim throttle <= 1).
+    Returns NaN above the absolute ceiling (no speed with trim throttle <= 1). Memoised on
+    ``(h_ft, p)`` (a model search; every flight's set-up and scenario check asks it).
     """
     v_lo = float(min_thrust_speed_fps(h_ft, p))
     if not _level_throttle(v_lo, h_ft, p) < 1.0:
