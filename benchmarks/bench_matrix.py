@@ -9,10 +9,11 @@ a 30 s flight (set-up and the first 30 s cancel; the trim maps warm, see ``fligh
 (``parse_scenario``) and flown by ``run_scenario``. The bare plant is the same plant trimmed
 and held at its trim controls for the 60 s difference. Printed: simulated seconds per CPU
 second (real-time factor), the ratio of the flight's CPU time to the bare plant's, and each
-shape's time over the step's. Then the per-part profile of one ``adaptive`` and one
-``adaptive-id`` step on JSBSim (cProfile, so slower than unprofiled).
+shape's time over the step's. Then the per-part profile of the steps of ``--profile``'s laws
+(default ``adaptive``, ``adaptive-id``) on JSBSim with the step command (cProfile, so slower
+than unprofiled).
 
-Run: ``python benchmarks/bench_matrix.py [--laws ...] [--plants ...] [--shapes ...] [--no-profile]``.
+Run: ``python benchmarks/bench_matrix.py [--laws ...] [--plants ...] [--shapes ...] [--profile LAW ...] [--no-profile]``.
 No assertions; on a shared machine the absolute figures are noisy, the ratios less so.
 Runs on the tree before the subpackage regrouping too (its module paths), for before/after
 figures.
@@ -59,14 +60,22 @@ SHAPES = {
     "doublet": {"channel": "gamma_deg", "shape": "doublet", "delta": 1.0, "duration_s": 15.0},
     "sine": {"channel": "gamma_deg", "shape": "sine", "delta": 1.0, "period_s": 10.0},
 }
-#: Parts of a step in the profile: (label, source file, function).
+#: Parts of a step in the profile: (label, source files, function); a part's time is the
+#: cumulative time of its outermost matching function (a law's ``step`` calls its base's).
 PARTS = (
-    ("law step (all of it)", ("registry.py", "laws.py"), "step"),
-    ("  set point", ("setpoint.py", "trim_map.py"), "__call__"),
-    ("  DHP adaptation", ("dhp.py",), "step"),
-    ("  model identification", ("identification.py",), "update"),
-    ("plant step", ("jsbsim_plant.py", "model_plant.py"), "step"),
-    ("cost and yardstick", ("cost.py",), "step"),
+    ("whole step", ("loop.py",), "_step"),
+    ("  faults due", ("failure_schedule.py",), "apply_due"),
+    ("  state read", ("stop_rules.py",), "read"),
+    ("  command", ("commands.py",), "__call__"),
+    ("  law step (all of it)", ("pi.py", "adaptive.py", "tecs.py", "oracle.py", "registry.py", "laws.py"), "step"),
+    ("    set point", ("setpoint.py", "trim_map.py"), "__call__"),
+    ("    DHP adaptation", ("dhp.py",), "step"),
+    ("    model identification", ("identification.py",), "update"),
+    ("  cost and yardstick", ("cost.py",), "step"),
+    ("  log row", ("flight_log.py",), "record"),
+    ("  diagnostics", ("pi.py", "adaptive.py", "tecs.py", "oracle.py"), "diagnostics"),
+    ("  stop rules", ("stop_rules.py",), "check"),
+    ("  plant step", ("jsbsim_plant.py", "model_plant.py"), "step"),
 )
 
 
@@ -115,19 +124,21 @@ def bare_cpu_s(plant_kind: str, params) -> float:
 
 
 def profile_step(law: str, design) -> None:
-    """Per-step CPU time of the parts of ``law``'s 90 s flight on JSBSim with the sine."""
-    s = scenario("sine", LONG_S, design.params)
+    """Per-step CPU time of the parts of ``law``'s 90 s flight on JSBSim with the step command,
+    flown once before unprofiled (the trim maps and the yardstick's trims warm)."""
+    s = scenario("step", LONG_S, design.params)
+    run_scenario(s, law, "jsbsim", design)
     profiler = cProfile.Profile()
     profiler.enable()
     flight = run_scenario(s, law, "jsbsim", design)
     profiler.disable()
     steps = len(flight.log)
     stats = pstats.Stats(profiler).stats
-    print(f"\nprofile: {law} on jsbsim, sine, {steps} steps (cProfile; ms per step)")
+    print(f"\nprofile: {law} on jsbsim, step, {steps} steps (cProfile, so slower than unprofiled; ms per step)")
     for label, files, function in PARTS:
-        total = sum(v[3] for (path, _, name), v in stats.items()
-                    if name == function and os.path.basename(path) in files)
-        print(f"  {label:26s} {total / steps * 1e3:8.3f}")
+        total = max((v[3] for (path, _, name), v in stats.items()
+                     if name == function and os.path.basename(path) in files), default=0.0)
+        print(f"  {label:28s} {total / steps * 1e3:8.3f}")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -136,7 +147,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--plants", nargs="+", default=list(PLANTS), choices=PLANTS)
     parser.add_argument("--shapes", nargs="+", default=list(SHAPES), choices=list(SHAPES))
     parser.add_argument("--repeat", type=int, default=2, help="best of N timings per flight (default 2)")
-    parser.add_argument("--no-profile", action="store_true", help="skip the adaptive and adaptive-id profiles")
+    parser.add_argument("--profile", nargs="*", default=["adaptive", "adaptive-id"], choices=LAW_NAMES,
+                        help="laws whose step is profiled by part (default adaptive adaptive-id)")
+    parser.add_argument("--no-profile", action="store_true", help="profile no law")
     args = parser.parse_args(argv)
     design = run_design(load_params(), load_design_config())
     window = LONG_S - SHORT_S
@@ -154,9 +167,8 @@ def main(argv: list[str] | None = None) -> None:
                 cells.append(f"{window / cpu[shape]:8.1f} {cpu[shape] / bare:6.1f} {rel}")
             trims = "  map nodes trimmed by the first flights: " + ", ".join(f"{s} {m[1]}" for s, m in measured.items())
             print(f"  {law:12s}" + "".join(f"{c:>22s}" for c in cells) + trims, flush=True)
-    if not args.no_profile:
-        for law in ("adaptive", "adaptive-id"):
-            profile_step(law, design)
+    for law in [] if args.no_profile else args.profile:
+        profile_step(law, design)
     print(f"\n(measured {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; CPU time: load on a shared "
           "machine still inflates it through caches and frequency)")
 
