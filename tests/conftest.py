@@ -10,11 +10,14 @@ jsbsim"`` never flies JSBSim. JSBSim flown in a subprocess (the CLI) is not seen
 
 from __future__ import annotations
 
+import shutil
+
 import jsbsim
 import pytest
 
-from controller.assumed.params import load_params
-from controller.design.aircraft import aircraft_design
+from controller.assumed.params import aircraft_dir, load_params
+from controller.design import aircraft
+from controller.design.aircraft import DESIGN_FILES, aircraft_design
 from controller.design.config import load_design_config
 from controller.design.design_cache import CACHE_DIR_ENV
 
@@ -53,6 +56,17 @@ def design_cache_dir(tmp_path_factory):
         folder = tmp_path_factory.mktemp("acfc-cache")
         patch.setenv(CACHE_DIR_ENV, str(folder))
         yield folder
+
+
+@pytest.fixture
+def copied(tmp_path, monkeypatch):
+    """A copy of the shipped aircraft's design files, found under the name ``copy``."""
+    folder = tmp_path / "copy"
+    folder.mkdir()
+    for name in DESIGN_FILES:
+        shutil.copy(aircraft_dir() / name, folder / name)
+    monkeypatch.setattr(aircraft, "aircraft_dir", lambda name: folder)
+    return folder
 
 
 @pytest.fixture(scope="session")

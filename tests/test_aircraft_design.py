@@ -2,25 +2,10 @@
 
 from __future__ import annotations
 
-import shutil
-
 import pytest
 
-from controller.assumed.params import aircraft_dir
-from controller.design import aircraft
-from controller.design.aircraft import DESIGN_FILES, aircraft_design
+from controller.design.aircraft import aircraft_design
 from controller.errors import ParameterError
-
-
-@pytest.fixture
-def copied(tmp_path, monkeypatch):
-    """A copy of the shipped aircraft's design files, found under the name ``copy``."""
-    folder = tmp_path / "copy"
-    folder.mkdir()
-    for name in DESIGN_FILES:
-        shutil.copy(aircraft_dir() / name, folder / name)
-    monkeypatch.setattr(aircraft, "aircraft_dir", lambda name: folder)
-    return folder
 
 
 def test_the_shipped_design_is_made_once():

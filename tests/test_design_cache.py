@@ -5,14 +5,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import shutil
 
 import numpy as np
 import pytest
 
-from controller.assumed.params import aircraft_dir
 from controller.design import aircraft
-from controller.design.aircraft import DESIGN_FILES, aircraft_design
+from controller.design.aircraft import aircraft_design
 from controller.design.design_cache import CACHE_DIR_ENV, cache_dir
 
 
@@ -43,16 +41,11 @@ def assert_same_design(a, b):
 
 
 @pytest.fixture
-def cache(tmp_path, monkeypatch):
-    """An empty cache folder, a copy of the shipped aircraft's files as ``copy``, no memo."""
-    folder = tmp_path / "copy"
-    folder.mkdir()
-    for name in DESIGN_FILES:
-        shutil.copy(aircraft_dir() / name, folder / name)
-    monkeypatch.setattr(aircraft, "aircraft_dir", lambda name: folder)
+def cache(copied, tmp_path, monkeypatch):
+    """The aircraft's files copied as ``copy`` (conftest), an empty cache folder, no memo."""
     monkeypatch.setenv(CACHE_DIR_ENV, str(tmp_path / "cache"))
     aircraft._design.cache_clear()
-    yield folder
+    yield copied
     aircraft._design.cache_clear()
 
 
