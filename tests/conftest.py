@@ -1,5 +1,8 @@
 """Shared fixtures: the shipped aircraft's parameters and its design (built once).
 
+The on-disk design cache (``controller.design.design_cache``) of the session is a folder under
+pytest's temporary root (``ACFC_CACHE_DIR``, inherited by the CLI run in subprocesses).
+
 And a guard: a test that creates a JSBSim ``FGFDMExec`` (in its set-up, its body or a fixture
 it is the first to use) without ``@pytest.mark.jsbsim`` fails, so that ``pytest -m "not
 jsbsim"`` never flies JSBSim. JSBSim flown in a subprocess (the CLI) is not seen by it.
@@ -7,12 +10,16 @@ jsbsim"`` never flies JSBSim. JSBSim flown in a subprocess (the CLI) is not seen
 
 from __future__ import annotations
 
+import shutil
+
 import jsbsim
 import pytest
 
-from controller.assumed.params import load_params
-from controller.design.aircraft import aircraft_design
+from controller.assumed.params import aircraft_dir, load_params
+from controller.design import aircraft
+from controller.design.aircraft import DESIGN_FILES, aircraft_design
 from controller.design.config import load_design_config
+from controller.design.design_cache import CACHE_DIR_ENV
 
 _FGFDMExec = jsbsim.FGFDMExec
 _running: list[pytest.Item] = []
@@ -40,6 +47,26 @@ def pytest_runtest_protocol(item, nextitem):
         yield
     finally:
         _running.pop()
+
+
+@pytest.fixture(scope="session", autouse=True)
+def design_cache_dir(tmp_path_factory):
+    """The session's design cache folder (never the user's)."""
+    with pytest.MonkeyPatch.context() as patch:
+        folder = tmp_path_factory.mktemp("acfc-cache")
+        patch.setenv(CACHE_DIR_ENV, str(folder))
+        yield folder
+
+
+@pytest.fixture
+def copied(tmp_path, monkeypatch):
+    """A copy of the shipped aircraft's design files, found under the name ``copy``."""
+    folder = tmp_path / "copy"
+    folder.mkdir()
+    for name in DESIGN_FILES:
+        shutil.copy(aircraft_dir() / name, folder / name)
+    monkeypatch.setattr(aircraft, "aircraft_dir", lambda name: folder)
+    return folder
 
 
 @pytest.fixture(scope="session")

@@ -9,6 +9,7 @@ from the model's own trim, so it includes the alpha dependence of lift and thrus
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,9 +26,13 @@ SERVICE_CEILING_ROC_FPS = 100.0 / 60.0  # 100 ft/min, the service-ceiling defini
 _V_SEARCH_MAX_FPS = 600.0
 
 
-def stall_speed_fps(h_ft, p: ModelParams):
-    """Stall speed ``sqrt(2 W / (rho S CL_max))`` (eq 72), ft/s true airspeed."""
-    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2 * cl_max(p)))
+def stall_speed_fps(h_ft, p: ModelParams, CL_max: float | None = None):
+    """Stall speed ``sqrt(2 W / (rho S CL_max))`` (eq 72), ft/s true airspeed.
+
+    ``CL_max``: ``cl_max(p)`` when given (a caller evaluating many altitudes of one model).
+    """
+    CL_max = cl_max(p) if CL_max is None else CL_max
+    return np.sqrt(2.0 * p.W_lbf / (density_slugft3(h_ft) * p.S_ft2 * CL_max))
 
 
 def min_thrust_speed_fps(h_ft, p: ModelParams):
@@ -53,10 +58,12 @@ def _level_throttle(V_fps: float, h_ft: float, p: ModelParams) -> float:
     return float(z[1]) if np.max(np.abs(res)) < 1e-8 else float("nan")
 
 
+@functools.lru_cache(maxsize=256)
 def max_level_speed_fps(h_ft: float, p: ModelParams) -> float:
     """Maximum level speed: where the trimmed throttle reaches 1 (model trim, eq 74's role).
 
-    Returns NaN above the absolute ceiling (no speed with trim throttle <= 1).
+    Returns NaN above the absolute ceiling (no speed with trim throttle <= 1). Memoised on
+    ``(h_ft, p)`` (a model search; every flight's set-up and scenario check asks it).
     """
     v_lo = float(min_thrust_speed_fps(h_ft, p))
     if not _level_throttle(v_lo, h_ft, p) < 1.0:
