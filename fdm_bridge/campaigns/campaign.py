@@ -28,13 +28,18 @@ Outputs (``OUT/<name>/``), rebuilt from the run files at the end:
   the same on any machine);
 * ``campaign_summary.csv``: a row per law: runs, failed, completed, stalled, successes,
   ``success_rate``, ``cost_median`` and ``cost_p90`` (90th percentile) of the completed runs'
-  total cost, and for each numeric varied key the range of its values over the succeeding
-  and over the other runs;
+  total cost, the completed runs' medians of tracking nMAE and control smoothness
+  (``V_nmae_median``, ``gamma_nmae_median``, ``throttle_smoothness_median``,
+  ``elevator_smoothness_deg2_median``), and for each numeric varied key the range of its values
+  over the succeeding and over the other runs;
 * ``vary-<key>.png`` (``fdm_bridge.campaigns.campaign_plots``): cost and success against each varied
   quantity, one colour per law.
 
-A run **succeeds** when it completed, did not stall, and its steady-state errors are within
-``SSE_LIMIT_GAMMA_DEG`` and ``SSE_LIMIT_V_FPS`` (the bounds of the adaptive-critic tests).
+A run **succeeds** when it completed, did not stall, and, in still air, its steady-state errors
+are within ``SSE_LIMIT_GAMMA_DEG`` and ``SSE_LIMIT_V_FPS`` (the bounds of the adaptive-critic
+tests); in turbulence (its scenario's ``[plant] turbulence`` is not ``none``), where gusts make
+the end-of-run error meaningless, its tracking nMAE of both channels is within
+``NMAE_LIMIT_GAMMA`` and ``NMAE_LIMIT_V`` (``campaign_tables``, which says why these values).
 
 The parts: the tasks, the code digest, the plan and the folder's claim (``campaign_plan``),
 the local pool and Dask (``campaign_engines``), and the result tables (``campaign_tables``);

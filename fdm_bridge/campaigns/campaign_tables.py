@@ -14,19 +14,35 @@ import pandas as pd
 from fdm_bridge.campaigns.campaign_file import Campaign
 from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER, Task
 from fdm_bridge.flight.logs import atomic_write_text
-from fdm_bridge.flight.metrics import SUMMARY_KEYS
+from fdm_bridge.flight.metrics import SUMMARY_KEYS, TRACKING_KEYS
 
 SSE_LIMIT_GAMMA_DEG = 0.05
 SSE_LIMIT_V_FPS = 0.2
+#: Tracking-nMAE bounds of a turbulent run (``fdm_bridge.flight.metrics``). Flight path: a law that
+#: ignored a step held from t = 0 would score 1, so 0.5 asks it to remove at least half of that
+#: error. Speed, uncommanded in the shipped campaigns and so relative to its 0.5 ft/s floor: a mean
+#: error of 5 ft/s, under 3 % of case 1's 181 ft/s trim and below the mean longitudinal gust of
+#: light MIL-F-8785C turbulence at 3000 ft (0.8 sigma_u, sigma_u = 7.2 ft/s), so a law must reject
+#: part of the gusts.
+NMAE_LIMIT_GAMMA = 0.5
+NMAE_LIMIT_V = 10.0
 #: Summary keys that are not campaign.csv metrics (already columns, or machine-dependent).
 _NOT_METRICS = ("scenario", "law", "plant", "wall_time_s")
 
 
-def succeeded(summary: dict) -> bool:
-    """Completed, not stalled, and steady-state errors within the bounds (``fdm_bridge.campaigns.campaign``)."""
-    V, gamma = summary.get("V_sse_fps"), summary.get("gamma_sse_deg")
-    return bool(summary.get("completed") and not summary.get("stalled") and V is not None and gamma is not None
-                and abs(V) <= SSE_LIMIT_V_FPS and abs(gamma) <= SSE_LIMIT_GAMMA_DEG)
+def succeeded(summary: dict, turbulent: bool = False) -> bool:
+    """Completed, not stalled, and within the bounds (``fdm_bridge.campaigns.campaign``).
+
+    The bounds are on the steady-state errors in still air, on the tracking nMAE of both
+    channels in turbulence (``turbulent``), where gusts make the end-of-run error meaningless.
+    """
+    if turbulent:
+        keys, limits = ("V_nmae", "gamma_nmae"), (NMAE_LIMIT_V, NMAE_LIMIT_GAMMA)
+    else:
+        keys, limits = ("V_sse_fps", "gamma_sse_deg"), (SSE_LIMIT_V_FPS, SSE_LIMIT_GAMMA_DEG)
+    values = [summary.get(k) for k in keys]
+    return bool(summary.get("completed") and not summary.get("stalled") and None not in values
+                and all(abs(v) <= limit for v, limit in zip(values, limits)))
 
 
 def campaign_table(campaign: Campaign, folder: Path) -> pd.DataFrame:
@@ -37,12 +53,13 @@ def campaign_table(campaign: Campaign, folder: Path) -> pd.DataFrame:
             record = json.loads((folder / RUN_FOLDER / f"{Task(r.index, law).stem}.json").read_text())
             summary = record.get("summary") or {}
             row = {"run": r.index, "law": law, "plant": campaign.plant, "status": record["status"],
-                   "error": record.get("error", ""), **r.values, "success": succeeded(summary)}
+                   "error": record.get("error", ""), **r.values,
+                   "success": succeeded(summary, r.scenario.plant.turbulence != "none")}
             row.update({k: v for k, v in summary.items() if k not in _NOT_METRICS})
             rows.append(row)
     table = pd.DataFrame(rows)
     metrics = [k for k in SUMMARY_KEYS if k not in _NOT_METRICS]
-    for k in metrics:  # columns of the contract even when every run failed
+    for k in (*metrics, *TRACKING_KEYS):  # columns of the contract even when every run failed
         if k not in table:
             table[k] = np.nan
     first = ["run", "law", "plant", "status", "error", *campaign.keys, "success", *metrics]
@@ -62,6 +79,8 @@ def summary_table(campaign: Campaign, table: pd.DataFrame) -> pd.DataFrame:
                "successes": int(t["success"].sum()), "success_rate": float(t["success"].mean()),
                "cost_median": float(cost.median()) if len(cost) else np.nan,
                "cost_p90": float(cost.quantile(0.9)) if len(cost) else np.nan}
+        row.update({f"{k}_median": float(completed[k].astype(float).median()) if len(completed) else np.nan
+                    for k in TRACKING_KEYS})
         for key in numeric:
             for label, part in (("succeeded", t[t["success"]]), ("other", t[~t["success"]])):
                 row[f"{key} {label} min"] = float(part[key].min()) if len(part) else np.nan

@@ -18,6 +18,21 @@ value, ``yc`` the command in force, and the **commanded change** ``D = yc(end) -
 
 Also: total incremental cost J (thesis Fig. 25 etc.), minimum airspeed, maximum angle of
 attack, and ``stalled`` (alpha went past the stall angle in force at some time).
+
+After those (interfaces.md's keys first, unchanged), tracking and smoothness over the flown log:
+
+* **tracking nMAE** (``V_nmae``, ``gamma_nmae``, dimensionless): the mean of ``|y - yc|`` over
+  every logged step, divided by the channel's command range: ``max - min`` of the command
+  with the trim value included, or the settling floor above (0.5 ft/s, 0.1 deg) when the
+  range is smaller (a channel with no command is divided by its floor). This is the
+  normalised mean absolute error with which the TU Delft group around van Kampen compares
+  incremental dual-heuristic-programming controllers (IDHP, after Zhou, van Kampen and Chu)
+  flying the Cessna Citation: a measure of the whole flight, which gusts do not make
+  meaningless as they do an end-of-run error.
+* **control smoothness** (``throttle_smoothness`` in throttle-fraction**2,
+  ``elevator_smoothness_deg2`` in deg**2): the mean squared increment of the commanded
+  control from one step to the next; 0 for a constant control, NaN (null) with fewer than
+  two steps.
 """
 
 from __future__ import annotations
@@ -33,6 +48,8 @@ from fdm_bridge.flight.loop import Flight
 SETTLING_FRACTION = 0.05
 SETTLING_FLOOR = {"V": 0.5, "gamma": 0.1}  # ft/s, deg
 STEADY_STATE_FRACTION = 0.10
+#: Summary keys after interfaces.md's: tracking nMAE and control smoothness (module docstring).
+TRACKING_KEYS = ("V_nmae", "gamma_nmae", "throttle_smoothness", "elevator_smoothness_deg2")
 _CHANNELS = {"V": ("V_fps", "V_cmd_fps", "V_fps"), "gamma": ("gamma_deg", "gamma_cmd_deg", "gamma_deg")}
 
 #: Keys of the run summary required by interfaces.md, in its order.
@@ -69,8 +86,21 @@ def steady_state_error(t_s, error, fraction: float = STEADY_STATE_FRACTION) -> f
     return float(e[t >= t[-1] - fraction * t[-1]].mean())
 
 
+def tracking_nmae(y, yc, trim_value: float, floor: float) -> float:
+    """Mean ``|y - yc|`` over the range of the command, trim included, or ``floor`` if larger."""
+    y, yc = np.asarray(y, dtype=float), np.asarray(yc, dtype=float)
+    command_range = max(yc.max(), trim_value) - min(yc.min(), trim_value)
+    return float(np.abs(y - yc).mean() / max(command_range, floor))
+
+
+def mean_squared_increment(u) -> float:
+    """Mean of the squared step-to-step increments of ``u``; NaN with fewer than two samples."""
+    u = np.asarray(u, dtype=float)
+    return float(np.mean(np.diff(u) ** 2)) if u.size >= 2 else math.nan
+
+
 def channel_metrics(log: pd.DataFrame, reference: ReferenceGenerator, channel: str, completed: bool) -> dict:
-    """Overshoot, settling time and steady-state error of one channel (``"V"`` or ``"gamma"``)."""
+    """Overshoot, settling time, steady-state error and nMAE of one channel (``"V"`` or ``"gamma"``)."""
     flown, commanded, ref_channel = _CHANNELS[channel]
     t, y, yc = log["time_s"].to_numpy(), log[flown].to_numpy(), log[commanded].to_numpy()
     trim_value = reference.V0_fps if channel == "V" else reference.gamma0_deg
@@ -79,7 +109,8 @@ def channel_metrics(log: pd.DataFrame, reference: ReferenceGenerator, channel: s
     band = max(SETTLING_FRACTION * abs(change), SETTLING_FLOOR[channel])
     settling = settling_time_s(t, y - yc, band, onset) if completed else None
     return {"overshoot_pct": overshoot_pct(t, y, float(yc[-1]), change, onset), "settling_s": settling,
-            "sse": steady_state_error(t, y - yc), "change": change}
+            "sse": steady_state_error(t, y - yc), "change": change,
+            "nmae": tracking_nmae(y, yc, trim_value, SETTLING_FLOOR[channel])}
 
 
 def _finite_or_none(v):
@@ -91,7 +122,7 @@ def summarize(flight: Flight, reference: ReferenceGenerator, scenario: str, law:
     """The run summary: the keys of ``SUMMARY_KEYS`` and a few more (NaN written as null).
 
     Extra keys: ``V_cmd_change_fps``, ``gamma_cmd_change_deg`` (the commanded changes the
-    percentages refer to) and ``wall_time_s`` when given.
+    percentages refer to), ``TRACKING_KEYS`` and ``wall_time_s`` when given.
     """
     log = flight.log
     if log.empty:  # stopped before the first row could be logged
@@ -110,6 +141,9 @@ def summarize(flight: Flight, reference: ReferenceGenerator, scenario: str, law:
         "min_V_fps": float(log["V_fps"].min()), "max_alpha_deg": float(log["alpha_deg"].max()),
         "stalled": flight.stalled,
         "V_cmd_change_fps": V["change"], "gamma_cmd_change_deg": g["change"],
+        "V_nmae": V["nmae"], "gamma_nmae": g["nmae"],
+        "throttle_smoothness": mean_squared_increment(log["throttle_norm"]),
+        "elevator_smoothness_deg2": mean_squared_increment(log["elevator_deg"]),
     }
     if wall_time_s is not None:
         summary["wall_time_s"] = wall_time_s
