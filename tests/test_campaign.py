@@ -90,6 +90,11 @@ def test_outputs_of_a_campaign(one_worker):
     # 6th digit is up to 5e-6 relative
     assert summary.loc[0, "cost_median"] == pytest.approx(pinn["cost_total"].median(), rel=5e-6)
     assert summary.loc[0, "cost_p90"] == pytest.approx(pinn["cost_total"].quantile(0.9), rel=5e-6)
+    # J / J_pinn run by run: 1 for pinn itself; adaptive's is its cost over pinn's on the same run
+    assert summary.loc[0, "cost_vs_pinn_median"] == 1.0 and summary.loc[0, "cost_vs_pinn_p95"] == 1.0
+    ratio = table[table["law"] == "adaptive"].set_index("run")["cost_total"] / pinn.set_index("run")["cost_total"]
+    assert summary.loc[1, "cost_vs_pinn_median"] == pytest.approx(ratio.median(), rel=5e-6)
+    assert summary.loc[1, "cost_vs_pinn_p95"] == pytest.approx(ratio.quantile(0.95), rel=5e-6)
     # 2 s runs never settle to 0.05 deg: success counts what it says
     assert summary.loc[0, "success_rate"] == pinn["success"].mean()
     for name in ("vary-fault-0-scale.png", "vary-fault-0-t-s.png", "vary-plant-turbulence.png"):

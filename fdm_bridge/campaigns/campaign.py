@@ -30,8 +30,10 @@ Outputs (``OUT/<name>/``), rebuilt from the run files at the end:
   ``success_rate``, ``cost_median`` and ``cost_p90`` (90th percentile) of the completed runs'
   total cost, the completed runs' medians of tracking nMAE and control smoothness
   (``V_nmae_median``, ``gamma_nmae_median``, ``throttle_smoothness_median``,
-  ``elevator_smoothness_deg2_median``), and for each numeric varied key the range of its values
-  over the succeeding and over the other runs;
+  ``elevator_smoothness_deg2_median``), when ``pinn`` is one of the laws the median and 95th
+  percentile of ``J / J_pinn`` over the runs both laws completed (``cost_vs_pinn_median``,
+  ``cost_vs_pinn_p95``), and for each numeric varied key the range of its values over the
+  succeeding and over the other runs;
 * ``vary-<key>.png`` (``fdm_bridge.campaigns.campaign_plots``): cost and success against each varied
   quantity, one colour per law.
 

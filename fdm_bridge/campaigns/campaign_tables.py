@@ -66,9 +66,16 @@ def campaign_table(campaign: Campaign, folder: Path) -> pd.DataFrame:
     return table[first + [c for c in table.columns if c not in first]]
 
 
+def _completed_costs(table: pd.DataFrame, law: str) -> pd.Series:
+    """Total cost of each run ``law`` completed, indexed by run."""
+    t = table[(table["law"] == law) & (table["completed"] == True)]  # noqa: E712 (NaN for failed runs)
+    return t.set_index("run")["cost_total"].astype(float)
+
+
 def summary_table(campaign: Campaign, table: pd.DataFrame) -> pd.DataFrame:
     """``campaign_summary.csv``: a row per law (module docstring)."""
     numeric = [k for k in campaign.keys if pd.api.types.is_numeric_dtype(table[k]) and k != "plant.seed"]
+    pinn = _completed_costs(table, "pinn") if "pinn" in campaign.laws else None
     rows = []
     for law in campaign.laws:
         t = table[table["law"] == law]
@@ -81,6 +88,10 @@ def summary_table(campaign: Campaign, table: pd.DataFrame) -> pd.DataFrame:
                "cost_p90": float(cost.quantile(0.9)) if len(cost) else np.nan}
         row.update({f"{k}_median": float(completed[k].astype(float).median()) if len(completed) else np.nan
                     for k in TRACKING_KEYS})
+        if pinn is not None:  # J / J_pinn on the runs both completed
+            ratio = (_completed_costs(table, law) / pinn).dropna()
+            row["cost_vs_pinn_median"] = float(ratio.median()) if len(ratio) else np.nan
+            row["cost_vs_pinn_p95"] = float(ratio.quantile(0.95)) if len(ratio) else np.nan
         for key in numeric:
             for label, part in (("succeeded", t[t["success"]]), ("other", t[~t["success"]])):
                 row[f"{key} {label} min"] = float(part[key].min()) if len(part) else np.nan
