@@ -28,6 +28,9 @@ class FaultSchedule:
         speed in force).
     columns : dict
         Log column -> failure kind, for the scenario's kinds.
+    values_in_force : list of float
+        The value in force of each of :attr:`columns` (the clean value before its onset), as
+        the plant reports it; refreshed only when a fault is applied.
     """
 
     def __init__(self, faults, params: ModelParams):
@@ -35,6 +38,7 @@ class FaultSchedule:
         self.clean = params
         self.params = params
         self.columns = {fault_column(f): FAILURES[f.kind] for f in faults}
+        self.values_in_force = self._values({})
 
     @property
     def alpha_stall_rad(self) -> float:
@@ -49,9 +53,9 @@ class FaultSchedule:
             plant.apply_fault(f.kind, f.value)
             applied = True
         if applied:
-            self.params = apply_failures(self.clean, plant.failures_in_force())
+            in_force = plant.failures_in_force()
+            self.params = apply_failures(self.clean, in_force)
+            self.values_in_force = self._values(in_force)
 
-    def values_in_force(self, plant) -> list[float]:
-        """The value in force of each of :attr:`columns` (the clean value before its onset)."""
-        in_force = plant.failures_in_force()
+    def _values(self, in_force: dict[str, float]) -> list[float]:
         return [in_force.get(fk.kind, fk.clean_value(self.clean)) for fk in self.columns.values()]

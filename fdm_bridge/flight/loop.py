@@ -76,7 +76,7 @@ def _step(s: FlightSetup, k: int, t: float) -> str | None:
         gamma_cmd_deg=math.degrees(yc[IY_GAMMA]), cost=cost.J,
         elevator_actual_deg=math.degrees(s.plant.elevator_rad), xi_V_ft=cost.xi[IY_V],
         xi_gamma_deg_s=math.degrees(cost.xi[IY_GAMMA]), alpha_stall_deg=math.degrees(s.faults.alpha_stall_rad),
-    ), s.faults.values_in_force(s.plant), s.law.diagnostics())
+    ), s.faults.values_in_force, s.law.diagnostics())
     reason = s.stops.check(t, m, s.faults)
     if reason is None and k < s.n_steps:
         s.plant.step(float(u[ITHROTTLE]), float(u[IELEVATOR]))
@@ -106,7 +106,7 @@ def run_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Des
                  yardstick: Design | None = None) -> Flight:
     """Fly ``scenario`` with the law ``law_name`` of ``design`` on a fresh ``plant_kind``
     (``fdm_bridge.flight.setup.set_up_flight``; ``yardstick``: the design whose weights score it)."""
-    return fly(set_up_flight(scenario, law_name, plant_kind, design, yardstick))
+    return fly_scenario(scenario, law_name, plant_kind, design, yardstick)[0]
 
 
 def fly_scenario(scenario: Scenario, law_name: str, plant_kind: str, design: Design,
