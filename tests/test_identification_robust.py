@@ -203,3 +203,43 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
     assert log["id_too_active"].any() and not unguarded["id_too_active"].any()
     assert log["id_restarts"].iloc[-1] >= 1 and unguarded["id_weight"].min() == 1.0
     assert log["cost"].iloc[-1] < 0.5 * unguarded["cost"].iloc[-1]
+
+
+def _fly_throttle_ramp(p, engine_lag_s):
+    """The estimator on the assumed model whose thrust follows the throttle through two
+    first-order lags of ``engine_lag_s`` (0: at once), trimmed at 170 ft/s, 5,000 ft, the
+    throttle ramped +0.3 over 1.5 s and held, the elevator at trim; the thrust estimates."""
+    from controller.assumed.integrate import rk4_step
+    from controller.assumed.model import derivatives
+    from controller.online.identification import ID_PARAMETERS, ParameterEstimator, applied_control
+
+    dt, h = 0.05, 5000.0
+    (x, u0), _ = model_equilibrium(p, 170.0, 0.0, h)
+    est = ParameterEstimator(p, dt)
+    engine = np.full(2, u0[ITHROTTLE])
+    gain = 1.0 if engine_lag_s == 0.0 else 1.0 - np.exp(-dt / engine_lag_s)
+    thrust = []
+    for k in range(160):
+        u = u0.copy()
+        u[ITHROTTLE] += 0.3 * min(max((k - 20) * dt / 1.5, 0.0), 1.0)
+        engine[0] += gain * (u[ITHROTTLE] - engine[0])
+        engine[1] += gain * (engine[0] - engine[1])
+        felt = np.array([engine[1], u[1]])
+        x_next = rk4_step(lambda y, c, felt=felt: derivatives(y, felt, p, h), x, dt)
+        est.update(x, applied_control(u, u[1]), applied_control(u, u[1]), h, x_next)
+        thrust.append(est.theta[ID_PARAMETERS.index("thrust_scale")])
+        x = x_next
+    return np.array(thrust)
+
+
+@pytest.mark.parametrize("engine_lag_s", [0.0, 0.5])
+def test_a_throttle_faster_than_the_engine_is_not_read_as_a_thrust_loss(design, engine_lag_s):
+    # JSBSim's engines follow a throttle step like two 0.5-s lags (tools/engine_response.py),
+    # the Bonanza's governor on a step up nearly at once, the model plant's engine at once.
+    # On either engine a throttle ramp with no failure is not read as a thrust loss: the
+    # estimate never drops by what test_identification counts as a thrust loss seen (half of
+    # a 0.4 loss), and ends back within 5 % of nominal (regressed on the throttle alone, the
+    # lagged engine read as a loss: down to 0.41 during this ramp)
+    thrust = _fly_throttle_ramp(design.params, engine_lag_s)
+    assert thrust.min() > 1.0 - 0.5 * 0.4, (thrust.min(), thrust.max())
+    assert abs(thrust[-1] - 1.0) < 0.05, thrust[-1]

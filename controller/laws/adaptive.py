@@ -12,6 +12,7 @@ from controller.laws.setpoint import TrimSetPoint
 from controller.networks.pinn import initialise_networks
 from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
 from controller.online.identification import (
+    ENGINE_DIRECTIONS,
     ID_OFFSETS,
     ID_PARAMETERS,
     IdentificationConfig,
@@ -98,7 +99,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._elevator_rad = None
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
         self._u_reference = None
-        self._model_z = np.zeros_like(self.estimator.z)
+        self._model_z = np.zeros_like(self.estimator.model_z)
 
     def reset(self) -> None:
         super().reset()
@@ -116,7 +117,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         params = self.estimator.params(w)
         self.set_point = TrimSetPoint(params, fallback=self.set_point)
         self.adapter.prediction = AssumedModelPrediction(params, self.dt_s)
-        self._model_z = w * self.estimator.z
+        self._model_z = w * self.estimator.model_z
 
     def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
         x = np.asarray(x, float)
@@ -127,7 +128,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
             if self.supervisor.step(self.estimator.innovation, self.estimator.innovation_nominal, *self._changes,
                                     self.estimator.noise_level):
                 self.estimator.restart()
-            in_use = self.supervisor.weight * self.estimator.z
+            in_use = self.supervisor.weight * self.estimator.model_z
             if np.max(np.abs(in_use - self._model_z)) > MODEL_UPDATE_THRESHOLD:
                 self._use()
         u = super().step(t_s, x, h_ft, yc)
@@ -143,6 +144,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         e, s = self.estimator, self.supervisor
         out.update({f"id_{name}": float(v) for name, v in zip(ID_PARAMETERS, e.theta)})
         out.update({f"id_{name}{unit}": float(v) for name, unit, v in zip(ID_OFFSETS, OFFSET_UNITS, e.offsets)})
+        out.update({f"id_engine_fraction_{d}": float(v) for d, v in zip(ENGINE_DIRECTIONS, e.engine_fractions)})
         out.update(id_residual_sigma=e.residual_sigma, id_update_used=float(e.used), id_noise_level=e.noise_level,
                    id_weight=s.weight, id_error_learned=s.error_learned, id_error_nominal=s.error_nominal,
                    id_decision=float(s.decision), id_restarts=float(s.restarts),

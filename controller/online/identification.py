@@ -38,14 +38,28 @@ units of ``offset_unit``) so that one prior covers them all. What keeps it from 
   (each sample clipped to 9 times the current level, after a first window of plain
   averaging before which nothing is learnt), and scales the measurement covariance: gusts
   slow learning down instead of being read as failures;
-* unmodelled engine response: the thrust follows a throttle change with a lag the model
-  does not have (the regressor is the throttle position); the part of a change not yet
-  followed (the throttle minus its lagged value, ``engine_lag_s``) counts as residual noise,
-  so the thrust is learnt from the quasi-steady steps, not from the transient (else the lag
-  reads as a thrust loss traded against the speed offset);
+* the engine's response, a ninth parameter: the thrust follows a throttle change with a lag
+  that the assumed model does not have, and that differs between engines and directions
+  (measured on JSBSim, ``tools/engine_response.py``: 63 % of a 0.1 throttle step after
+  0.9-1.45 s on the Bonanza, c182, c172p and pa28, like two first-order lags of 0.5 s in
+  series; but 0.25 s for a 0.23 step up on the Bonanza, whose governor takes the blade angle
+  along; at once on the assumed-model plant). The regression's throttle is the throttle moved
+  by a fraction ``f`` (0..1, prior 0.5 +- 0.5) of the way to its lagged value (``engine_lag_s``,
+  ``ENGINE_STAGES``), and ``f`` is estimated with the other parameters (it is excited only
+  while the throttle moves, and returns to its prior otherwise). Either end fixed is biased on
+  the other's engine: the throttle alone reads a throttle moving faster than the engine as a
+  thrust loss traded against the speed offset (which, with the law raising the throttle
+  further for a thrust it believes lost, ran the thrust scale to its bound within 2 s on the
+  stock c182); the lag alone reads an engine that follows at once as thrust and drag changes.
+  What the two-lag shape leaves (a dead time, the governor's hunting) counts as residual noise
+  in proportion to the change not yet followed;
 * a way back from a stale memory: a change of the plant (the residual, normalised by its
   expected spread including the gusts', persistently beyond ``change_sigma``) resets the
-  information to the prior's;
+  failure multipliers' information to the prior's, not the offsets' or the engine fractions':
+  a failure changes what the multipliers describe, not what the aircraft differs by
+  everywhere or how its engine follows the throttle, and an offset or a fraction free again
+  would absorb part of the failure (a thrust loss with the throttle on its stop reads the
+  same as a speed offset, and its first second like a lagging engine);
 * outliers: a step whose residual, so normalised, exceeds ``outlier_sigma`` is not used;
 * bounds: each multiplier stays in ``[lower, upper]``, each offset within
   ``offset_bound`` units.
@@ -76,6 +90,12 @@ __all__ = ["ID_OFFSETS", "ID_PARAMETERS", "IdentificationConfig", "ParameterEsti
 
 _ROWS = [IV, IGAMMA, IQ]
 _DELTA = 1e-4  # the sensitivities' difference step, in normalised units
+#: The engine's slower response: this many first-order lags of ``engine_lag_s`` each in series.
+ENGINE_STAGES = 2
+#: The engine fraction's prior value and its normalising unit (so that ``prior_std`` 0.3 spans +-0.5).
+ENGINE_FRACTION_PRIOR, ENGINE_FRACTION_UNIT = 0.0, 0.5 / 0.3
+#: The engine fractions estimated: for a throttle moving up, and down.
+ENGINE_DIRECTIONS = ("up", "down")
 
 
 @dataclass(frozen=True)
@@ -87,6 +107,9 @@ class IdentificationConfig:
     forgetting : float
         Stabilised forgetting factor per step (0.99 at 20 Hz: a memory of ~5 s, after which
         an unexcited parameter is back at its prior).
+    engine_forgetting : float
+        The same for the engine fraction (0.999: ~50 s), a property of the engine that the
+        throttle's transients reveal only now and then.
     prior_std : float
         Initial and largest standard deviation of each normalised parameter.
     noise : tuple of float
@@ -111,8 +134,9 @@ class IdentificationConfig:
         Time constant of the residual's recent mean, and the first window, over which the
         noise level is averaged before any update.
     engine_lag_s : float
-        Time constant of the engine's unmodelled response to the throttle, whose lag is
-        counted as residual noise.
+        Time constant of each of the ``ENGINE_STAGES`` first-order lags of the engine's
+        slower response to the throttle (module docstring); the engine fraction's prior is
+        ``ENGINE_FRACTION_PRIOR`` +- ``prior_std`` normalised units of ``ENGINE_FRACTION_UNIT``.
     outlier_sigma : float
         Normalised residual beyond which a step is rejected.
     lower, upper : float
@@ -120,13 +144,14 @@ class IdentificationConfig:
     """
 
     forgetting: float = 0.99
+    engine_forgetting: float = 0.999
     prior_std: float = 0.3
     noise: tuple = (1e-2, 1e-4, 1e-3)
     offset_unit: tuple = (4.0, 0.02, 0.3)
     offset_bound: float = 2.0
     noise_time_s: float = 3.0
     noise_mean_time_s: float = 0.5
-    engine_lag_s: float = 1.0
+    engine_lag_s: float = 0.5
     change_sigma: float = 2.0
     change_time_s: float = 0.25
     outlier_sigma: float = 30.0
@@ -139,8 +164,9 @@ class ParameterEstimator:
 
     Attributes
     ----------
-    z : ndarray, shape (8,)
-        Normalised parameters (0 for the nominal model): five multipliers, three offsets.
+    z : ndarray, shape (9,)
+        Normalised parameters (0 for the nominal model): five multipliers, three offsets and
+        the engine fraction.
     innovation, innovation_nominal : float
         The last step's squared normalised one-step error of the learned model (before the
         step's update) and of the nominal model.
@@ -152,7 +178,10 @@ class ParameterEstimator:
         self.config = config
         self._theta_nominal = np.array([getattr(nominal.failures, name) for name in ID_PARAMETERS], dtype=float)
         self._unit = np.asarray(config.offset_unit, float)
-        self._D = parameter_directions(nominal, config.offset_unit)
+        # the model's parameters move the packed vector; the engine fraction (last) does not
+        model_D = parameter_directions(nominal, config.offset_unit)
+        self._n_model = model_D.shape[1]
+        self._D = np.hstack([model_D, np.zeros((model_D.shape[0], len(ENGINE_DIRECTIONS)))])
         self._pv_nominal = np.array(packed_params(nominal))
         self._pv = self._pv_nominal.copy()
         self._rate = np.full(2, np.inf)  # the actuators' rates: the throttle's is held, the elevator's
@@ -161,6 +190,10 @@ class ParameterEstimator:
         self.z = np.zeros(n)
         self._J0 = np.eye(n) / config.prior_std**2  # the prior's information
         self._J = self._J0.copy()
+        # per-step forgetting of each pair of parameters (sqrt(lam_i lam_j): the engine's slower)
+        lam = np.full(n, config.forgetting)
+        lam[self._n_model:] = config.engine_forgetting
+        self._keep = np.sqrt(np.outer(lam, lam))
         self._noise = np.asarray(config.noise, float)
         self._noise_level = np.ones(len(_ROWS))  # residual variance / noise^2, per row
         self._mean_e = np.zeros(len(_ROWS))
@@ -169,7 +202,9 @@ class ParameterEstimator:
         self._pred, self._pred_nominal = np.empty(N_STATE), np.empty(N_STATE)
         self._H = np.empty((N_STATE, n))
         self._h_throttle = np.empty(N_STATE)
-        self._throttle_lagged = None
+        self._engine = None  # the engine's lag stages: the throttle each has followed
+        self._engine_direction = 0  # the last step's: 0 the throttle has moved up, 1 down
+        self._engine_gain = 1.0 - np.exp(-dt_s / config.engine_lag_s)
         self.residual_sigma = 0.0
         self._change = 0.0  # the mean square normalised residual over change_time_s
         self.changes = 0
@@ -182,9 +217,20 @@ class ParameterEstimator:
         return self._theta_nominal * (1.0 + self.z[:len(ID_PARAMETERS)])
 
     @property
+    def model_z(self) -> np.ndarray:
+        """The normalised parameters of the learned model (multipliers, offsets; not the engine fraction)."""
+        return self.z[:self._n_model]
+
+    @property
+    def engine_fractions(self) -> np.ndarray:
+        """How far towards its lagged value the engine's throttle is, for a throttle moving up
+        and down (:data:`ENGINE_DIRECTIONS`; 0: the engine follows at once)."""
+        return ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[self._n_model:]
+
+    @property
     def offsets(self) -> np.ndarray:
         """The offsets' estimate ``[ft/s^2, rad/s, rad/s^2]``, in the order of :data:`ID_OFFSETS`."""
-        return self.z[len(ID_PARAMETERS):] * self._unit
+        return self.z[len(ID_PARAMETERS):self._n_model] * self._unit
 
     @property
     def noise_level(self) -> float:
@@ -193,16 +239,24 @@ class ParameterEstimator:
 
     def params(self, weight: float = 1.0) -> ModelParams:
         """The assumed model with ``weight`` times the estimated change (1: the learned model)."""
-        z = weight * self.z
+        z = weight * self.model_z
         n = len(ID_PARAMETERS)
         theta = self._theta_nominal * (1.0 + z[:n])
         p = self.nominal.with_faults(**dict(zip(ID_PARAMETERS, map(float, theta))))
         return replace(p, rate_offsets=tuple(map(float, z[n:] * self._unit)))
 
     def restart(self) -> None:
-        """Back to the nominal model and the prior covariance (the supervisor's way back)."""
-        self.z = np.zeros(self.z.size)
+        """Back to the nominal model and the prior covariance (the supervisor's way back); the
+        engine fractions, which no failure changes and no model locks onto, are kept."""
+        self.z[:self._n_model] = 0.0
+        self._forget(self._n_model)
+
+    def _forget(self, n: int) -> None:
+        """The first ``n`` parameters' information back to the prior's; the others' own
+        information kept (not their correlation with the first, gone with those's memory)."""
+        kept = np.diag(self._J)[n:].copy()
         self._J = self._J0.copy()
+        self._J[range(n, self.z.size), range(n, self.z.size)] = kept
 
     def _flight_factors(self, h_ft: float):
         if self._factors[0] != h_ft:
@@ -213,30 +267,33 @@ class ParameterEstimator:
         """One estimation step from the previous state to the state now, the applied control
         moving from ``u_prev`` to ``u_now`` over the step at the actuators' rate (module docstring)."""
         c = self.config
+        u_prev, u_now, lag_gap, throttle_lead = self._engine_response(u_prev, u_now)
         np.matmul(self._D, self.z, out=self._pv)
         self._pv += self._pv_nominal
         half_rho_S, eta_p_full = self._flight_factors(h_ft)
         predict_and_sensitivities(np.ascontiguousarray(x_prev, dtype=np.float64), u_prev, u_now, self._rate, self._pv,
                                   self._pv_nominal, self._D, half_rho_S, eta_p_full, self.dt_s, _DELTA,
                                   self._pred, self._pred_nominal, self._H, self._h_throttle)
+        self._H[:, self._n_model:] = 0.0
+        self._H[:, self._n_model + self._engine_direction] = self._h_throttle * lag_gap * ENGINE_FRACTION_UNIT
         x_now = np.asarray(x_now, float)
         e = (x_now[_ROWS] - self._pred[_ROWS]) / self._noise
         e_nominal = (x_now[_ROWS] - self._pred_nominal[_ROWS]) / self._noise
         self.innovation, self.innovation_nominal = float(e @ e), float(e_nominal @ e_nominal)
         self._track_noise(e)
-        R = self._noise_level + self._engine_variance(u_prev[ITHROTTLE])
+        R = self._noise_level + (self._h_throttle[_ROWS] * throttle_lead / self._noise) ** 2
         H = self._H[_ROWS] / self._noise[:, None]
         S = H @ self.P @ H.T + np.diag(R)
         self.residual_sigma = float(np.sqrt(e @ np.linalg.solve(S, e) / len(_ROWS)))
         self.used = self.noise_known and self.residual_sigma <= c.outlier_sigma
         self._change += min(1.0, self.dt_s / c.change_time_s) * (self.residual_sigma**2 - self._change)
         if self._change > c.change_sigma**2 and self.noise_known:
-            self._J, self._change = self._J0.copy(), 0.0
+            self._forget(len(ID_PARAMETERS))
+            self._change = 0.0
             self.changes += 1
         # stabilised forgetting: the information decays towards the prior's, the estimate with it
-        lam = c.forgetting
-        J_past = lam * self._J
-        J_pred = J_past + (1.0 - lam) * self._J0
+        J_past = self._keep * self._J
+        J_pred = J_past + (1.0 - self._keep) * self._J0
         z_pred = np.linalg.solve(J_pred, J_past @ self.z)
         if self.used:
             Ht_Rinv = H.T / R
@@ -248,7 +305,9 @@ class ParameterEstimator:
         n_mult = len(ID_PARAMETERS)
         z_new[:n_mult] = np.clip(z_new[:n_mult], c.lower / self._theta_nominal - 1.0,
                                  c.upper / self._theta_nominal - 1.0)
-        z_new[n_mult:] = np.clip(z_new[n_mult:], -c.offset_bound, c.offset_bound)
+        z_new[n_mult:self._n_model] = np.clip(z_new[n_mult:self._n_model], -c.offset_bound, c.offset_bound)
+        z_new[self._n_model:] = np.clip(z_new[self._n_model:], -ENGINE_FRACTION_PRIOR / ENGINE_FRACTION_UNIT,
+                                        (1.0 - ENGINE_FRACTION_PRIOR) / ENGINE_FRACTION_UNIT)
         self.z, self._J = z_new, J_new
 
     @property
@@ -256,14 +315,24 @@ class ParameterEstimator:
         """The parameters' covariance (the inverse of their information; at most the prior's)."""
         return np.linalg.inv(self._J)
 
-    def _engine_variance(self, throttle: float) -> np.ndarray:
-        """The residual variance (normalised) of the engine's unmodelled response: the thrust
-        follows a throttle change with a lag (on JSBSim's Bonanza ~0.3 s), so a step just after
-        a change is uncertain by the change not yet followed."""
-        if self._throttle_lagged is None:
-            self._throttle_lagged = throttle
-        self._throttle_lagged += min(1.0, self.dt_s / self.config.engine_lag_s) * (throttle - self._throttle_lagged)
-        return (self._h_throttle[_ROWS] * (throttle - self._throttle_lagged) / self._noise) ** 2
+    def _engine_response(self, u_prev, u_now):
+        """The controls of the step with the regression's throttle (module docstring), the lagged
+        throttle's mean over the step less the throttle (the engine fraction's regressor), and
+        the throttle's lead over its lagged value at the step's end (the change not yet followed)."""
+        throttle = float(u_prev[ITHROTTLE])
+        if self._engine is None:
+            self._engine = np.full(ENGINE_STAGES, throttle)
+        start = self._engine[-1]
+        inflow = throttle
+        for i in range(ENGINE_STAGES):
+            self._engine[i] += self._engine_gain * (inflow - self._engine[i])
+            inflow = self._engine[i]
+        gap = 0.5 * (start + self._engine[-1]) - throttle
+        self._engine_direction = int(gap > 0.0)  # the throttle has moved down: the lag is above it
+        u_prev, u_now = np.array(u_prev, dtype=np.float64), np.array(u_now, dtype=np.float64)
+        fraction = ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[self._n_model + self._engine_direction]
+        u_prev[ITHROTTLE] = u_now[ITHROTTLE] = throttle + fraction * gap
+        return u_prev, u_now, gap, throttle - self._engine[-1]
 
     def _track_noise(self, e) -> None:
         """The residual's noise level: its variance about its recent mean (module docstring).
