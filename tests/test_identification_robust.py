@@ -178,7 +178,8 @@ def test_a_model_the_law_keeps_working_hard_with_is_held_off_longer_each_time():
 def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used(design):
     # the sabotage the prediction test cannot see: the estimator reports a perfect one-step
     # prediction, while its model's control effectiveness is wrong (elevator 0.1 and thrust
-    # 0.1 on an unfailed aircraft); once the law drives the controls back and forth far
+    # 0.1 on an unfailed aircraft: the bounds, whose own test is off here, see below); once
+    # the law drives the controls back and forth far
     # harder than the shadow PINN, the activity test must go back to the nominal model (the
     # sabotage returns with every update), and the flight cost under half the same sabotage's
     # with the test switched off
@@ -188,6 +189,7 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
         setup = set_up_flight(s, "adaptive-id", "model", design)
         law = setup.law
         estimator = law.estimator
+        law.supervisor.config = replace(law.supervisor.config, reject_on_bound=False)  # the activity test alone
         if not guarded:
             law.supervisor.config = replace(law.supervisor.config, activity_ratio=1e12)
 
@@ -203,6 +205,25 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
     assert log["id_too_active"].any() and not unguarded["id_too_active"].any()
     assert log["id_restarts"].iloc[-1] >= 1 and unguarded["id_weight"].min() == 1.0
     assert log["cost"].iloc[-1] < 0.5 * unguarded["cost"].iloc[-1]
+
+
+def test_a_model_on_its_bounds_is_not_used(design):
+    # a multiplier on its bound is where the bound stopped the estimate, not where the data put
+    # it: the supervisor turns back to the nominal model however well that model predicts
+    s = _scenario(200.0, 5000.0, [("gamma_deg", 1.0, 2.0)], duration_s=8.0)
+    setup = set_up_flight(s, "adaptive-id", "model", design)
+    estimator = setup.law.estimator
+    setup.law.supervisor.config = replace(setup.law.supervisor.config, activity_ratio=1e12)  # this test alone
+
+    def on_bound(*args):
+        type(estimator).update(estimator, *args)
+        estimator.z[1] = estimator.config.upper - 1.0  # thrust x2, the upper bound
+        estimator.innovation = 0.0
+
+    estimator.update = on_bound
+    log = fly(setup).log
+    assert log["id_weight"].iloc[-1] == 0.0 and log["id_restarts"].iloc[-1] >= 1
+    assert not log["id_too_active"].any()
 
 
 def _fly_throttle_ramp(p, engine_lag_s):

@@ -217,6 +217,13 @@ class ParameterEstimator:
         return self._theta_nominal * (1.0 + self.z[:len(ID_PARAMETERS)])
 
     @property
+    def on_bound(self) -> bool:
+        """Whether a multiplier is on its bound (``lower``, ``upper``): stopped there by the
+        bound, not put there by the data."""
+        theta = self.theta
+        return bool(np.any(theta <= self.config.lower + 1e-9) or np.any(theta >= self.config.upper - 1e-9))
+
+    @property
     def model_z(self) -> np.ndarray:
         """The normalised parameters of the learned model (multipliers, offsets; not the engine fraction)."""
         return self.z[:self._n_model]
