@@ -91,9 +91,9 @@ THRUST_FINDING = pytest.mark.xfail(
     strict=True,
     reason=(
         "finding (issue 15 items 1-2 built): the estimate no longer freezes, but the loss is split between "
-        "the thrust scale and the speed offset (measured from 6 s to the end: thrust 0.685..0.719, offset "
-        "-0.64 ft/s^2 on the model plant; thrust 0.647..0.733, offset -0.52 ft/s^2 on JSBSim): the throttle "
-        "sits on its stop 98 % of the time after the loss, and at one throttle a thrust scale and an "
+        "the thrust scale and the speed offset (measured from 6 s to the end: thrust 0.666..0.680, offset "
+        "-0.37 ft/s^2 on the model plant; thrust 0.697..0.721, offset -0.41 ft/s^2 on JSBSim): the throttle "
+        "sits on its stop 92-98 % of the time after the loss, and at one throttle a thrust scale and an "
         "additive speed offset are the same regressor, so the data cannot split them; the learned model "
         "predicts the flown aircraft (the split is set by the priors), the thrust number is not identified"
     ),

@@ -229,7 +229,8 @@ def test_a_model_on_its_bounds_is_not_used(design):
 def _fly_throttle_ramp(p, engine_lag_s):
     """The estimator on the assumed model whose thrust follows the throttle through two
     first-order lags of ``engine_lag_s`` (0: at once), trimmed at 170 ft/s, 5,000 ft, the
-    throttle ramped +0.3 over 1.5 s and held, the elevator at trim; the thrust estimates."""
+    throttle ramped +0.3 over 1.5 s and held, the elevator at trim; the thrust estimates and the
+    engine fractions (up, down) learnt."""
     from controller.assumed.integrate import rk4_step
     from controller.assumed.model import derivatives
     from controller.online.identification import ID_PARAMETERS, ParameterEstimator, applied_control
@@ -250,17 +251,20 @@ def _fly_throttle_ramp(p, engine_lag_s):
         est.update(x, applied_control(u, u[1]), applied_control(u, u[1]), h, x_next)
         thrust.append(est.theta[ID_PARAMETERS.index("thrust_scale")])
         x = x_next
-    return np.array(thrust)
+    return np.array(thrust), est.engine_fractions
 
 
-@pytest.mark.parametrize("engine_lag_s", [0.0, 0.5])
-def test_a_throttle_faster_than_the_engine_is_not_read_as_a_thrust_loss(design, engine_lag_s):
+@pytest.mark.parametrize(("engine_lag_s", "fraction"), [(0.0, 0.0), (0.5, 1.0)])
+def test_a_throttle_faster_than_the_engine_is_not_read_as_a_thrust_loss(design, engine_lag_s, fraction):
     # JSBSim's engines follow a throttle step like two 0.5-s lags (tools/engine_response.py),
     # the Bonanza's governor on a step up nearly at once, the model plant's engine at once.
     # On either engine a throttle ramp with no failure is not read as a thrust loss: the
     # estimate never drops by what test_identification counts as a thrust loss seen (half of
     # a 0.4 loss), and ends back within 5 % of nominal (regressed on the throttle alone, the
-    # lagged engine read as a loss: down to 0.41 during this ramp)
-    thrust = _fly_throttle_ramp(design.params, engine_lag_s)
+    # lagged engine read as a loss: down to 0.41 during this ramp); and the engine's response
+    # to a throttle moving up is learnt (the fraction of the way to the modelled lag: 1 for
+    # the lagged engine, which is that lag, 0 for the engine that follows at once)
+    thrust, fractions = _fly_throttle_ramp(design.params, engine_lag_s)
+    assert abs(fractions[0] - fraction) < 0.3, fractions
     assert thrust.min() > 1.0 - 0.5 * 0.4, (thrust.min(), thrust.max())
     assert abs(thrust[-1] - 1.0) < 0.05, thrust[-1]
