@@ -189,7 +189,7 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
         setup = set_up_flight(s, "adaptive-id", "model", design)
         law = setup.law
         estimator = law.estimator
-        law.supervisor.config = replace(law.supervisor.config, reject_on_bound=False)  # the activity test alone
+        law.supervisor.config = replace(law.supervisor.config, reject_locked=False)  # the activity test alone
         if not guarded:
             law.supervisor.config = replace(law.supervisor.config, activity_ratio=1e12)
 
@@ -207,23 +207,30 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
     assert log["cost"].iloc[-1] < 0.5 * unguarded["cost"].iloc[-1]
 
 
-def test_a_model_on_its_bounds_is_not_used(design):
-    # a multiplier on its bound is where the bound stopped the estimate, not where the data put
-    # it: the supervisor turns back to the nominal model however well that model predicts
+@pytest.mark.parametrize(("on_bounds", "used"), [((1,), True), ((0, 1), False)])
+def test_a_model_locked_on_its_bounds_is_not_used(design, on_bounds, used):
+    # two multipliers on their bounds together are where the bounds stopped a lock, not where
+    # the data put them: the supervisor turns back to the nominal model however well that
+    # model predicts; one alone (a failure beyond its bound) is used
     s = _scenario(200.0, 5000.0, [("gamma_deg", 1.0, 2.0)], duration_s=8.0)
     setup = set_up_flight(s, "adaptive-id", "model", design)
     estimator = setup.law.estimator
-    setup.law.supervisor.config = replace(setup.law.supervisor.config, activity_ratio=1e12)  # this test alone
+    setup.law.supervisor.config = replace(setup.law.supervisor.config, activity_ratio=1e12,
+                                          activity_floor=1e12)  # the bound test alone
 
     def on_bound(*args):
         type(estimator).update(estimator, *args)
-        estimator.z[1] = estimator.config.upper - 1.0  # thrust x2, the upper bound
+        for i in on_bounds:
+            estimator.z[i] = estimator.config.upper - 1.0  # x2, the upper bound
         estimator.innovation = 0.0
 
     estimator.update = on_bound
     log = fly(setup).log
-    assert log["id_weight"].iloc[-1] == 0.0 and log["id_restarts"].iloc[-1] >= 1
     assert not log["id_too_active"].any()
+    if used:
+        assert log["id_weight"].iloc[-1] == 1.0 and log["id_restarts"].iloc[-1] == 0
+    else:
+        assert log["id_weight"].iloc[-1] == 0.0 and log["id_restarts"].iloc[-1] >= 1
 
 
 def _fly_throttle_ramp(p, engine_lag_s):

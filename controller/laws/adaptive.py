@@ -126,7 +126,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
             self.estimator.update(x_prev, applied_control(u_prev, elevator_prev),
                                   applied_control(u_prev, self._elevator_rad), h_prev, x)
             if self.supervisor.step(self.estimator.innovation, self.estimator.innovation_nominal, *self._changes,
-                                    self.estimator.noise_level, self.estimator.on_bound):
+                                    self.estimator.noise_level, self.estimator.locked):
                 self.estimator.restart()
             in_use = self.supervisor.weight * self.estimator.model_z
             if np.max(np.abs(in_use - self._model_z)) > MODEL_UPDATE_THRESHOLD:

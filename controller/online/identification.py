@@ -217,11 +217,13 @@ class ParameterEstimator:
         return self._theta_nominal * (1.0 + self.z[:len(ID_PARAMETERS)])
 
     @property
-    def on_bound(self) -> bool:
-        """Whether a multiplier is on its bound (``lower``, ``upper``): stopped there by the
-        bound, not put there by the data."""
+    def locked(self) -> bool:
+        """Whether two or more multipliers are on their bounds (``lower``, ``upper``) together:
+        the signature of a lock (collinear parameters run out together, each stopped by its
+        bound, not put there by the data). One alone may be a failure beyond its bound (a
+        CDk x2.5 against the bound 2)."""
         theta = self.theta
-        return bool(np.any(theta <= self.config.lower + 1e-9) or np.any(theta >= self.config.upper - 1e-9))
+        return int(np.sum((theta <= self.config.lower + 1e-9) | (theta >= self.config.upper - 1e-9))) >= 2
 
     @property
     def model_z(self) -> np.ndarray:

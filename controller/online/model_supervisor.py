@@ -26,10 +26,11 @@ model that the law keeps working hard with is trusted for less each time, so tha
 fallback and relearning cannot settle into a cycle that shakes the aircraft (measured on the
 stock c172p in nominal flight: every ~5 s with a fixed hold).
 
-A learned multiplier on its bound is where the bound stopped the estimate, not where the data
-put it (gusts on the stock c182 ran elevator effectiveness to 2 and thrust to 0.1 together,
-predicting 30 % better than the nominal model and saturating the throttle); while one is
-(``reject_on_bound``), the weight turns towards 0 as for a failed activity test.
+Learned multipliers on their bounds together are where the bounds stopped a lock, not where
+the data put them (gusts on the stock c182 ran elevator effectiveness to 2 and thrust to 0.1
+together, predicting 30 % better than the nominal model and saturating the throttle); while
+they are (``reject_locked``; the estimator's ``locked``), the weight turns towards 0 as for a
+failed activity test. One multiplier alone on its bound may be a failure beyond it.
 
 In turbulence the gusts dominate both models' errors and a 10 % difference over one window
 is chance: the evidence for turning towards the learned model (not against it) is averaged
@@ -58,7 +59,7 @@ class SupervisorConfig:
     activity_hold_growth: float = 2.0
     activity_hold_max_s: float = 60.0
     evidence_noise: float = 20.0
-    reject_on_bound: bool = True
+    reject_locked: bool = True
 
 
 class ModelSupervisor:
@@ -101,11 +102,11 @@ class ModelSupervisor:
 
     def step(self, innovation_learned: float, innovation_nominal: float,
              control_change=(0.0, 0.0), reference_change=(0.0, 0.0), noise_level: float = 1.0,
-             on_bound: bool = False) -> bool:
+             locked: bool = False) -> bool:
         """Take one step's errors, the last normalised control changes of the law and of the
         reference law, the residual noise level (variance over the still-air one, the
-        estimator's) and whether a learned multiplier is on its bound; whether the estimator
-        should restart."""
+        estimator's) and whether learned multipliers are on their bounds together (module
+        docstring); whether the estimator should restart."""
         c = self.config
         a = min(1.0, self.dt_s / c.window_s)
         self.error_learned += a * (innovation_learned - self.error_learned)
@@ -138,9 +139,9 @@ class ModelSupervisor:
             self.decision = -1
         else:
             self.decision = 0
-        if self.too_active or (on_bound and c.reject_on_bound):
+        if self.too_active or (locked and c.reject_locked):
             self.decision = -1  # the law works the controls far harder than the reference with this model,
-            # or the estimate is where the bounds stopped it, not where the data put it
+            # or the estimates are where the bounds stopped a lock, not where the data put them
         elif self._hold > 0:
             self.decision = min(self.decision, 0)
         self.weight = min(1.0, max(0.0, self.weight + self.decision * rate))
