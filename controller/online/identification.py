@@ -38,15 +38,16 @@ units of ``offset_unit``) so that one prior covers them all. What keeps it from 
   (each sample clipped to 9 times the current level, after a first window of plain
   averaging before which nothing is learnt), and scales the measurement covariance: gusts
   slow learning down instead of being read as failures;
-* the engine's response, a ninth parameter: the thrust follows a throttle change with a lag
-  that the assumed model does not have, and that differs between engines and directions
+* the engine's response, two more parameters: the thrust follows a throttle change with a
+  lag that the assumed model does not have, and that differs between engines and directions
   (measured on JSBSim, ``tools/engine_response.py``: 63 % of a 0.1 throttle step after
   0.9-1.45 s on the Bonanza, c182, c172p and pa28, like two first-order lags of 0.5 s in
   series; but 0.25 s for a 0.23 step up on the Bonanza, whose governor takes the blade angle
   along; at once on the assumed-model plant). The regression's throttle is the throttle moved
-  by a fraction ``f`` (0..1, prior 0.5 +- 0.5) of the way to its lagged value (``engine_lag_s``,
-  ``ENGINE_STAGES``), and ``f`` is estimated with the other parameters (it is excited only
-  while the throttle moves, and returns to its prior otherwise). Either end fixed is biased on
+  a fraction (0..1, prior 0 +- 0.5: at once) of the way to its lagged value (``engine_lag_s``,
+  ``ENGINE_STAGES``), one fraction for a throttle moving up and one for down, estimated with
+  the other parameters (excited only while the throttle moves, forgotten slowly,
+  ``engine_forgetting``: a property of the engine). Either end fixed is biased on
   the other's engine: the throttle alone reads a throttle moving faster than the engine as a
   thrust loss traded against the speed offset (which, with the law raising the throttle
   further for a thrust it believes lost, ran the thrust scale to its bound within 2 s on the
@@ -92,7 +93,7 @@ _ROWS = [IV, IGAMMA, IQ]
 _DELTA = 1e-4  # the sensitivities' difference step, in normalised units
 #: The engine's slower response: this many first-order lags of ``engine_lag_s`` each in series.
 ENGINE_STAGES = 2
-#: The engine fraction's prior value and its normalising unit (so that ``prior_std`` 0.3 spans +-0.5).
+#: The engine fractions' prior value and normalising unit (so that ``prior_std`` 0.3 spans +-0.5).
 ENGINE_FRACTION_PRIOR, ENGINE_FRACTION_UNIT = 0.0, 0.5 / 0.3
 #: The engine fractions estimated: for a throttle moving up, and down.
 ENGINE_DIRECTIONS = ("up", "down")
@@ -108,7 +109,7 @@ class IdentificationConfig:
         Stabilised forgetting factor per step (0.99 at 20 Hz: a memory of ~5 s, after which
         an unexcited parameter is back at its prior).
     engine_forgetting : float
-        The same for the engine fraction (0.999: ~50 s), a property of the engine that the
+        The same for the engine fractions (0.999: ~50 s), a property of the engine that the
         throttle's transients reveal only now and then.
     prior_std : float
         Initial and largest standard deviation of each normalised parameter.
@@ -135,7 +136,7 @@ class IdentificationConfig:
         noise level is averaged before any update.
     engine_lag_s : float
         Time constant of each of the ``ENGINE_STAGES`` first-order lags of the engine's
-        slower response to the throttle (module docstring); the engine fraction's prior is
+        slower response to the throttle (module docstring); the engine fractions' prior is
         ``ENGINE_FRACTION_PRIOR`` +- ``prior_std`` normalised units of ``ENGINE_FRACTION_UNIT``.
     outlier_sigma : float
         Normalised residual beyond which a step is rejected.
@@ -164,9 +165,9 @@ class ParameterEstimator:
 
     Attributes
     ----------
-    z : ndarray, shape (9,)
+    z : ndarray, shape (10,)
         Normalised parameters (0 for the nominal model): five multipliers, three offsets and
-        the engine fraction.
+        the engine fractions (up, down).
     innovation, innovation_nominal : float
         The last step's squared normalised one-step error of the learned model (before the
         step's update) and of the nominal model.
@@ -178,7 +179,7 @@ class ParameterEstimator:
         self.config = config
         self._theta_nominal = np.array([getattr(nominal.failures, name) for name in ID_PARAMETERS], dtype=float)
         self._unit = np.asarray(config.offset_unit, float)
-        # the model's parameters move the packed vector; the engine fraction (last) does not
+        # the model's parameters move the packed vector; the engine fractions (last) do not
         model_D = parameter_directions(nominal, config.offset_unit)
         self._n_model = model_D.shape[1]
         self._D = np.hstack([model_D, np.zeros((model_D.shape[0], len(ENGINE_DIRECTIONS)))])
@@ -227,7 +228,7 @@ class ParameterEstimator:
 
     @property
     def model_z(self) -> np.ndarray:
-        """The normalised parameters of the learned model (multipliers, offsets; not the engine fraction)."""
+        """The normalised parameters of the learned model (multipliers, offsets; not the engine fractions)."""
         return self.z[:self._n_model]
 
     @property
@@ -327,7 +328,8 @@ class ParameterEstimator:
     def _engine_response(self, u_prev, u_now):
         """The controls of the step with the regression's throttle (module docstring), the lagged
         throttle's mean over the step less the throttle (the engine fraction's regressor), and
-        the throttle's lead over its lagged value at the step's end (the change not yet followed)."""
+        the throttle's lead over its lagged value at the step's end (the change not yet followed);
+        the fraction used and estimated is the one of the direction the throttle has moved."""
         throttle = float(u_prev[ITHROTTLE])
         if self._engine is None:
             self._engine = np.full(ENGINE_STAGES, throttle)
