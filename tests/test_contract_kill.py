@@ -124,7 +124,8 @@ def test_a_killed_campaign_leaves_no_orphaned_workers(tmp_path):
     deadline = time.monotonic() + 120
     workers: set[int] = set()
     while time.monotonic() < deadline and proc.poll() is None and len(workers) < 2:
-        workers = {pid for pid in _children(proc.pid) if "spawn_main" in _cmdline(pid)}
+        servers = {pid for pid in _children(proc.pid) if "forkserver" in _cmdline(pid)}
+        workers = {pid for server in servers for pid in _children(server)}
         time.sleep(0.1)
     assert len(workers) == 2, "the pool must be up for this test to mean anything"
     time.sleep(4.0 + MOMENTS.uniform(0.0, 2.0))  # the workers have built the design and are flying

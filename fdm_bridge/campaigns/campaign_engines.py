@@ -1,6 +1,7 @@
-"""A campaign's engines: the flight of one task in a worker, the local process pool (spawned,
-single-threaded BLAS, workers that end when the campaign's process is gone) and the Dask
-distributed cluster, each yielding ``(task, result)`` as tasks finish.
+"""A campaign's engines: the flight of one task in a worker, the local process pool (forked
+from a server that has imported the flight code once, single-threaded BLAS, workers that end
+when the campaign's process is gone) and the Dask distributed cluster, each yielding
+``(task, result)`` as tasks finish.
 """
 
 from __future__ import annotations
@@ -22,6 +23,10 @@ SCHEDULER_TIMEOUT_S = 10.0
 PARENT_POLL_S = 0.5  # how often a worker checks that the campaign's process is alive
 EXIT_ORPHANED = 3  # a worker's exit code when the campaign's process is gone
 BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+#: What a local worker imports before its first task, once, in the pool's fork server (a fresh
+#: process, nothing of the campaign's state): each worker is forked from it instead of
+#: importing numpy, pandas, scipy, numba and the flight code anew (about 1 s a worker).
+WORKER_PRELOAD = ["fdm_bridge.campaigns.campaign_engines", "fdm_bridge.flight.flights", "controller.design.aircraft"]
 
 
 def fly_task(scenario, law: str, plant: str) -> dict:
@@ -63,16 +68,29 @@ def _single_threaded_math():
                 os.environ[name] = value
 
 
-def _exit_with_parent(parent_pid: int) -> None:
+def _exit_with_parent(campaign_pid: int) -> None:
     """Worker initializer: a thread that ends the worker when the campaign's process is gone
-    (killed with SIGKILL, a pool's workers would otherwise fly on, orphaned)."""
+    (killed with SIGKILL, a pool's workers would otherwise fly on, orphaned): when the worker's
+    parent changes (the fork server ends with the campaign's process) or that process is gone."""
+    parent = os.getppid()
 
     def watch():
-        while os.getppid() == parent_pid:
+        while os.getppid() == parent and _exists(campaign_pid):
             time.sleep(PARENT_POLL_S)
         os._exit(EXIT_ORPHANED)
 
     threading.Thread(target=watch, daemon=True, name="acfc-parent-watch").start()
+
+
+def _exists(pid: int) -> bool:
+    """Whether process ``pid`` exists (not yet reaped)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def worker_count(workers: int | None, tasks: int) -> tuple[int, str | None]:
@@ -92,11 +110,15 @@ def worker_count(workers: int | None, tasks: int) -> tuple[int, str | None]:
 
 def local_results(work: list[tuple[Task, object]], plant: str, workers: int):
     """Yield ``(task, result)`` as a local process pool finishes them."""
-    context = multiprocessing.get_context("spawn")  # no state inherited from the parent
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        context = multiprocessing.get_context("forkserver")  # no state inherited from the campaign's process
+        context.set_forkserver_preload(WORKER_PRELOAD)
+    else:  # Windows
+        context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_exit_with_parent,
                                initargs=(os.getpid(),))
     try:
-        with _single_threaded_math():  # the workers start during the submissions
+        with _single_threaded_math():  # the fork server and the workers start during the submissions
             futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
         for future in as_completed(futures):
             yield futures[future], future.result()  # a lost worker (BrokenProcessPool) stops the campaign
