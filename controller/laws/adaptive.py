@@ -11,8 +11,8 @@ from controller.laws.pi import PILaw, control_limits, pinn_law
 from controller.laws.setpoint import TrimSetPoint
 from controller.networks.pinn import initialise_networks
 from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
+from controller.online.engine_response import ENGINE_DIRECTIONS
 from controller.online.identification import (
-    ENGINE_DIRECTIONS,
     ID_OFFSETS,
     ID_PARAMETERS,
     IdentificationConfig,

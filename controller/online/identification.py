@@ -39,21 +39,11 @@ units of ``offset_unit``) so that one prior covers them all. What keeps it from 
   averaging before which nothing is learnt), and scales the measurement covariance: gusts
   slow learning down instead of being read as failures;
 * the engine's response, two more parameters: the thrust follows a throttle change with a
-  lag that the assumed model does not have, and that differs between engines and directions
-  (measured on JSBSim, ``tools/engine_response.py``: 63 % of a 0.1 throttle step after
-  0.9-1.45 s on the Bonanza, c182, c172p and pa28, like two first-order lags of 0.5 s in
-  series; but 0.25 s for a 0.23 step up on the Bonanza, whose governor takes the blade angle
-  along; at once on the assumed-model plant). The regression's throttle is the throttle moved
-  a fraction (0..1, prior 0 +- 0.5: at once) of the way to its lagged value (``engine_lag_s``,
-  ``ENGINE_STAGES``), one fraction for a throttle moving up and one for down, estimated with
-  the other parameters (excited only while the throttle moves, forgotten slowly,
-  ``engine_forgetting``: a property of the engine). Either end fixed is biased on
-  the other's engine: the throttle alone reads a throttle moving faster than the engine as a
-  thrust loss traded against the speed offset (which, with the law raising the throttle
-  further for a thrust it believes lost, ran the thrust scale to its bound within 2 s on the
-  stock c182); the lag alone reads an engine that follows at once as thrust and drag changes.
-  What the two-lag shape leaves (a dead time, the governor's hunting) counts as residual noise
-  in proportion to the change not yet followed;
+  lag that the assumed model does not have and that differs between engines and directions
+  (``controller.online.engine_response``); the regression's throttle is moved a fraction of the
+  way to its lagged value, one fraction for a throttle moving up and one for down, estimated
+  with the other parameters (prior 0: at once; forgotten slowly, ``engine_forgetting``); what
+  the lag's shape leaves counts as residual noise in proportion to the change not yet followed;
 * a way back from a stale memory: a change of the plant (the residual, normalised by its
   expected spread including the gusts', persistently beyond ``change_sigma``) resets the
   failure multipliers' information to the prior's, not the offsets' or the engine fractions':
@@ -72,13 +62,20 @@ Whether the learned model is used at all is the supervisor's decision
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
 
 from controller.assumed.model import flight_factors, packed_params
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHROTTLE, IV, N_STATE
+from controller.online.engine_response import (
+    ENGINE_DIRECTIONS,
+    ENGINE_FRACTION_PRIOR,
+    ENGINE_FRACTION_UNIT,
+    EngineLag,
+)
+from controller.online.identification_config import IdentificationConfig
 from controller.online.identification_kernel import (
     ID_OFFSETS,
     ID_PARAMETERS,
@@ -91,73 +88,6 @@ __all__ = ["ID_OFFSETS", "ID_PARAMETERS", "IdentificationConfig", "ParameterEsti
 
 _ROWS = [IV, IGAMMA, IQ]
 _DELTA = 1e-4  # the sensitivities' difference step, in normalised units
-#: The engine's slower response: this many first-order lags of ``engine_lag_s`` each in series.
-ENGINE_STAGES = 2
-#: The engine fractions' prior value and normalising unit (so that ``prior_std`` 0.3 spans +-0.5).
-ENGINE_FRACTION_PRIOR, ENGINE_FRACTION_UNIT = 0.0, 0.5 / 0.3
-#: The engine fractions estimated: for a throttle moving up, and down.
-ENGINE_DIRECTIONS = ("up", "down")
-
-
-@dataclass(frozen=True)
-class IdentificationConfig:
-    """Settings of the estimator (module docstring).
-
-    Attributes
-    ----------
-    forgetting : float
-        Stabilised forgetting factor per step (0.99 at 20 Hz: a memory of ~5 s, after which
-        an unexcited parameter is back at its prior).
-    engine_forgetting : float
-        The same for the engine fractions (0.999: ~50 s), a property of the engine that the
-        throttle's transients reveal only now and then.
-    prior_std : float
-        Initial and largest standard deviation of each normalised parameter.
-    noise : tuple of float
-        Residual scale of ``[V (ft/s), gamma (rad), q (rad/s)]`` per step in still air:
-        model mismatch and unmodelled motion (the states are measured exactly). A plant's
-        mismatch is not white (it varies with the flight condition, slowly), so these are
-        the scale of the mismatch itself (0.2 ft/s^2, 0.002 rad/s, 0.02 rad/s^2), not of
-        sensor noise: smaller ones would count a slow mismatch as many independent
-        measurements and let a drifting mismatch identify a weakly excited combination.
-    change_sigma, change_time_s : float
-        A change of the plant (a failure) is declared when the normalised residual's mean
-        square over ``change_time_s`` exceeds ``change_sigma^2``; the information is then
-        reset to the prior's (the estimate kept), so that the new plant is learnt at once
-        rather than averaged with the memory of the old one.
-    offset_unit : tuple of float
-        The offsets' normalising units ``[ft/s^2, rad/s, rad/s^2]``.
-    offset_bound : float
-        Largest magnitude of a normalised offset.
-    noise_time_s : float
-        Time constant of the residual-noise estimate.
-    noise_mean_time_s : float
-        Time constant of the residual's recent mean, and the first window, over which the
-        noise level is averaged before any update.
-    engine_lag_s : float
-        Time constant of each of the ``ENGINE_STAGES`` first-order lags of the engine's
-        slower response to the throttle (module docstring); the engine fractions' prior is
-        ``ENGINE_FRACTION_PRIOR`` +- ``prior_std`` normalised units of ``ENGINE_FRACTION_UNIT``.
-    outlier_sigma : float
-        Normalised residual beyond which a step is rejected.
-    lower, upper : float
-        Bounds of every multiplier.
-    """
-
-    forgetting: float = 0.99
-    engine_forgetting: float = 0.999
-    prior_std: float = 0.3
-    noise: tuple = (1e-2, 1e-4, 1e-3)
-    offset_unit: tuple = (4.0, 0.02, 0.3)
-    offset_bound: float = 2.0
-    noise_time_s: float = 3.0
-    noise_mean_time_s: float = 0.5
-    engine_lag_s: float = 0.5
-    change_sigma: float = 2.0
-    change_time_s: float = 0.25
-    outlier_sigma: float = 30.0
-    lower: float = 0.1
-    upper: float = 2.0
 
 
 class ParameterEstimator:
@@ -203,9 +133,8 @@ class ParameterEstimator:
         self._pred, self._pred_nominal = np.empty(N_STATE), np.empty(N_STATE)
         self._H = np.empty((N_STATE, n))
         self._h_throttle = np.empty(N_STATE)
-        self._engine = None  # the engine's lag stages: the throttle each has followed
+        self._engine_lag = EngineLag(dt_s, config.engine_lag_s)
         self._engine_direction = 0  # the last step's: 0 the throttle has moved up, 1 down
-        self._engine_gain = 1.0 - np.exp(-dt_s / config.engine_lag_s)
         self.residual_sigma = 0.0
         self._change = 0.0  # the mean square normalised residual over change_time_s
         self.changes = 0
@@ -331,19 +260,13 @@ class ParameterEstimator:
         the throttle's lead over its lagged value at the step's end (the change not yet followed);
         the fraction used and estimated is the one of the direction the throttle has moved."""
         throttle = float(u_prev[ITHROTTLE])
-        if self._engine is None:
-            self._engine = np.full(ENGINE_STAGES, throttle)
-        start = self._engine[-1]
-        inflow = throttle
-        for i in range(ENGINE_STAGES):
-            self._engine[i] += self._engine_gain * (inflow - self._engine[i])
-            inflow = self._engine[i]
-        gap = 0.5 * (start + self._engine[-1]) - throttle
+        lagged_mean, lagged_end = self._engine_lag.step(throttle)
+        gap = lagged_mean - throttle
         self._engine_direction = int(gap > 0.0)  # the throttle has moved down: the lag is above it
         u_prev, u_now = np.array(u_prev, dtype=np.float64), np.array(u_now, dtype=np.float64)
         fraction = ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[self._n_model + self._engine_direction]
         u_prev[ITHROTTLE] = u_now[ITHROTTLE] = throttle + fraction * gap
-        return u_prev, u_now, gap, throttle - self._engine[-1]
+        return u_prev, u_now, gap, throttle - lagged_end
 
     def _track_noise(self, e) -> None:
         """The residual's noise level: its variance about its recent mean (module docstring).
