@@ -115,11 +115,12 @@ def test_campaign_killed_resumes_identically(tmp_path):
 
 
 def test_a_killed_campaign_leaves_no_orphaned_workers(tmp_path):
-    # flights of an hour (about 25 s each on the model plant): a worker that outlives the
-    # campaign's process by more than a few seconds is an orphan
+    # flights of an hour with the adaptive law (about 40 s each on the model plant; lqr's ~11 s,
+    # from a worker forked ready to fly, once ended before the kill): a worker that outlives
+    # the campaign's process by more than a few seconds is an orphan
     folder = tmp_path / "in"
     write(folder, "short.toml", SHORT.replace("duration_s = 0.5", "duration_s = 3600.0"))
-    path = write(folder, "c.toml", CAMPAIGN)
+    path = write(folder, "c.toml", CAMPAIGN.replace('laws = ["lqr"]', 'laws = ["adaptive"]'))
     proc = _spawn(["campaign", path, "--out", tmp_path / "out", "--workers", "2"])
     deadline = time.monotonic() + 120
     workers: set[int] = set()

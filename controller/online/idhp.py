@@ -42,14 +42,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from controller.assumed.vectors import (
-    N_AUGMENTED,
-    N_CONTROL,
-    N_OUTPUT,
-    N_STATE,
-    STATE_SCALE,
-    output_matrix,
-)
+from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, STATE_SCALE, output_matrix
 from controller.online.dhp import DHPConfig
 
 #: Scale of the per-step increments the RLS regresses on: ``[dV_fps, dgamma_rad, dq_radps,

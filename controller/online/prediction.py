@@ -16,13 +16,7 @@ import numpy as np
 from controller.assumed.integrate import RK4_NODES, RK4_WEIGHTS
 from controller.assumed.model import flight_factors, model_kernel, packed_params
 from controller.assumed.params import ModelParams
-from controller.assumed.vectors import (
-    N_AUGMENTED,
-    N_CONTROL,
-    N_OUTPUT,
-    N_STATE,
-    OUTPUT_STATE_INDEX,
-)
+from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX
 from controller.compiled import compiled
 
 
