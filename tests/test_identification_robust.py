@@ -6,9 +6,11 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from controller.assumed.model import flight_factors, rates_and_jacobian
+from controller.assumed.integrate import rk4_step
+from controller.assumed.model import derivatives, flight_factors, rates_and_jacobian
 from controller.assumed.vectors import IGAMMA, IQ, ITHROTTLE, IV
 from controller.laws.setpoint import model_equilibrium
+from controller.online.identification import ID_PARAMETERS, ParameterEstimator, applied_control
 from controller.online.model_supervisor import ModelSupervisor
 from controller.online.prediction import AssumedModelPrediction
 from fdm_bridge.flight.loop import fly
@@ -238,10 +240,6 @@ def _fly_throttle_ramp(p, engine_lag_s):
     first-order lags of ``engine_lag_s`` (0: at once), trimmed at 170 ft/s, 5,000 ft, the
     throttle ramped +0.3 over 1.5 s and held, the elevator at trim; the thrust estimates and the
     engine fractions (up, down) learnt."""
-    from controller.assumed.integrate import rk4_step
-    from controller.assumed.model import derivatives
-    from controller.online.identification import ID_PARAMETERS, ParameterEstimator, applied_control
-
     dt, h = 0.05, 5000.0
     (x, u0), _ = model_equilibrium(p, 170.0, 0.0, h)
     est = ParameterEstimator(p, dt)

@@ -134,7 +134,6 @@ class ParameterEstimator:
         self._H = np.empty((N_STATE, n))
         self._h_throttle = np.empty(N_STATE)
         self._engine_lag = EngineLag(dt_s, config.engine_lag_s)
-        self._engine_direction = 0  # the last step's: 0 the throttle has moved up, 1 down
         self.residual_sigma = 0.0
         self._change = 0.0  # the mean square normalised residual over change_time_s
         self.changes = 0
@@ -206,7 +205,7 @@ class ParameterEstimator:
         """One estimation step from the previous state to the state now, the applied control
         moving from ``u_prev`` to ``u_now`` over the step at the actuators' rate (module docstring)."""
         c = self.config
-        u_prev, u_now, lag_gap, throttle_lead = self._engine_response(u_prev, u_now)
+        u_prev, u_now, engine_index, lag_gap, throttle_lead = self._engine_response(u_prev, u_now)
         np.matmul(self._D, self.z, out=self._pv)
         self._pv += self._pv_nominal
         half_rho_S, eta_p_full = self._flight_factors(h_ft)
@@ -214,7 +213,7 @@ class ParameterEstimator:
                                   self._pv_nominal, self._D, half_rho_S, eta_p_full, self.dt_s, _DELTA,
                                   self._pred, self._pred_nominal, self._H, self._h_throttle)
         self._H[:, self._n_model:] = 0.0
-        self._H[:, self._n_model + self._engine_direction] = self._h_throttle * lag_gap * ENGINE_FRACTION_UNIT
+        self._H[:, engine_index] = self._h_throttle * lag_gap * ENGINE_FRACTION_UNIT
         x_now = np.asarray(x_now, float)
         e = (x_now[_ROWS] - self._pred[_ROWS]) / self._noise
         e_nominal = (x_now[_ROWS] - self._pred_nominal[_ROWS]) / self._noise
@@ -255,18 +254,18 @@ class ParameterEstimator:
         return np.linalg.inv(self._J)
 
     def _engine_response(self, u_prev, u_now):
-        """The controls of the step with the regression's throttle (module docstring), the lagged
-        throttle's mean over the step less the throttle (the engine fraction's regressor), and
-        the throttle's lead over its lagged value at the step's end (the change not yet followed);
-        the fraction used and estimated is the one of the direction the throttle has moved."""
+        """The controls of the step with the regression's throttle (module docstring); the index
+        in ``z`` of the engine fraction used, the one of the direction the throttle has moved;
+        the lagged throttle's mean over the step less the throttle (that fraction's regressor);
+        and the throttle's lead over its lagged value at the step's end (the change not yet followed)."""
         throttle = float(u_prev[ITHROTTLE])
         lagged_mean, lagged_end = self._engine_lag.step(throttle)
         gap = lagged_mean - throttle
-        self._engine_direction = int(gap > 0.0)  # the throttle has moved down: the lag is above it
+        index = self._n_model + int(gap > 0.0)  # up, or down: the lag is above the throttle
         u_prev, u_now = np.array(u_prev, dtype=np.float64), np.array(u_now, dtype=np.float64)
-        fraction = ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[self._n_model + self._engine_direction]
+        fraction = ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[index]
         u_prev[ITHROTTLE] = u_now[ITHROTTLE] = throttle + fraction * gap
-        return u_prev, u_now, gap, throttle - lagged_end
+        return u_prev, u_now, index, gap, throttle - lagged_end
 
     def _track_noise(self, e) -> None:
         """The residual's noise level: its variance about its recent mean (module docstring).
