@@ -18,10 +18,10 @@ from fdm_bridge.flight.scenario import parse_scenario
 from fdm_bridge.flight.setup import set_up_flight
 
 
-def _scenario(V_fps, h_ft, command, faults=(), duration_s=15.0, turbulence="none"):
+def _scenario(V_fps, h_ft, command, faults=(), duration_s=15.0, turbulence="none", seed=3):
     return parse_scenario(
         {"name": "id-robust", "duration_s": duration_s, "initial": {"V_fps": V_fps, "h_ft": h_ft},
-         "plant": {"turbulence": turbulence, "seed": 3},
+         "plant": {"turbulence": turbulence, "seed": seed},
          "command": [{"channel": c, "shape": "step", "t_s": t, "delta": d} for c, t, d in command],
          "fault": [{"kind": k, "t_s": t, "scale": s} for k, t, s in faults]},
         "<test>",
@@ -114,6 +114,31 @@ def test_supervisor_falls_back_when_the_learned_model_is_made_wrong(design):
     assert log.loc[late, "id_weight"].max() < 0.05, log["id_weight"].describe()
     assert unsupervised["id_weight"].min() == 1.0
     assert log["cost"].iloc[-1] < 0.5 * unsupervised["cost"].iloc[-1]
+
+
+@pytest.mark.parametrize("seed", [3, 11])
+def test_a_gust_is_read_from_the_measured_angle_of_attack_not_learnt_as_a_failure(design, seed):
+    # moderate turbulence, no failure: the vertical gusts move the aerodynamic angle of
+    # attack away from theta - gamma. With the measured angle of attack (the loop's air data)
+    # the learned elevator effectiveness and Cm_alpha stay at most half as far from nominal
+    # as when the law is told theta - gamma instead (the gust then reads as a change of the
+    # pitching moment), and the three pitching-moment parameters together near nominal
+    # (Cm_q alone is not helped: the gust's rate acts through the alpha-dot term, unmeasured)
+    s = _scenario(200.0, 3000.0, [("gamma_deg", 2.0, 1.0)], duration_s=20.0, turbulence="moderate", seed=seed)
+    names = ["id_elevator_effectiveness", "id_cm_alpha_scale", "id_cm_q_scale"]
+
+    def deviation(air_data):
+        setup = set_up_flight(s, "adaptive-id", "model", design)
+        law, plant = setup.law, setup.plant
+        if not air_data:
+            told = law.observe_sensors
+            law.observe_sensors = lambda elevator_rad, alpha_rad: told(elevator_rad, plant.theta_rad - plant.gamma_rad)
+        return np.sqrt(((fly(setup).log[names] - 1.0) ** 2).mean())
+
+    measured, told = deviation(True), deviation(False)
+    assert np.all(measured[names[:2]] <= 0.5 * told[names[:2]]), (measured, told)
+    assert np.sqrt((measured**2).mean()) < 0.5 * np.sqrt((told**2).mean()), (measured, told)
+    assert np.sqrt((measured**2).mean()) < 0.1, measured
 
 
 @pytest.mark.jsbsim

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from controller.assumed.vectors import IGAMMA, ITHETA
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule
 from controller.laws.pi import PILaw, control_limits, pinn_law
@@ -77,8 +78,9 @@ class AdaptiveIdLaw(AdaptiveLaw):
     learned trim shift reaches the command state generator) and DHP's predictions and
     transition matrices. The networks adapt as in ``adaptive``.
 
-    The loop reports the plant's elevator deflection before each step (:meth:`observe_applied`);
-    without it the commanded elevator is taken as applied.
+    The loop reports the plant's elevator deflection and angle of attack before each step
+    (:meth:`observe_sensors`); without them the commanded elevator is taken as applied and
+    the air as still.
     """
 
     def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig(),
@@ -95,8 +97,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
     def _start(self) -> None:
         self.estimator = ParameterEstimator(self._nominal, self.dt_s, self._identification)
         self.supervisor = ModelSupervisor(self.dt_s, self._supervision)
-        self._previous = None  # (x, h, u commanded, elevator measured) at the previous step
-        self._elevator_rad = None
+        self._previous = None  # (x, h, u commanded, elevator measured, gust angle) at the previous step
+        self._elevator_rad = self._alpha_rad = None
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
         self._u_reference = None
         self._model_z = np.zeros_like(self.estimator.model_z)
@@ -107,9 +109,11 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._start()
         self._use()
 
-    def observe_applied(self, elevator_rad: float) -> None:
-        """The elevator deflection the plant has now, before this step's :meth:`step` (the loop calls it)."""
+    def observe_sensors(self, elevator_rad: float, alpha_rad: float) -> None:
+        """What the plant measures now beyond the state, before this step's :meth:`step` (the
+        loop calls it): the elevator's deflection and the (aerodynamic) angle of attack."""
         self._elevator_rad = float(elevator_rad)
+        self._alpha_rad = float(alpha_rad)
 
     def _use(self) -> None:
         """Rebuild the set point and the prediction from the model in use."""
@@ -121,10 +125,12 @@ class AdaptiveIdLaw(AdaptiveLaw):
 
     def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
         x = np.asarray(x, float)
+        gust_alpha_rad = 0.0 if self._alpha_rad is None else self._alpha_rad - (x[ITHETA] - x[IGAMMA])
         if self._previous is not None:
-            x_prev, h_prev, u_prev, elevator_prev = self._previous
+            x_prev, h_prev, u_prev, elevator_prev, gust_prev = self._previous
             self.estimator.update(x_prev, applied_control(u_prev, elevator_prev),
-                                  applied_control(u_prev, self._elevator_rad), h_prev, x)
+                                  applied_control(u_prev, self._elevator_rad), h_prev, x,
+                                  0.5 * (gust_prev + gust_alpha_rad))
             if self.supervisor.step(self.estimator.innovation, self.estimator.innovation_nominal, *self._changes,
                                     self.estimator.noise_level, self.estimator.locked):
                 self.estimator.restart()
@@ -135,7 +141,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
-        self._previous = (x, h_ft, u, self._elevator_rad)
+        self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad)
         self._u_reference = u_reference
         return u
 

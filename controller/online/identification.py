@@ -33,6 +33,13 @@ units of ``offset_unit``) so that one prior covers them all. What keeps it from 
   variance instead of running to a bound, and the covariance can never exceed the prior's;
   each update moves the estimate only along the directions the data excite (the
   information-weighted Gauss-Newton step);
+* gusts seen, not guessed: the model's angle of attack is ``theta - gamma``, the plant's
+  aerodynamic one ``theta - gamma_air``; a vertical gust's share of it (the measured angle of
+  attack less ``theta - gamma``, averaged over the step's two ends: ``gust_alpha_rad``) is
+  added to the predictions' pitch attitude, so that the lift and pitching moment a gust
+  causes are predicted by both models rather than left in the residual, where, correlated
+  over seconds, they read as a change of ``Cm_alpha`` or the elevator's effectiveness
+  (the longitudinal gust is in the measured airspeed already); in still air it is 0;
 * turbulence as measurement noise: the residual's noise level is estimated online as its
   variance about its recent mean (gusts scatter it, a failure shifts its mean), robustly
   (each sample clipped to 9 times the current level, after a first window of plain
@@ -68,7 +75,7 @@ import numpy as np
 
 from controller.assumed.model import flight_factors, packed_params
 from controller.assumed.params import ModelParams
-from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHROTTLE, IV, N_STATE
+from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_STATE
 from controller.online.engine_response import (
     ENGINE_DIRECTIONS,
     ENGINE_FRACTION_PRIOR,
@@ -201,15 +208,19 @@ class ParameterEstimator:
             self._factors = (h_ft, flight_factors(h_ft, self.nominal))
         return self._factors[1]
 
-    def update(self, x_prev, u_prev, u_now, h_ft: float, x_now) -> None:
+    def update(self, x_prev, u_prev, u_now, h_ft: float, x_now, gust_alpha_rad: float = 0.0) -> None:
         """One estimation step from the previous state to the state now, the applied control
-        moving from ``u_prev`` to ``u_now`` over the step at the actuators' rate (module docstring)."""
+        moving from ``u_prev`` to ``u_now`` over the step at the actuators' rate, the vertical
+        gust's angle ``gust_alpha_rad`` over the step (module docstring)."""
         c = self.config
         u_prev, u_now, engine_index, lag_gap, throttle_lead = self._engine_response(u_prev, u_now)
         np.matmul(self._D, self.z, out=self._pv)
         self._pv += self._pv_nominal
         half_rho_S, eta_p_full = self._flight_factors(h_ft)
-        predict_and_sensitivities(np.ascontiguousarray(x_prev, dtype=np.float64), u_prev, u_now, self._rate, self._pv,
+        x_prev = np.array(x_prev, dtype=np.float64)
+        if gust_alpha_rad != 0.0:
+            x_prev[ITHETA] += gust_alpha_rad  # the model's alpha is theta - gamma: the aerodynamic one
+        predict_and_sensitivities(x_prev, u_prev, u_now, self._rate, self._pv,
                                   self._pv_nominal, self._D, half_rho_S, eta_p_full, self.dt_s, _DELTA,
                                   self._pred, self._pred_nominal, self._H, self._h_throttle)
         self._H[:, self._n_model:] = 0.0

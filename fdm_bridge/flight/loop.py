@@ -3,8 +3,8 @@
 Step ``k`` starts at ``t_k = k dt``. In order: the faults due by ``t_k`` are applied (so a
 fault at 5 s acts from 5 s; a time between control steps acts from the next step), the state
 is measured, the command generator gives ``yc(t_k)``, a law that asks for it is told the
-elevator deflection the plant applied (``observe_applied``), the law gives ``u``, the incremental
-cost is accumulated, the row ``t_k`` is logged, the stop rules of ``fdm_bridge.flight.limits`` are
+elevator deflection the plant applied and the angle of attack it measures
+(``observe_sensors``), the law gives ``u``, the incremental cost is accumulated, the row ``t_k`` is logged, the stop rules of ``fdm_bridge.flight.limits`` are
 checked, and the plant is advanced over ``[t_k, t_k + dt]`` holding ``u``. The last row is at
 the scenario's end time (its control is what the law would apply next). The plant is trimmed
 on the unfailed aircraft (``fdm_bridge.flight.setup``); faults at ``t_s = 0`` act from the
@@ -65,9 +65,9 @@ def _step(s: FlightSetup, k: int, t: float) -> str | None:
     if not m.finite:
         return f"non-finite state at t = {t:.2f} s"
     yc = s.reference(t)
-    observe = getattr(s.law, "observe_applied", None)
-    if observe is not None:  # a law that learns from the deflection the plant applied (adaptive-id)
-        observe(s.plant.elevator_rad)
+    observe = getattr(s.law, "observe_sensors", None)
+    if observe is not None:  # a law that learns from the deflection applied and the air data (adaptive-id)
+        observe(s.plant.elevator_rad, m.alpha_rad)
     u = np.asarray(s.law.step(t, m.x, m.h_ft, yc), dtype=float)
     if not all(map(math.isfinite, u.tolist())):
         return f"law '{s.law.name}' gave a non-finite control at t = {t:.2f} s"
