@@ -74,9 +74,13 @@ def test_a_saturated_throttle_no_longer_freezes_the_estimate(design):
 
 def test_supervisor_weighs_by_recent_prediction_errors():
     s = ModelSupervisor(0.05)
+    assert s.weight == 0.0  # no evidence yet: the nominal model
     for _ in range(10):
-        s.step(3.0, 1.0)
-    assert s.weight == 1.0 and s.decision == 0  # under one window: no judgement yet
+        s.step(0.2, 1.0)
+    assert s.weight == 0.0 and s.decision == 0  # under one window: no judgement yet
+    for _ in range(30):
+        s.step(0.2, 1.0)
+    assert s.weight == 1.0 and s.decision == 1 and s.restarts == 0
     restarted = [s.step(3.0, 1.0) for _ in range(40)]
     assert s.weight == 0.0 and any(restarted) and s.decision == -1
     for _ in range(60):
@@ -105,6 +109,7 @@ def test_supervisor_falls_back_when_the_learned_model_is_made_wrong(design):
             estimator.z[1] = -0.6
 
         estimator.update = wrong
+        setup.law.supervisor.weight = 1.0  # in use from the start
         if not supervised:
             setup.law.supervisor.step = lambda *errors: False  # the weight stays 1
         return fly(setup).log
@@ -217,6 +222,7 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
         law = setup.law
         estimator = law.estimator
         law.supervisor.config = replace(law.supervisor.config, reject_locked=False)  # the activity test alone
+        law.supervisor.weight = 1.0  # in use from the start
         if not guarded:
             law.supervisor.config = replace(law.supervisor.config, activity_ratio=1e12)
 

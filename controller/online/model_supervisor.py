@@ -6,9 +6,12 @@ before the step's update, so both are honest predictions) are averaged over a re
 (exponentially, time constant ``window_s``). The weight ``w`` given to the learned model
 (the model used is nominal + ``w`` times the learned change) rises towards 1 while the
 learned model's recent error is below ``better`` times the nominal's, falls towards 0 while
-it is above ``worse`` times it, and holds in between; each at the rate ``1 / ramp_s``. When
-the weight reaches 0 the estimator is restarted from the nominal model (the way back from a
-wrong lock), at most once per window.
+it is above ``worse`` times it, and holds in between; each at the rate ``1 / ramp_s``. It
+starts at ``initial_weight``, 0: before the errors show the learned model predicting better
+there is no evidence for it (a learned model taken at once, from a second of gusts or of a
+plant's transient, made the law's first second cost 30 times the PINN's on the stock c182).
+While the weight is at 0 and the learned model still judged worse, the estimator is restarted
+from the nominal model (the way back from a wrong lock), at most once per window.
 
 A second test is on what the law does with the model, not only what the model predicts: a
 model whose control effectiveness is wrong (a thrust traded against drag and a speed offset
@@ -60,6 +63,7 @@ class SupervisorConfig:
     activity_hold_max_s: float = 60.0
     evidence_noise: float = 20.0
     reject_locked: bool = True
+    initial_weight: float = 0.0
 
 
 class ModelSupervisor:
@@ -87,7 +91,7 @@ class ModelSupervisor:
     def __init__(self, dt_s: float, config: SupervisorConfig = SupervisorConfig()):
         self.dt_s = dt_s
         self.config = config
-        self.weight = 1.0
+        self.weight = config.initial_weight
         self.error_learned = self.error_nominal = 0.0
         self._evidence = np.zeros(2)  # the errors averaged over the evidence window: learned, nominal
         self.activity, self.activity_reference = np.zeros(2), np.zeros(2)
@@ -145,7 +149,7 @@ class ModelSupervisor:
         elif self._hold > 0:
             self.decision = min(self.decision, 0)
         self.weight = min(1.0, max(0.0, self.weight + self.decision * rate))
-        if self.weight == 0.0 and self._since_restart * self.dt_s >= c.window_s:
+        if self.weight == 0.0 and self.decision < 0 and self._since_restart * self.dt_s >= c.window_s:
             self._since_restart = 0
             self.restarts += 1
             self.error_learned = self.error_nominal
