@@ -192,6 +192,25 @@ def test_a_folder_flown_by_other_code_is_refused(small, one_worker, monkeypatch)
         run_campaign(load_campaign(small), one_worker.parent, workers=1, progress=False)
 
 
+def test_the_code_digest_counts_code_not_documentation(tmp_path):
+    import fdm_bridge.campaigns.campaign_plan as campaign_plan
+
+    package = tmp_path / "pkg"
+    package.mkdir()
+    source = package / "law.py"
+    source.write_text('"""A law."""\n\ndef gain(x):\n    """Twice x."""\n    return 2.0 * x  # doubled\n')
+    (package / "plane.toml").write_text("mass = 1.0\n")
+    before = campaign_plan.tree_digest([package])
+    source.write_text('"""A law, documented again."""\n\n\ndef gain(x):\n    """x, doubled."""\n    # twice\n'
+                      '    return 2.0 * x\n')
+    assert campaign_plan.tree_digest([package]) == before
+    source.write_text('"""A law."""\n\ndef gain(x):\n    """Twice x."""\n    return 3.0 * x\n')
+    assert campaign_plan.tree_digest([package]) != before
+    source.write_text('"""A law."""\n\ndef gain(x):\n    """Twice x."""\n    return 2.0 * x\n')
+    (package / "plane.toml").write_text("mass = 1.0  # kg\n")  # data files count whole
+    assert campaign_plan.tree_digest([package]) != before
+
+
 BAD = [
     ("unknown key", lambda t: t.replace("runs = 4", "runs = 4\nrepeats = 2"), "repeats", "allowed keys here"),
     ("unknown vary key", lambda t: t.replace("low = 0.3", "lo = 0.3"), "vary[0].lo", "allowed keys here"),

@@ -5,6 +5,7 @@ finished tasks' files (``RUN_FOLDER``) that resuming skips.
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import json
@@ -34,20 +35,39 @@ class Task:
 @functools.lru_cache(maxsize=1)
 def code_digest() -> str:
     """SHA-256 of the code and aircraft data the runs depend on (the ``controller``,
-    ``fdm_bridge`` and ``aircraft`` packages' sources, XML and TOML files), so that a
-    folder's results are only ever resumed by the code that flew them."""
+    ``fdm_bridge`` and ``aircraft`` packages: :func:`tree_digest`), so that a folder's results
+    are only ever resumed by the code that flew them."""
     import aircraft
     import controller
     import fdm_bridge
 
+    return tree_digest([next(Path(p).resolve() for p in package.__path__ if Path(p).is_dir())  # namespace-safe
+                        for package in (aircraft, controller, fdm_bridge)])
+
+
+def tree_digest(roots: list[Path]) -> str:
+    """SHA-256 of the XML, TOML and Python files under each of ``roots``: each file's path
+    below its root's parent and its content, a Python file's as its syntax tree without
+    docstrings (:func:`python_meaning`), so that documentation and comments do not count."""
     digest = hashlib.sha256()
-    for package in (aircraft, controller, fdm_bridge):
-        root = next(Path(p).resolve() for p in package.__path__ if Path(p).is_dir())  # namespace-safe
+    for root in roots:
         for path in sorted(root.rglob("*")):
             if path.suffix in {".py", ".xml", ".toml"} and "__pycache__" not in path.parts:
                 digest.update(path.relative_to(root.parent).as_posix().encode())
-                digest.update(path.read_bytes())
+                digest.update(python_meaning(path) if path.suffix == ".py" else path.read_bytes())
     return digest.hexdigest()
+
+
+def python_meaning(path: Path) -> bytes:
+    """The syntax tree of a Python file without the docstrings of its module, classes and
+    functions (comments are not in the tree), dumped without line numbers."""
+    tree = ast.parse(path.read_bytes(), filename=str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(first.value.value, str):
+                node.body = node.body[1:] or [ast.Pass()]
+    return ast.dump(tree).encode()
 
 
 def plan(campaign: Campaign) -> dict:
