@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.assumed.vectors import IGAMMA, ITHETA
+from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule
 from controller.laws.pi import PILaw, control_limits, pinn_law
@@ -22,6 +22,7 @@ from controller.online.identification import (
 )
 from controller.online.model_supervisor import ModelSupervisor, SupervisorConfig
 from controller.online.prediction import AssumedModelPrediction
+from controller.online.stuck_surface import StuckSurface
 
 
 class AdaptiveLaw(PILaw):
@@ -78,6 +79,9 @@ class AdaptiveIdLaw(AdaptiveLaw):
     learned trim shift reaches the command state generator) and DHP's predictions and
     transition matrices. The networks adapt as in ``adaptive``.
 
+    A stuck elevator (the measured deflection still while the law wants another one:
+    ``controller.online.stuck_surface``) has its command held at the surface's deflection.
+
     The loop reports the plant's elevator deflection and angle of attack before each step
     (:meth:`observe_sensors`); without them the commanded elevator is taken as applied and
     the air as still.
@@ -102,6 +106,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
         self._u_reference = None
         self._model_z = np.zeros_like(self.estimator.model_z)
+        self._stuck = StuckSurface(self.dt_s, (self.u_min[IELEVATOR], self.u_max[IELEVATOR]))
+        self._elevator_wanted = None  # the law's elevator before it is held at a stuck surface
 
     def reset(self) -> None:
         super().reset()
@@ -137,12 +143,24 @@ class AdaptiveIdLaw(AdaptiveLaw):
             in_use = self.supervisor.weight * self.estimator.model_z
             if np.max(np.abs(in_use - self._model_z)) > MODEL_UPDATE_THRESHOLD:
                 self._use()
+            if elevator_prev is not None and self._elevator_rad is not None:
+                self._stuck.update(self._elevator_wanted, elevator_prev, self._elevator_rad)
         u = super().step(t_s, x, h_ft, yc)
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
         self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad)
         self._u_reference = u_reference
+        return u
+
+    def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
+        """The adaptive critic's control; while the elevator is stuck
+        (``controller.online.stuck_surface``) its command is held where the surface is: a
+        command the surface does not follow moves nothing and only winds away."""
+        u = super()._control(x, h_ft, yc, xc, uc, a)
+        self._elevator_wanted = float(u[IELEVATOR])
+        if self._stuck.stuck:
+            u[IELEVATOR] = self._elevator_rad
         return u
 
     def diagnostics(self) -> dict[str, float]:
@@ -154,7 +172,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
         out.update(id_residual_sigma=e.residual_sigma, id_update_used=float(e.used), id_noise_level=e.noise_level,
                    id_weight=s.weight, id_error_learned=s.error_learned, id_error_nominal=s.error_nominal,
                    id_decision=float(s.decision), id_restarts=float(s.restarts),
-                   id_changes=float(e.changes), id_too_active=float(s.too_active))
+                   id_changes=float(e.changes), id_too_active=float(s.too_active),
+                   id_elevator_stuck=float(self._stuck.stuck))
         return out
 
 
