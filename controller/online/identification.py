@@ -34,12 +34,12 @@ units of ``offset_unit``) so that one prior covers them all. What keeps it from 
   each update moves the estimate only along the directions the data excite (the
   information-weighted Gauss-Newton step);
 * gusts seen, not guessed: the model's angle of attack is ``theta - gamma``, the plant's
-  aerodynamic one ``theta - gamma_air``; a vertical gust's share of it (the measured angle of
-  attack less ``theta - gamma``, averaged over the step's two ends: ``gust_alpha_rad``) is
-  added to the predictions' pitch attitude, so that the lift and pitching moment a gust
-  causes are predicted by both models rather than left in the residual, where, correlated
-  over seconds, they read as a change of ``Cm_alpha`` or the elevator's effectiveness
-  (the longitudinal gust is in the measured airspeed already); in still air it is 0;
+  aerodynamic one ``theta - gamma_air``; a vertical gust's share (the measured angle of attack
+  less ``theta - gamma``, averaged over the step's ends: ``gust_alpha_rad``) is added to the
+  predictions' pitch attitude, so both models predict the lift and moment a gust causes
+  instead of leaving them in the residual, where, correlated over seconds, they read as a
+  change of ``Cm_alpha`` or the elevator's effectiveness (the longitudinal gust is in the
+  measured airspeed already); in still air it is 0;
 * turbulence as measurement noise: the residual's noise level is estimated online as its
   variance about its recent mean (gusts scatter it, a failure shifts its mean), robustly
   (each sample clipped to 9 times the current level, after a first window of plain
@@ -218,8 +218,7 @@ class ParameterEstimator:
         self._pv += self._pv_nominal
         half_rho_S, eta_p_full = self._flight_factors(h_ft)
         x_prev = np.array(x_prev, dtype=np.float64)
-        if gust_alpha_rad != 0.0:
-            x_prev[ITHETA] += gust_alpha_rad  # the model's alpha is theta - gamma: the aerodynamic one
+        x_prev[ITHETA] += gust_alpha_rad  # the model's alpha is theta - gamma: now the aerodynamic one
         predict_and_sensitivities(x_prev, u_prev, u_now, self._rate, self._pv,
                                   self._pv_nominal, self._D, half_rho_S, eta_p_full, self.dt_s, _DELTA,
                                   self._pred, self._pred_nominal, self._H, self._h_throttle)
