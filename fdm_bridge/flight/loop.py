@@ -4,9 +4,10 @@ Step ``k`` starts at ``t_k = k dt``. In order: the faults due by ``t_k`` are app
 fault at 5 s acts from 5 s; a time between control steps acts from the next step), the state
 is measured, the command generator gives ``yc(t_k)``, a law that asks for it is told the
 elevator deflection the plant applied and the angle of attack it measures
-(``observe_sensors``), the law gives ``u``, the incremental cost is accumulated, the row ``t_k`` is logged, the stop rules of ``fdm_bridge.flight.limits`` are
-checked, and the plant is advanced over ``[t_k, t_k + dt]`` holding ``u``. The last row is at
-the scenario's end time (its control is what the law would apply next). The plant is trimmed
+(``observe_sensors``), the law gives ``u``, the incremental cost is accumulated, the row
+``t_k`` is logged, the stop rules of ``fdm_bridge.flight.limits`` are checked, and the plant is
+advanced over ``[t_k, t_k + dt]`` holding ``u``. The last row is at the scenario's end time
+(its control is what the law would apply next). The plant is trimmed
 on the unfailed aircraft (``fdm_bridge.flight.setup``); faults at ``t_s = 0`` act from the
 first step, as the thesis's failures at t = 0 do (ch. 6.1).
 
