@@ -9,7 +9,7 @@ learned model's recent error is below ``better`` times the nominal's, falls towa
 it is above ``worse`` times it, and holds in between; each at the rate ``1 / ramp_s``. It
 starts at ``initial_weight``, 0: before the errors show the learned model predicting better
 there is no evidence for it (a learned model taken at once, from a second of gusts or of a
-plant's transient, made the law's first second cost 30 times the PINN's on the stock c182).
+plant's transient, made the law's first 1.5 s cost 34 times the PINN's on the stock c182).
 While the weight is at 0 and the learned model still judged worse, the estimator is restarted
 from the nominal model (the way back from a wrong lock), at most once per window.
 
