@@ -6,9 +6,10 @@ For each aircraft (default the Bonanza and the stock c182, c172p, pa28) and spee
 trimmed in level flight at ``--h-ft``, the throttle stepped by ``--step`` (both signs) at the
 first frame and held for 3 s with the elevator at trim; printed is the time after which the
 thrust (``propulsion/engine/thrust-lbs``) has made 63 % and 90 % of its change over the 3 s.
-This is the source of the identification's ``engine_lag_s``
-(``controller.online.identification``): the assumed model has no engine dynamics, so its
-regression passes the throttle through a first-order lag of that time constant.
+This is the source of the identification's engine response
+(``controller.online.engine_response``: two first-order lags of ``engine_lag_s`` in series,
+and the fractions of the way to them that each direction's throttle is regressed at): the
+assumed model has no engine dynamics.
 """
 
 from __future__ import annotations

@@ -116,10 +116,10 @@ class ParameterEstimator:
         self.config = config
         self._theta_nominal = np.array([getattr(nominal.failures, name) for name in ID_PARAMETERS], dtype=float)
         self._unit = np.asarray(config.offset_unit, float)
-        # the model's parameters move the packed vector; the engine fractions (last) do not
-        model_D = parameter_directions(nominal, config.offset_unit)
-        self._n_model = model_D.shape[1]
-        self._D = np.hstack([model_D, np.zeros((model_D.shape[0], len(ENGINE_DIRECTIONS)))])
+        # the model's parameters move the packed vector along D's columns; the engine fractions (last) do not
+        self._D_model = parameter_directions(nominal, config.offset_unit)
+        self._n_model = self._D_model.shape[1]
+        self._D = np.hstack([self._D_model, np.zeros((self._D_model.shape[0], len(ENGINE_DIRECTIONS)))])
         self._pv_nominal = np.array(packed_params(nominal))
         self._pv = self._pv_nominal.copy()
         self._rate = np.full(2, np.inf)  # the actuators' rates: the throttle's is held, the elevator's
@@ -198,7 +198,7 @@ class ParameterEstimator:
 
     def _forget(self, n: int) -> None:
         """The first ``n`` parameters' information back to the prior's; the others' own
-        information kept (not their correlation with the first, gone with those's memory)."""
+        information kept (not their correlation with the first, gone with the first's memory)."""
         kept = np.diag(self._J)[n:].copy()
         self._J = self._J0.copy()
         self._J[range(n, self.z.size), range(n, self.z.size)] = kept
@@ -220,7 +220,7 @@ class ParameterEstimator:
         x_prev = np.array(x_prev, dtype=np.float64)
         x_prev[ITHETA] += gust_alpha_rad  # the model's alpha is theta - gamma: now the aerodynamic one
         predict_and_sensitivities(x_prev, u_prev, u_now, self._rate, self._pv,
-                                  self._pv_nominal, self._D, half_rho_S, eta_p_full, self.dt_s, _DELTA,
+                                  self._pv_nominal, self._D_model, half_rho_S, eta_p_full, self.dt_s, _DELTA,
                                   self._pred, self._pred_nominal, self._H, self._h_throttle)
         self._H[:, self._n_model:] = 0.0
         self._H[:, engine_index] = self._h_throttle * lag_gap * ENGINE_FRACTION_UNIT

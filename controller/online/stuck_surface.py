@@ -2,10 +2,11 @@
 
 The plant measures the elevator's deflection (``observe_sensors``). A healthy, rate-limited
 actuator moves whenever its command differs from its position; one that holds still while
-the command stays away from it, inside its travel (not on a stop), is stuck. The test:
-over ``confirm_s`` in a row the measured deflection changed by at most ``still_rad`` a step
-while the law's wanted deflection differed from it by at least ``gap_rad``, the deflection at
-least ``gap_rad`` inside both stops; it ends at the first step the surface moves again.
+the command stays away from it, inside its travel (not on a stop), is stuck. The test: the
+measured deflection has changed by at most ``still_rad`` a step, and over ``confirm_s`` of
+those steps the law's wanted deflection differed from it by at least ``gap_rad``, the
+deflection at least ``gap_rad`` inside both stops (steps where the law wants the surface where
+it is neither count nor reset the count); it ends at the first step the surface moves again.
 """
 
 from __future__ import annotations
