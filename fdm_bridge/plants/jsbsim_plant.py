@@ -44,6 +44,7 @@ from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft
 from fdm_bridge.plants.jsbsim_trim import trim_aircraft
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
 from fdm_bridge.plants.plant_config import ElevatorTravel
+from fdm_bridge.plants.trim_store import plant_fingerprint
 from fdm_bridge.plants.turbulence import LEVELS, turbulence_setting
 
 TURB_TYPE_MILSPEC = 3  # FGWinds::ttMilspec
@@ -152,6 +153,12 @@ class JSBSimPlant:
             self._pacer = RealTimePacer()
         self._trimmed = True
         return info
+
+    def trim_fingerprint(self) -> str:
+        """What this plant's trims depend on but the condition (``fdm_bridge.plants.trim_store``)."""
+        paths = self._aircraft.paths
+        return plant_fingerprint(self._config.path.parent, paths.root_dir / paths.model, self._faults,
+                                 self._alpha_stall_rad())
 
     def reinitialize(self) -> None:
         """Re-initialise JSBSim from its ``ic/`` properties (one frame at dt = 0, which sets the

@@ -8,7 +8,8 @@ a command or a held command's altitude band changes; a command moving every step
 from a trim map of that instance, ``PlantTrimMap``). So a law is charged for its distance from what
 the real aircraft needs, not from what the assumed model believes; where JSBSim has no trim
 at the command (beyond the power available, a jammed elevator), the assumed model's
-equilibrium stands in.
+equilibrium stands in. JSBSim's trims are kept on disk for other processes and runs
+(``fdm_bridge.plants.trim_store``).
 """
 
 from __future__ import annotations
@@ -17,7 +18,8 @@ import numpy as np
 
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, IY_GAMMA, IY_V, N_CONTROL, N_STATE
 from controller.laws.trim_map import TrimGrid, shared_grid, split_equilibrium
-from fdm_bridge.errors import PlantError
+from fdm_bridge.errors import PlantError, PlantTrimError
+from fdm_bridge.plants.trim_store import TrimStore, default_store
 
 H_QUANTUM_FT = 20.0  # altitude band of the cached trims (density changes 0.06 % per 20 ft)
 
@@ -100,13 +102,32 @@ class PlantTrimMap(PlantEquilibrium):
         return super().__call__(yc, h_ft)  # held, or on the boundary: the exact trim
 
 
-def plant_equilibrium(plant, V_fps: float, gamma_rad: float, h_ft: float):
-    """``(x0, u0)`` of ``plant``'s trim at (V, gamma, h), or None where it has none (``PlantError``)."""
+def plant_equilibrium(plant, V_fps: float, gamma_rad: float, h_ft: float, store: TrimStore | None = None):
+    """``(x0, u0)`` of ``plant``'s trim at (V, gamma, h), or None where it has none (``PlantError``).
+
+    A plant with a ``trim_fingerprint`` (JSBSim) reads the trim from ``store`` (default: the
+    process's, ``fdm_bridge.plants.trim_store``) where another process or run has computed it,
+    and keeps what it computes there; the stored trim is the computed one to the bit. A trim
+    that fails for another reason than the flight condition (JSBSim could not load the
+    aircraft) is not kept.
+    """
+    fingerprint = plant.trim_fingerprint() if hasattr(plant, "trim_fingerprint") else None
+    if fingerprint is not None:
+        store = default_store() if store is None else store
+        found, value = store.get(fingerprint, V_fps, gamma_rad, h_ft)
+        if found:
+            return value
     try:
         info = plant.trim(V_fps, h_ft, gamma_rad)
+    except PlantTrimError:
+        value = None
     except PlantError:
         return None
-    x, u = np.zeros(N_STATE), np.zeros(N_CONTROL)
-    x[IV], x[IGAMMA], x[IQ], x[ITHETA] = info.V_fps, info.gamma_rad, 0.0, info.theta_rad
-    u[ITHROTTLE], u[IELEVATOR] = info.throttle_norm, info.elevator_rad
-    return x, u
+    else:
+        x, u = np.zeros(N_STATE), np.zeros(N_CONTROL)
+        x[IV], x[IGAMMA], x[IQ], x[ITHETA] = info.V_fps, info.gamma_rad, 0.0, info.theta_rad
+        u[ITHROTTLE], u[IELEVATOR] = info.throttle_norm, info.elevator_rad
+        value = (x, u)
+    if fingerprint is not None:
+        store.put(fingerprint, V_fps, gamma_rad, h_ft, value)
+    return value
