@@ -2,7 +2,9 @@
 
 Unknowns ``[alpha, throttle, elevator]`` with ``q = 0`` and ``theta = gamma + alpha``;
 equations ``dV/dt = dgamma/dt = dq/dt = 0``. Solved by scipy's hybrid Powell method and
-polished by Newton steps until the residual is at rounding level.
+polished by Newton steps until the residual is at rounding level. With the elevator held
+(stuck) the same equations are solved for ``[V, alpha, throttle]`` instead
+(:func:`solve_fixed_elevator_trim`).
 """
 
 from __future__ import annotations
@@ -153,3 +155,48 @@ def trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float = 0.0) -> O
         raise TrimError(f"{where}: needs alpha {np.degrees(alpha):.1f} deg, past the stall")
     x0, u0 = _unpack(z, V_fps, gamma_rad)
     return OperatingPoint(V_fps, h_ft, gamma_rad, x0, u0, res, nfev)
+
+
+def solve_fixed_elevator_trim(gamma_rad: float, h_ft: float, p: ModelParams, elevator_rad: float, guess):
+    """The equilibrium at flight-path angle ``gamma_rad`` with the elevator held at ``elevator_rad``.
+
+    Eq 14 with the elevator given and the speed unknown: ``[V, alpha, throttle]`` with
+    ``q = 0`` and ``theta = gamma + alpha`` such that ``dV/dt = dgamma/dt = dq/dt = 0``. A held
+    elevator balances the pitching moment at one angle of attack, and so sets the speed; the
+    throttle then sets the flight path. Controls unlimited (the throttle may exceed 1).
+
+    Parameters
+    ----------
+    gamma_rad, h_ft : float
+        Flight-path angle (rad) and altitude (ft).
+    p : ModelParams
+        Aircraft parameters (failures included).
+    elevator_rad : float
+        The held deflection.
+    guess : array_like
+        ``[V_fps, alpha_rad, throttle_norm]`` to start from (e.g. the flown state).
+
+    Returns
+    -------
+    tuple of ndarray or None
+        ``(x0, u0)``, or None where there is no solution (residual above ``RESIDUAL_TOL``), or
+        it needs V <= 0 or an angle of attack past the linear lift range (``alpha_stall -
+        stall_rounding``: no held-elevator equilibrium is flown into the stall).
+    """
+
+    def residual(z):
+        x, u = _unpack_fixed(z, gamma_rad, elevator_rad)
+        return derivatives(x, u, p, h_ft)[list(_TRIMMED_ROWS)]
+
+    sol = root(residual, np.asarray(guess, float), method="hybr", options={"xtol": 1e-13})
+    r = residual(sol.x)
+    V, alpha, _ = sol.x
+    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > RESIDUAL_TOL or V <= 0.0 \
+            or alpha > p.alpha_stall_rad - p.stall_rounding_rad:
+        return None
+    return _unpack_fixed(sol.x, gamma_rad, elevator_rad)
+
+
+def _unpack_fixed(z, gamma_rad, elevator_rad):
+    V, alpha, throttle = z
+    return _unpack((alpha, throttle, elevator_rad), V, gamma_rad)

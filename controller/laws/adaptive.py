@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA
+from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IY_GAMMA
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule
 from controller.laws.pi import PILaw, control_limits, pinn_law
 from controller.laws.setpoint import TrimSetPoint
+from controller.laws.stuck_elevator import ThrottleOnlyLoop
 from controller.networks.pinn import initialise_networks
 from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
 from controller.online.engine_response import ENGINE_DIRECTIONS
@@ -80,7 +81,10 @@ class AdaptiveIdLaw(AdaptiveLaw):
     transition matrices. The networks adapt as in ``adaptive``.
 
     A stuck elevator (the measured deflection still while the law wants another one:
-    ``controller.online.stuck_surface``) has its command held at the surface's deflection.
+    ``controller.online.stuck_surface``) has its command held at the surface's deflection,
+    and the throttle flies the flight path alone (``controller.laws.stuck_elevator``, designed
+    on the model in use at the detection) wherever the held elevator has an equilibrium at
+    the command; elsewhere the adaptive critic keeps the throttle.
 
     The loop reports the plant's elevator deflection and angle of attack before each step
     (:meth:`observe_sensors`); without them the commanded elevator is taken as applied and
@@ -94,6 +98,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self.name = "adaptive-id"
         self._identification, self._supervision = identification, supervision
         self._nominal = design.params
+        self._design = design
         self._reference = pinn_law(design, dt_s)  # flown in the shadow: the supervisor's activity test
         self._travel = self.u_max - self.u_min
         self._start()
@@ -108,6 +113,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._model_z = np.zeros_like(self.estimator.model_z)
         self._stuck = StuckSurface(self.dt_s, (self.u_min[IELEVATOR], self.u_max[IELEVATOR]))
         self._elevator_wanted = None  # the law's elevator before it is held at a stuck surface
+        self._throttle_only: ThrottleOnlyLoop | None = None  # flying while the elevator is stuck
 
     def reset(self) -> None:
         super().reset()
@@ -155,8 +161,21 @@ class AdaptiveIdLaw(AdaptiveLaw):
 
     def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
         """The adaptive critic's control; while the elevator is stuck
-        (``controller.online.stuck_surface``) its command is held where the surface is: a
-        command the surface does not follow moves nothing and only winds away."""
+        (``controller.online.stuck_surface``) its command is held where the surface is (a
+        command the surface does not follow moves nothing and only winds away) and the
+        throttle-only loop flies, where it can be engaged (class docstring)."""
+        if self._stuck.stuck:
+            gamma_c = float(yc[IY_GAMMA])
+            if self._throttle_only is None:
+                self._throttle_only = ThrottleOnlyLoop.engage(
+                    self.estimator.params(self.supervisor.weight), self._design.config, self._design.Fm,
+                    self._elevator_rad, x, h_ft, gamma_c, float(self._previous[2][ITHROTTLE]),
+                    (float(self.u_min[ITHROTTLE]), float(self.u_max[ITHROTTLE])), self.dt_s)
+            if self._throttle_only is not None:
+                self._elevator_wanted = self._elevator_rad
+                return np.array([self._throttle_only.throttle(x, h_ft, gamma_c), self._elevator_rad])
+        else:
+            self._throttle_only = None
         u = super()._control(x, h_ft, yc, xc, uc, a)
         self._elevator_wanted = float(u[IELEVATOR])
         if self._stuck.stuck:
@@ -173,7 +192,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
                    id_weight=s.weight, id_error_learned=s.error_learned, id_error_nominal=s.error_nominal,
                    id_decision=float(s.decision), id_restarts=float(s.restarts),
                    id_changes=float(e.changes), id_too_active=float(s.too_active),
-                   id_elevator_stuck=float(self._stuck.stuck))
+                   id_elevator_stuck=float(self._stuck.stuck),
+                   id_throttle_only=float(self._throttle_only is not None))
         return out
 
 

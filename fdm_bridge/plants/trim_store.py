@@ -45,7 +45,7 @@ _VALUE = np.dtype("<f8")
 Equilibrium = tuple[np.ndarray, np.ndarray] | None
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _files_digest(folders: tuple[Path, ...]) -> str:
     """SHA-256 of the JSBSim version, the trimming code and the XML and TOML files of
     ``folders`` (each file's name and bytes; computed once a process)."""
@@ -145,7 +145,7 @@ class TrimStore:
             self._off = True
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _store_at(path: Path) -> TrimStore:
     return TrimStore(path)
 

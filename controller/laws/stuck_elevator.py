@@ -1,0 +1,96 @@
+"""The throttle-only PI law flown while the elevator is stuck (beyond the thesis).
+
+A stuck elevator (``controller.online.stuck_surface``) leaves one control. The PI laws keep
+flying both channels with the elevator dead, so their speed loop pulls the throttle against a
+speed the stuck surface, not the throttle, sets: slowing down by cutting power steepens the
+descent, and the aircraft can dive away (a c182 development run: -19 deg and 270 ft/s after
+28 s). This law flies the flight path with the throttle instead: its set point is the
+assumed model's equilibrium with the elevator held where it is stuck at the commanded flight
+path (``controller.assumed.trim.solve_fixed_elevator_trim``: the speed is what the held
+elevator trims at), its gains the throttle-only PI-LQR designed there at engagement
+(``controller.design.throttle_only``), its integral the flight-path error's, with the PI
+laws' conditional anti-windup. The equilibrium is solved again when the command or the
+altitude band (10 ft, as ``controller.laws.setpoint.TrimSetPoint``) changes. The flight-path
+integral starts at 0: on five c182 development runs a bumpless start (the integral set so
+that the throttle does not jump at engagement) gave J / J_pinn 0.19, 1.53, 0.47, 0.48, 0.13
+against 0.30, 0.93, 0.32, 0.52, 0.22 from 0, the larger tail from a wound integral.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from controller.assumed.linearize import jacobians
+from controller.assumed.params import ModelParams
+from controller.assumed.trim import solve_fixed_elevator_trim
+from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV
+from controller.design.config import DesignConfig
+from controller.design.throttle_only import throttle_only_gains
+from controller.errors import DesignError
+
+H_QUANTUM_FT = 10.0
+
+
+class ThrottleOnlyLoop:
+    """The throttle-only PI law at one held elevator deflection; made by :meth:`engage`.
+
+    Parameters
+    ----------
+    params : ModelParams
+        The model the equilibria are solved on (the model in use at engagement).
+    elevator_rad : float
+        The held (stuck) deflection.
+    gains : ndarray, shape (N_STATE + 1,)
+        ``throttle~ = -gains @ [x~, xi_gamma]``.
+    equilibrium : tuple of ndarray
+        ``(x0, u0)`` at the engagement's command and altitude band.
+    key : tuple
+        ``(gamma_c, altitude band)`` of ``equilibrium``.
+    throttle_limits : tuple of float
+    dt_s : float
+    """
+
+    def __init__(self, params: ModelParams, elevator_rad: float, gains: np.ndarray, equilibrium, key,
+                 throttle_limits: tuple[float, float], dt_s: float):
+        self.params, self.elevator_rad, self.gains = params, elevator_rad, gains
+        self.equilibrium, self._key = equilibrium, key
+        self._low, self._high = throttle_limits
+        self.dt_s = dt_s
+        self.xi_gamma = 0.0
+
+    @classmethod
+    def engage(cls, params: ModelParams, config: DesignConfig, Fm: np.ndarray, elevator_rad: float, x, h_ft: float,
+               gamma_c_rad: float, throttle_now: float, throttle_limits: tuple[float, float], dt_s: float):
+        """The loop at the flown state ``x`` (``x`` and ``throttle_now`` start the equilibrium's
+        search), or None where the held elevator has no equilibrium at the command (then the
+        caller keeps its own law) or the design fails. The flight-path integral starts at 0."""
+        key = (gamma_c_rad, round(h_ft / H_QUANTUM_FT))
+        guess = (x[IV], x[ITHETA] - x[IGAMMA], throttle_now)
+        equilibrium = solve_fixed_elevator_trim(gamma_c_rad, key[1] * H_QUANTUM_FT, params, elevator_rad, guess)
+        if equilibrium is None:
+            return None
+        try:
+            gains = throttle_only_gains(*jacobians(*equilibrium, params, h_ft), Fm, config)
+        except DesignError:
+            return None
+        return cls(params, elevator_rad, gains, equilibrium, key, throttle_limits, dt_s)
+
+    def throttle(self, x, h_ft: float, gamma_c_rad: float) -> float:
+        """The throttle at the flown state ``x`` for the commanded flight path (one step)."""
+        key = (gamma_c_rad, round(h_ft / H_QUANTUM_FT))
+        if key != self._key:
+            x0, u0 = self.equilibrium
+            guess = (x0[IV], x0[ITHETA] - x0[IGAMMA], u0[ITHROTTLE])
+            found = solve_fixed_elevator_trim(gamma_c_rad, key[1] * H_QUANTUM_FT, self.params, self.elevator_rad, guess)
+            if found is not None:  # none at this command: keep the last one
+                self.equilibrium = found
+            self._key = key
+        x0, u0 = self.equilibrium
+        x_tilde = np.asarray(x, float) - x0
+        raw = float(u0[ITHROTTLE] - self.gains[:-1] @ x_tilde - self.gains[-1] * self.xi_gamma)
+        throttle = min(max(raw, self._low), self._high)
+        xi_next = self.xi_gamma + self.dt_s * (x[IGAMMA] - gamma_c_rad)
+        push = -self.gains[-1] * (xi_next - self.xi_gamma)
+        if not ((raw > self._high and push > 0.0) or (raw < self._low and push < 0.0)):
+            self.xi_gamma = xi_next
+        return throttle

@@ -1,0 +1,94 @@
+"""A stuck elevator flown on the throttle alone (controller.assumed.trim.solve_fixed_elevator_trim,
+controller.design.throttle_only, controller.laws.stuck_elevator): the held-elevator equilibrium
+is the free trim where the elevator is the free trim's, the throttle-only gains are the LQR
+python-control computes, and adaptive-id, once the elevator is stuck, flies the flight path
+with the throttle and costs less than holding the elevator alone."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import control
+import numpy as np
+import pytest
+
+from controller.assumed.linearize import jacobians
+from controller.assumed.trim import RESIDUAL_TOL, solve_fixed_elevator_trim, trim
+from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHROTTLE, IV, N_STATE
+from controller.design.phase import discretize, model_following_weights
+from controller.design.throttle_only import throttle_only_gains
+from controller.laws import stuck_elevator
+from fdm_bridge.flight.loop import fly
+from fdm_bridge.flight.scenario import parse_scenario
+from fdm_bridge.flight.setup import set_up_flight
+
+
+@pytest.mark.parametrize("V_fps, h_ft, gamma_deg", [(200.0, 5000.0, 0.0), (160.0, 1000.0, 3.0), (250.0, 10000.0, -2.0)])
+def test_the_held_elevator_equilibrium_at_the_free_trims_elevator_is_the_free_trim(params, V_fps, h_ft, gamma_deg):
+    free = trim(V_fps, h_ft, params, math.radians(gamma_deg))
+    guess = (0.9 * V_fps, 0.0, 0.5)
+    x0, u0 = solve_fixed_elevator_trim(free.gamma_rad, h_ft, params, free.u0[IELEVATOR], guess)
+    np.testing.assert_allclose(x0, free.x0, rtol=0, atol=1e-7)
+    np.testing.assert_allclose(u0, free.u0, rtol=0, atol=1e-9)
+
+
+def test_a_more_nose_down_elevator_holds_a_higher_speed_and_no_equilibrium_is_past_the_stall(params):
+    from controller.assumed.model import derivatives
+
+    free = trim(200.0, 5000.0, params)
+    speeds = []
+    for offset_deg in (-1.0, 0.0, 0.5, 1.0):
+        x0, u0 = solve_fixed_elevator_trim(0.0, 5000.0, params, free.u0[IELEVATOR] + math.radians(offset_deg),
+                                           (200.0, 0.03, 0.5))
+        assert np.max(np.abs(derivatives(x0, u0, params, 5000.0))) <= RESIDUAL_TOL
+        speeds.append(x0[IV])
+    assert all(b > a for a, b in itertools.pairwise(speeds))  # trailing edge down: less lift wanted, more speed
+    # trailing edge far up: the moment balances only past the stall's rounding
+    assert solve_fixed_elevator_trim(0.0, 5000.0, params, params.elevator_min_rad, (120.0, 0.2, 0.5)) is None
+
+
+def test_the_throttle_only_gains_are_python_controls_lqr_and_stabilise_the_held_elevator_aircraft(design):
+    free = trim(200.0, 5000.0, design.params)
+    x0, u0 = solve_fixed_elevator_trim(0.0, 5000.0, design.params, free.u0[IELEVATOR] + math.radians(0.5),
+                                       (200.0, 0.03, 0.5))
+    F, G = jacobians(x0, u0, design.params, 5000.0)
+    K = throttle_only_gains(F, G, design.Fm, design.config)
+    w = design.config.weights
+    Gt = G[:, [ITHROTTLE]]
+    Q, M, R = model_following_weights(F, Gt, design.Fm, np.diag(w.Qm_diag), np.diag(w.R0_diag[:1]))
+    Aa = np.block([[F, np.zeros((N_STATE, 1))], [np.eye(1, N_STATE, IGAMMA), np.zeros((1, 1))]])
+    Ba = np.vstack([Gt, [[0.0]]])
+    Qa = np.block([[Q, np.zeros((N_STATE, 1))], [np.zeros((1, N_STATE)), np.full((1, 1), w.Qxi_diag[1])]])
+    Phi, Gam, Qd, Md, Rd = discretize(Aa, Ba, Qa, np.vstack([M, [[0.0]]]), R, design.config.lqr.dt_s)
+    expected, _, _ = control.dlqr(Phi, Gam, Qd, Rd, Md)
+    np.testing.assert_allclose(K, np.ravel(expected), rtol=1e-8)
+    assert np.max(np.abs(np.linalg.eigvals(Phi - Gam @ K[None, :]))) < 1.0
+
+
+def _stuck_then_climb():
+    # stuck at 1 s near the trim deflection, then a 2 deg flight-path step: the elevator
+    # cannot pitch the aircraft up, the throttle can
+    return parse_scenario(
+        {"name": "stuck-climb", "duration_s": 30.0, "initial": {"V_fps": 200.0, "h_ft": 5000.0},
+         "command": [{"channel": "gamma_deg", "shape": "step", "t_s": 2.0, "delta": 2.0}],
+         "fault": [{"kind": "elevator_stuck", "t_s": 1.0}]}, "<test>")
+
+
+@pytest.mark.parametrize("plant", ["model", pytest.param("jsbsim", marks=pytest.mark.jsbsim)])
+def test_adaptive_id_flies_a_stuck_elevators_flight_path_on_the_throttle(design, plant, monkeypatch):
+    scenario = _stuck_then_climb()
+    log = fly(set_up_flight(scenario, "adaptive-id", plant, design)).log
+    engaged = log["id_throttle_only"] == 1.0
+    assert engaged.any() and not engaged[log["time_s"] < 1.5].any()
+    assert (engaged == (log["id_elevator_stuck"] == 1.0)).all()
+    after = log[engaged]
+    assert (after["elevator_deg"] - after["elevator_actual_deg"]).abs().max() < 1e-6
+    last = log[log["time_s"] > 20.0]
+    assert (last["gamma_deg"] - last["gamma_cmd_deg"]).abs().mean() < 0.5  # the climb is flown
+    assert last["throttle_norm"].mean() > log["throttle_norm"].iloc[0] + 0.1  # by the throttle
+
+    monkeypatch.setattr(stuck_elevator.ThrottleOnlyLoop, "engage", classmethod(lambda cls, *args: None))
+    held = fly(set_up_flight(scenario, "adaptive-id", plant, design)).log
+    assert not held["id_throttle_only"].any()
+    assert log["cost"].iloc[-1] < 0.8 * held["cost"].iloc[-1]
