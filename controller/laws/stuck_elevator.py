@@ -3,11 +3,11 @@
 A stuck elevator (``controller.online.stuck_surface``) leaves one control. The PI laws keep
 flying both channels with the elevator dead, so their speed loop pulls the throttle against a
 speed the stuck surface, not the throttle, sets: slowing down by cutting power steepens the
-descent, and the aircraft can dive away (a c182 development run: -19 deg and 270 ft/s after
-28 s). This law flies the flight path with the throttle instead: its set point is the
-assumed model's equilibrium with the elevator held where it is stuck at the commanded flight
-path (``controller.assumed.trim.solve_fixed_elevator_trim``: the speed is what the held
-elevator trims at), its gains the throttle-only PI-LQR designed there at engagement
+descent, and the aircraft can dive away (a c182 development run: -19 deg and 272 ft/s at the
+end of a 30 s flight, from 198 ft/s level). This law flies the flight path with the throttle
+instead: its set point is the assumed model's equilibrium with the elevator held where it is
+stuck at the commanded flight path (``controller.assumed.trim.solve_fixed_elevator_trim``: the
+speed is what the held elevator trims at), its gains the throttle-only PI-LQR designed there at engagement
 (``controller.design.throttle_only``), its integral the flight-path error's, with the PI
 laws' conditional anti-windup. The equilibrium is solved again when the command or the
 altitude band (10 ft, as ``controller.laws.setpoint.TrimSetPoint``) changes. The flight-path

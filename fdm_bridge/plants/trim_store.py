@@ -119,6 +119,8 @@ class TrimStore:
         try:
             row = db.execute("SELECT value FROM trims WHERE plant = ? AND V_fps = ? AND gamma_rad = ? AND h_ft = ?",
                              (plant, V_fps, gamma_rad, h_ft)).fetchone()
+        except sqlite3.OperationalError:  # busy beyond the timeout: a miss, the store stays on
+            return False, None
         except sqlite3.Error:
             self._off = True
             return False, None
