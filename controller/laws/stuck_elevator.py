@@ -7,8 +7,8 @@ descent, and the aircraft can dive away (a c182 development run: -19 deg and 272
 end of a 30 s flight, from 198 ft/s level). This law flies the flight path with the throttle
 instead: its set point is the assumed model's equilibrium with the elevator held where it is
 stuck at the commanded flight path (``controller.assumed.trim.solve_fixed_elevator_trim``: the
-speed is what the held elevator trims at), its gains the throttle-only PI-LQR designed there at engagement
-(``controller.design.throttle_only``), its integral the flight-path error's, with the PI
+speed is what the held elevator trims at), its gains the throttle-only PI-LQR designed there
+at engagement (``controller.design.throttle_only``), its integral the flight-path error's, with the PI
 laws' conditional anti-windup. The equilibrium is solved again when the command or the
 altitude band (10 ft, as ``controller.laws.setpoint.TrimSetPoint``) changes. The flight-path
 integral starts at 0: on five c182 development runs a bumpless start (the integral set so
