@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IY_GAMMA
+from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV, IY_GAMMA
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule
 from controller.laws.pi import PILaw, control_limits, pinn_law
 from controller.laws.setpoint import TrimSetPoint
 from controller.laws.stuck_elevator import ThrottleOnlyLoop
 from controller.networks.pinn import initialise_networks
+from controller.online.air_data import GustMeter, airspeed_in_still_air
 from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
 from controller.online.engine_response import ENGINE_DIRECTIONS
 from controller.online.identification import (
@@ -86,9 +87,9 @@ class AdaptiveIdLaw(AdaptiveLaw):
     on the model in use at the detection) wherever the held elevator has an equilibrium at
     the command; elsewhere the adaptive critic keeps the throttle.
 
-    The loop reports the plant's elevator deflection and angle of attack before each step
-    (:meth:`observe_sensors`); without them the commanded elevator is taken as applied and
-    the air as still.
+    The loop reports the plant's elevator deflection, angle of attack and inertial speed before
+    each step (:meth:`observe_sensors`); without them the commanded elevator is taken as
+    applied and the air as still.
     """
 
     def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig(),
@@ -106,8 +107,9 @@ class AdaptiveIdLaw(AdaptiveLaw):
     def _start(self) -> None:
         self.estimator = ParameterEstimator(self._nominal, self.dt_s, self._identification)
         self.supervisor = ModelSupervisor(self.dt_s, self._supervision)
-        self._previous = None  # (x, h, u commanded, elevator measured, gust angle) at the previous step
-        self._elevator_rad = self._alpha_rad = None
+        self._previous = None  # (x, h, u commanded, elevator measured, gust angle, wind) at the previous step
+        self._elevator_rad = self._alpha_rad = self._inertial_speed_fps = None
+        self._gusts = GustMeter(self._identification.noise[0], self.dt_s, self._identification.noise_time_s)
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
         self._u_reference = None
         self._model_z = np.zeros_like(self.estimator.model_z)
@@ -121,11 +123,13 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._start()
         self._use()
 
-    def observe_sensors(self, elevator_rad: float, alpha_rad: float) -> None:
+    def observe_sensors(self, elevator_rad: float, alpha_rad: float, inertial_speed_fps: float | None = None) -> None:
         """What the plant measures now beyond the state, before this step's :meth:`step` (the
-        loop calls it): the elevator's deflection and the (aerodynamic) angle of attack."""
+        loop calls it): the elevator's deflection, the (aerodynamic) angle of attack and the
+        speed over the ground (``controller.online.air_data``; None: taken as the airspeed)."""
         self._elevator_rad = float(elevator_rad)
         self._alpha_rad = float(alpha_rad)
+        self._inertial_speed_fps = None if inertial_speed_fps is None else float(inertial_speed_fps)
 
     def _use(self) -> None:
         """Rebuild the set point and the prediction from the model in use."""
@@ -138,11 +142,16 @@ class AdaptiveIdLaw(AdaptiveLaw):
     def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
         x = np.asarray(x, float)
         gust_alpha_rad = 0.0 if self._alpha_rad is None else self._alpha_rad - (x[ITHETA] - x[IGAMMA])
+        wind_fps = 0.0 if self._inertial_speed_fps is None else x[IV] - self._inertial_speed_fps
         if self._previous is not None:
-            x_prev, h_prev, u_prev, elevator_prev, gust_prev = self._previous
+            x_prev, h_prev, u_prev, elevator_prev, gust_prev, wind_prev = self._previous
+            gust_step = 0.5 * (gust_prev + gust_alpha_rad)
+            x_still = x.copy()
+            x_still[IV] = airspeed_in_still_air(x[IV], wind_fps - wind_prev, gust_step, x_prev[IGAMMA], x[IGAMMA],
+                                                self.dt_s, self._nominal.g_fps2)
             self.estimator.update(x_prev, applied_control(u_prev, elevator_prev),
-                                  applied_control(u_prev, self._elevator_rad), h_prev, x,
-                                  0.5 * (gust_prev + gust_alpha_rad))
+                                  applied_control(u_prev, self._elevator_rad), h_prev, x_still, gust_step,
+                                  self._gusts.update(wind_fps - wind_prev))
             if self.supervisor.step(self.estimator.innovation, self.estimator.innovation_nominal, *self._changes,
                                     self.estimator.noise_level, self.estimator.locked):
                 self.estimator.restart()
@@ -155,7 +164,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
-        self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad)
+        self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad, wind_fps)
         self._u_reference = u_reference
         return u
 
@@ -189,6 +198,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         out.update({f"id_{name}{unit}": float(v) for name, unit, v in zip(ID_OFFSETS, OFFSET_UNITS, e.offsets)})
         out.update({f"id_engine_fraction_{d}": float(v) for d, v in zip(ENGINE_DIRECTIONS, e.engine_fractions)})
         out.update(id_residual_sigma=e.residual_sigma, id_update_used=float(e.used), id_noise_level=e.noise_level,
+                   id_gust_level=self._gusts.level,
                    id_weight=s.weight, id_error_learned=s.error_learned, id_error_nominal=s.error_nominal,
                    id_decision=float(s.decision), id_restarts=float(s.restarts),
                    id_changes=float(e.changes), id_too_active=float(s.too_active),

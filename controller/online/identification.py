@@ -12,8 +12,7 @@ The learned model is the assumed model with two kinds of parameter:
 
 Rather than an incremental model by recursive least squares (Zhou, van Kampen and Chu 2018):
 eight physically meaningful numbers, so that a few seconds of flight determine them, in a
-model that stays a flight-mechanics model whose trim at the command (the set point) and
-whose RK4 prediction (DHP) follow from the estimate.
+flight-mechanics model whose trim (the set point) and RK4 prediction (DHP) follow from them.
 
 Method: a Kalman filter for the parameters (recursive Gauss-Newton). At each step the
 one-step RK4 prediction of the flown state from the previous one, with the controls the
@@ -34,17 +33,19 @@ units of ``offset_unit``) so that one prior covers them all. What keeps it from 
   each update moves the estimate only along the directions the data excite (the
   information-weighted Gauss-Newton step);
 * gusts seen, not guessed: the model's angle of attack is ``theta - gamma``, the plant's
-  aerodynamic one ``theta - gamma_air``; a vertical gust's share (the measured angle of attack
-  less ``theta - gamma``, averaged over the step's ends: ``gust_alpha_rad``) is added to the
-  predictions' pitch attitude, so both models predict the lift and moment a gust causes
-  instead of leaving them in the residual, where, correlated over seconds, they read as a
-  change of ``Cm_alpha`` or the elevator's effectiveness (the longitudinal gust is in the
-  measured airspeed already); in still air it is 0;
-* turbulence as measurement noise: the residual's noise level is estimated online as its
-  variance about its recent mean (gusts scatter it, a failure shifts its mean), robustly
-  (each sample clipped to 9 times the current level, after a first window of plain
-  averaging before which nothing is learnt), and scales the measurement covariance: gusts
-  slow learning down instead of being read as failures;
+  aerodynamic one ``theta - gamma_air``; the vertical gust's share (``gust_alpha_rad``: the
+  measured angle of attack less ``theta - gamma``, the step ends' mean) is added to the
+  predictions' pitch attitude, so both models predict the lift and moment a gust causes (left
+  in the residual, correlated over seconds, they read as a change of ``Cm_alpha`` or of the
+  elevator's effectiveness); the flown speed is the airspeed the step would have ended at in
+  still air (``controller.online.air_data``, the law's job: the longitudinal gust and the lift
+  the vertical one turns along the path taken out); in still air both are 0;
+* turbulence as measurement noise: the residual's noise level, estimated online per row as
+  its variance about its recent mean (``controller.online.residual_noise``: gusts scatter it,
+  a failure shifts its mean), scales the measurement covariance, so gusts slow learning down
+  instead of being read as failures; the flight-path and pitch rows' is floored at the
+  turbulence level the air data measure (the law's ``gust_level``), what the model cannot
+  predict of a gust's pitching being correlated with the regressors;
 * the engine's response, two more parameters: the thrust follows a throttle change with a
   lag that the assumed model does not have and that differs between engines and directions
   (``controller.online.engine_response``); the regression's throttle is moved a fraction of the
@@ -90,6 +91,7 @@ from controller.online.identification_kernel import (
     parameter_directions,
     predict_and_sensitivities,
 )
+from controller.online.residual_noise import ResidualNoise
 
 __all__ = ["ID_OFFSETS", "ID_PARAMETERS", "IdentificationConfig", "ParameterEstimator", "applied_control"]
 
@@ -133,9 +135,8 @@ class ParameterEstimator:
         lam[self._n_model:] = config.engine_forgetting
         self._keep = np.sqrt(np.outer(lam, lam))
         self._noise = np.asarray(config.noise, float)
-        self._noise_level = np.ones(len(_ROWS))  # residual variance / noise^2, per row
-        self._mean_e = np.zeros(len(_ROWS))
-        self._n_noise = 0
+        self._residual_noise = ResidualNoise(len(_ROWS), dt_s, config.noise_mean_time_s, config.noise_time_s)
+        self._gust_level = 0.0
         self._factors = (None, None)
         self._pred, self._pred_nominal = np.empty(N_STATE), np.empty(N_STATE)
         self._H = np.empty((N_STATE, n))
@@ -179,8 +180,9 @@ class ParameterEstimator:
 
     @property
     def noise_level(self) -> float:
-        """The estimated residual variance over the still-air one, largest row (1 in still air)."""
-        return float(np.max(self._noise_level))
+        """The residual variance over the still-air one, largest row with the last gust level's
+        floor (``controller.online.residual_noise``; 1 in still air)."""
+        return float(np.max(self._residual_noise.floored(self._gust_level)))
 
     def params(self, weight: float = 1.0) -> ModelParams:
         """The assumed model with ``weight`` times the estimated change (1: the learned model)."""
@@ -208,10 +210,13 @@ class ParameterEstimator:
             self._factors = (h_ft, flight_factors(h_ft, self.nominal))
         return self._factors[1]
 
-    def update(self, x_prev, u_prev, u_now, h_ft: float, x_now, gust_alpha_rad: float = 0.0) -> None:
+    def update(self, x_prev, u_prev, u_now, h_ft: float, x_now, gust_alpha_rad: float = 0.0,
+               gust_level: float = 0.0) -> None:
         """One estimation step from the previous state to the state now, the applied control
         moving from ``u_prev`` to ``u_now`` over the step at the actuators' rate, the vertical
-        gust's angle ``gust_alpha_rad`` over the step (module docstring)."""
+        gust's angle ``gust_alpha_rad`` over the step and the measured turbulence level (module
+        docstring)."""
+        self._gust_level = gust_level
         c = self.config
         u_prev, u_now, engine_index, lag_gap, throttle_lead = self._engine_response(u_prev, u_now)
         np.matmul(self._D, self.z, out=self._pv)
@@ -228,14 +233,14 @@ class ParameterEstimator:
         e = (x_now[_ROWS] - self._pred[_ROWS]) / self._noise
         e_nominal = (x_now[_ROWS] - self._pred_nominal[_ROWS]) / self._noise
         self.innovation, self.innovation_nominal = float(e @ e), float(e_nominal @ e_nominal)
-        self._track_noise(e)
-        R = self._noise_level + (self._h_throttle[_ROWS] * throttle_lead / self._noise) ** 2
+        self._residual_noise.update(e)
+        R = self._residual_noise.floored(gust_level) + (self._h_throttle[_ROWS] * throttle_lead / self._noise) ** 2
         H = self._H[_ROWS] / self._noise[:, None]
         S = H @ self.P @ H.T + np.diag(R)
         self.residual_sigma = float(np.sqrt(e @ np.linalg.solve(S, e) / len(_ROWS)))
-        self.used = self.noise_known and self.residual_sigma <= c.outlier_sigma
+        self.used = self._residual_noise.known and self.residual_sigma <= c.outlier_sigma
         self._change += min(1.0, self.dt_s / c.change_time_s) * (self.residual_sigma**2 - self._change)
-        if self._change > c.change_sigma**2 and self.noise_known:
+        if self._change > c.change_sigma**2 and self._residual_noise.known:
             self._forget(len(ID_PARAMETERS))
             self._change = 0.0
             self.changes += 1
@@ -276,25 +281,3 @@ class ParameterEstimator:
         fraction = ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[index]
         u_prev[ITHROTTLE] = u_now[ITHROTTLE] = throttle + fraction * gap
         return u_prev, u_now, index, gap, throttle - lagged_end
-
-    def _track_noise(self, e) -> None:
-        """The residual's noise level: its variance about its recent mean (module docstring).
-
-        Over the first ``noise_mean_time_s`` the plain average of the squared residuals (no
-        update uses the data meanwhile: the level is not known yet); then an exponential
-        average over ``noise_time_s`` of samples clipped to 9 times the level (a failure
-        shifts the mean, which the mean follows within ``noise_mean_time_s``)."""
-        c = self.config
-        self._mean_e += min(1.0, self.dt_s / c.noise_mean_time_s) * (e - self._mean_e)
-        self._n_noise += 1
-        if self.noise_known:
-            a = self.dt_s / c.noise_time_s
-            sample = np.minimum((e - self._mean_e) ** 2, 9.0 * self._noise_level)
-        else:
-            a, sample = 1.0 / self._n_noise, e**2
-        self._noise_level = np.maximum(1.0, (1.0 - a) * self._noise_level + a * sample)
-
-    @property
-    def noise_known(self) -> bool:
-        """Whether the noise level has been averaged over ``noise_mean_time_s`` yet."""
-        return self._n_noise * self.dt_s > self.config.noise_mean_time_s

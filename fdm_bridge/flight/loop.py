@@ -67,8 +67,8 @@ def _step(s: FlightSetup, k: int, t: float) -> str | None:
         return f"non-finite state at t = {t:.2f} s"
     yc = s.reference(t)
     observe = getattr(s.law, "observe_sensors", None)
-    if observe is not None:  # a law that learns from the deflection applied and the air data (adaptive-id)
-        observe(s.plant.elevator_rad, m.alpha_rad)
+    if observe is not None:  # a law that learns from the deflection applied, the air and inertial data (adaptive-id)
+        observe(s.plant.elevator_rad, m.alpha_rad, s.plant.inertial_speed_fps)
     u = np.asarray(s.law.step(t, m.x, m.h_ft, yc), dtype=float)
     if not all(map(math.isfinite, u.tolist())):
         return f"law '{s.law.name}' gave a non-finite control at t = {t:.2f} s"

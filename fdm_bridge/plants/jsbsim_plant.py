@@ -273,6 +273,11 @@ class JSBSimPlant:
         return self._get(jp.ANGLE_OF_ATTACK)
 
     @property
+    def inertial_speed_fps(self) -> float:
+        """Speed over the ground (ft/s): the airspeed less the gusts (the inertial sensors')."""
+        return math.hypot(self._get(jp.GROUND_SPEED), self._get(jp.DOWN_VELOCITY))
+
+    @property
     def h_ft(self) -> float:
         """Altitude above sea level (ft)."""
         return self._get(jp.ALTITUDE)

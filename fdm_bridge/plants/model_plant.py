@@ -197,6 +197,11 @@ class ModelPlant:
         return float(self._y[ITHETA] - self._air_relative(self._y)[1])
 
     @property
+    def inertial_speed_fps(self) -> float:
+        """Speed over the ground (ft/s): the state's inertial speed (the airspeed in still air)."""
+        return float(self._y[IV])
+
+    @property
     def h_ft(self) -> float:
         """Altitude (ft)."""
         return float(self._y[_IH])

@@ -89,6 +89,11 @@ class Plant(Protocol):
     def alpha_rad(self) -> float: ...
 
     @property
+    def inertial_speed_fps(self) -> float:
+        """Speed over the ground (the airspeed ``V_fps`` less the gusts)."""
+        ...
+
+    @property
     def h_ft(self) -> float: ...
 
     @property

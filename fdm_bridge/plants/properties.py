@@ -29,6 +29,8 @@ FLIGHT_PATH_ANGLE = JSBSimProperty("flight-path/gamma-rad", "rad", "flight-path 
 PITCH_RATE = JSBSimProperty("velocities/q-rad_sec", "rad/s", "body pitch rate q")
 PITCH_ANGLE = JSBSimProperty("attitude/theta-rad", "rad", "pitch attitude theta")
 ANGLE_OF_ATTACK = JSBSimProperty("aero/alpha-rad", "rad", "angle of attack alpha (body x axis = fuselage reference line)")
+GROUND_SPEED = JSBSimProperty("velocities/vg-fps", "ft/s", "speed over the ground, horizontal (inertial)")
+DOWN_VELOCITY = JSBSimProperty("velocities/v-down-fps", "ft/s", "velocity over the ground, down component (inertial)")
 ALTITUDE = JSBSimProperty("position/h-sl-ft", "ft", "altitude above sea level h")
 SIM_TIME = JSBSimProperty("simulation/sim-time-sec", "s", "simulation time")
 
