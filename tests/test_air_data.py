@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from flying import step_scenario
 
 from controller.assumed.integrate import rk4_step
 from controller.assumed.model import derivatives
@@ -14,7 +15,6 @@ from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.laws.setpoint import model_equilibrium
 from controller.online.air_data import GustMeter, airspeed_in_still_air
 from fdm_bridge.flight.loop import fly
-from fdm_bridge.flight.scenario import parse_scenario
 from fdm_bridge.flight.setup import set_up_flight
 from fdm_bridge.plants.model_plant import ModelPlant
 
@@ -66,13 +66,7 @@ def test_the_speed_rows_residual_in_moderate_turbulence_is_the_models_not_the_gu
 
 
 def _scenario(commands, faults=(), turbulence="moderate", seed=4, V_fps=200.0, h_ft=5000.0, duration_s=25.0):
-    return parse_scenario(
-        {"name": "air-data", "duration_s": duration_s, "initial": {"V_fps": V_fps, "h_ft": h_ft},
-         "plant": {"turbulence": turbulence, "seed": seed},
-         "command": [{"channel": c, "shape": "step", "t_s": t, "delta": d} for c, t, d in commands],
-         "fault": [{"kind": k, "t_s": t, "scale": s} for k, t, s in faults]},
-        "<test>",
-    )
+    return step_scenario("air-data", V_fps, h_ft, commands, faults, duration_s, turbulence, seed)
 
 
 @pytest.mark.parametrize("kind, scale, parameter", [("thrust", 0.6, "thrust_scale"), ("cdk", 2.0, "cdk_scale")])
@@ -121,8 +115,10 @@ def test_on_jsbsim_light_turbulence_is_measured_and_not_learnt_as_a_pitching_mom
             setup.law._gusts.update = lambda wind_change_fps: 0.0
         return fly(setup).log
 
+    def deviation(lg):
+        return np.sqrt(((lg[names] - 1.0) ** 2).mean())
+
     log, unfloored = flown(True), flown(False)
-    deviation = lambda lg: np.sqrt(((lg[names] - 1.0) ** 2).mean())  # noqa: E731
     assert log["id_gust_level"].median() > 1000.0
     assert np.all(deviation(log) < 0.05), deviation(log)
     assert deviation(unfloored)["id_cm_alpha_scale"] > 0.2, deviation(unfloored)

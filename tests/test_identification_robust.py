@@ -5,6 +5,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from flying import step_scenario
 
 from controller.assumed.integrate import rk4_step
 from controller.assumed.model import derivatives, flight_factors, rates_and_jacobian
@@ -14,18 +15,11 @@ from controller.online.identification import ID_PARAMETERS, ParameterEstimator, 
 from controller.online.model_supervisor import ModelSupervisor
 from controller.online.prediction import AssumedModelPrediction
 from fdm_bridge.flight.loop import fly
-from fdm_bridge.flight.scenario import parse_scenario
 from fdm_bridge.flight.setup import set_up_flight
 
 
 def _scenario(V_fps, h_ft, command, faults=(), duration_s=15.0, turbulence="none", seed=3):
-    return parse_scenario(
-        {"name": "id-robust", "duration_s": duration_s, "initial": {"V_fps": V_fps, "h_ft": h_ft},
-         "plant": {"turbulence": turbulence, "seed": seed},
-         "command": [{"channel": c, "shape": "step", "t_s": t, "delta": d} for c, t, d in command],
-         "fault": [{"kind": k, "t_s": t, "scale": s} for k, t, s in faults]},
-        "<test>",
-    )
+    return step_scenario("id-robust", V_fps, h_ft, command, faults, duration_s, turbulence, seed)
 
 
 def test_zero_rate_offsets_leave_the_model_exactly_as_designed_and_others_add(design):
