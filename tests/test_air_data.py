@@ -13,7 +13,7 @@ from controller.assumed.integrate import rk4_step
 from controller.assumed.model import derivatives
 from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.laws.setpoint import model_equilibrium
-from controller.online.air_data import GustMeter, airspeed_in_still_air
+from controller.online.air_data import GustMeter, air_path_angle_rad, airspeed_in_still_air
 from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.setup import set_up_flight
 from fdm_bridge.plants.model_plant import ModelPlant
@@ -86,7 +86,8 @@ def test_in_moderate_turbulence_a_thrust_or_drag_failure_is_learnt_from_the_stil
         law = setup.law
         if not inertial_data:
             told = law.observe_sensors
-            law.observe_sensors = lambda elevator_rad, alpha_rad, inertial_speed_fps: told(elevator_rad, alpha_rad, None)
+            law.observe_sensors = lambda elevator_rad, alpha_rad, inertial_speed_fps, air_path_angle_rad: told(
+                elevator_rad, alpha_rad, None, air_path_angle_rad)
         fly(setup)
         (_, u), _ = model_equilibrium(law.estimator.params(1.0), *command)
         return u[ITHROTTLE]
@@ -122,3 +123,13 @@ def test_on_jsbsim_light_turbulence_is_measured_and_not_learnt_as_a_pitching_mom
     assert log["id_gust_level"].median() > 1000.0
     assert np.all(deviation(log) < 0.05), deviation(log)
     assert deviation(unfloored)["id_cm_alpha_scale"] > 0.2, deviation(unfloored)
+
+
+def test_the_air_path_angle_is_theta_less_alpha_wings_level_and_level_in_a_level_banked_turn():
+    assert air_path_angle_rad(0.05, 0.0, 0.0, 0.08) == pytest.approx(0.03, abs=1e-15)
+    # level flight banked 30 deg: the attitude that keeps the air-relative velocity horizontal
+    # (tan theta = tan alpha cos phi) has theta - alpha = -0.0067 rad, and no air-path angle
+    alpha, phi = 0.05, math.radians(30.0)
+    theta = math.atan(math.tan(alpha) * math.cos(phi))
+    assert theta - alpha < -0.006
+    assert air_path_angle_rad(alpha, 0.0, phi, theta) == pytest.approx(0.0, abs=1e-15)

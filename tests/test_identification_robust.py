@@ -131,8 +131,8 @@ def test_a_gust_is_read_from_the_measured_angle_of_attack_not_learnt_as_a_failur
         law, plant = setup.law, setup.plant
         if not air_data:
             told = law.observe_sensors
-            law.observe_sensors = lambda elevator_rad, alpha_rad, inertial_speed_fps: told(
-                elevator_rad, plant.theta_rad - plant.gamma_rad, inertial_speed_fps)
+            law.observe_sensors = lambda elevator_rad, alpha_rad, inertial_speed_fps, air_path_angle_rad: told(
+                elevator_rad, plant.theta_rad - plant.gamma_rad, inertial_speed_fps, air_path_angle_rad)
         return np.sqrt(((fly(setup).log[names] - 1.0) ** 2).mean())
 
     measured, told = deviation(True), deviation(False)

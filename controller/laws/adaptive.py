@@ -107,8 +107,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
     def _start(self) -> None:
         self.estimator = ParameterEstimator(self._nominal, self.dt_s, self._identification)
         self.supervisor = ModelSupervisor(self.dt_s, self._supervision)
-        self._previous = None  # (x, h, u commanded, elevator measured, gust angle, wind) at the previous step
-        self._elevator_rad = self._alpha_rad = self._inertial_speed_fps = None
+        self._previous = None  # (x, h, u commanded, elevator measured, gust angle, wind, air path's turn)
+        self._elevator_rad = self._alpha_rad = self._inertial_speed_fps = self._air_path_rad = None
         self._gusts = GustMeter(self._identification.noise[0], self.dt_s, self._identification.noise_time_s)
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
         self._u_reference = None
@@ -123,13 +123,16 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._start()
         self._use()
 
-    def observe_sensors(self, elevator_rad: float, alpha_rad: float, inertial_speed_fps: float | None = None) -> None:
+    def observe_sensors(self, elevator_rad: float, alpha_rad: float, inertial_speed_fps: float | None = None,
+                        air_path_angle_rad: float | None = None) -> None:
         """What the plant measures now beyond the state, before this step's :meth:`step` (the
-        loop calls it): the elevator's deflection, the (aerodynamic) angle of attack and the
-        speed over the ground (``controller.online.air_data``; None: taken as the airspeed)."""
+        loop calls it): the elevator's deflection, the (aerodynamic) angle of attack, the speed
+        over the ground and the flight path relative to the air (``controller.online.air_data``;
+        None: the airspeed, and ``theta - alpha``)."""
         self._elevator_rad = float(elevator_rad)
         self._alpha_rad = float(alpha_rad)
         self._inertial_speed_fps = None if inertial_speed_fps is None else float(inertial_speed_fps)
+        self._air_path_rad = None if air_path_angle_rad is None else float(air_path_angle_rad)
 
     def _use(self) -> None:
         """Rebuild the set point and the prediction from the model in use."""
@@ -143,12 +146,13 @@ class AdaptiveIdLaw(AdaptiveLaw):
         x = np.asarray(x, float)
         gust_alpha_rad = 0.0 if self._alpha_rad is None else self._alpha_rad - (x[ITHETA] - x[IGAMMA])
         wind_fps = 0.0 if self._inertial_speed_fps is None else x[IV] - self._inertial_speed_fps
+        turn_rad = gust_alpha_rad if self._air_path_rad is None else x[IGAMMA] - self._air_path_rad
         if self._previous is not None:
-            x_prev, h_prev, u_prev, elevator_prev, gust_prev, wind_prev = self._previous
+            x_prev, h_prev, u_prev, elevator_prev, gust_prev, wind_prev, turn_prev = self._previous
             gust_step = 0.5 * (gust_prev + gust_alpha_rad)
             x_still = x.copy()
-            x_still[IV] = airspeed_in_still_air(x[IV], wind_fps - wind_prev, gust_step, x_prev[IGAMMA], x[IGAMMA],
-                                                self.dt_s, self._nominal.g_fps2)
+            x_still[IV] = airspeed_in_still_air(x[IV], wind_fps - wind_prev, 0.5 * (turn_prev + turn_rad),
+                                                x_prev[IGAMMA], x[IGAMMA], self.dt_s, self._nominal.g_fps2)
             self.estimator.update(x_prev, applied_control(u_prev, elevator_prev),
                                   applied_control(u_prev, self._elevator_rad), h_prev, x_still, gust_step,
                                   self._gusts.update(wind_fps - wind_prev))
@@ -164,7 +168,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
-        self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad, wind_fps)
+        self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad, wind_fps, turn_rad)
         self._u_reference = u_reference
         return u
 

@@ -6,7 +6,8 @@ two differ. The plant measures the airspeed (the pitot's ``V``), the angle of at
 vane's ``alpha``) and, from its inertial sensors, the flight-path angle ``gamma`` and the speed
 over the ground; the differences between them are the gust:
 
-* the vertical gust turns the air path: ``gust_alpha = alpha - (theta - gamma) = gamma - gamma_air``;
+* the vertical gust turns the air path: ``gamma - gamma_air`` (:func:`air_path_angle_rad`; wings
+  level ``alpha - (theta - gamma)``, which in a bank also holds the bank's geometry);
 * the longitudinal gust is the airspeed less the inertial speed, ``w = V - V_inertial``.
 
 A one-step prediction of the airspeed from the model, started at the measured airspeed, misses
@@ -27,6 +28,19 @@ import math
 from dataclasses import dataclass, field
 
 
+def air_path_angle_rad(alpha_rad: float, beta_rad: float, phi_rad: float, theta_rad: float) -> float:
+    """The flight path relative to the air from the air data and the attitude (the down
+    component of the air-relative velocity's direction, body axes rotated by bank and pitch):
+    ``asin(cos a cos b sin theta - sin b sin phi cos theta - sin a cos b cos phi cos theta)``;
+    ``theta - alpha`` wings level without sideslip. ``gamma`` less it is the angle the vertical
+    gust turns the air path by, the bank's and sideslip's share of ``alpha - (theta - gamma)``
+    excluded (a banked aircraft's lift is not turned along its path)."""
+    ca, sa, cb, sb = math.cos(alpha_rad), math.sin(alpha_rad), math.cos(beta_rad), math.sin(beta_rad)
+    sin_g = (ca * cb * math.sin(theta_rad) - sb * math.sin(phi_rad) * math.cos(theta_rad)
+             - sa * cb * math.cos(phi_rad) * math.cos(theta_rad))
+    return math.asin(min(1.0, max(-1.0, sin_g)))
+
+
 def airspeed_in_still_air(V_now_fps: float, wind_change_fps: float, gust_alpha_rad: float,
                           gamma_prev_rad: float, gamma_now_rad: float, dt_s: float, g_fps2: float) -> float:
     """The airspeed at the end of a step had the air not moved during it.
@@ -44,7 +58,8 @@ def airspeed_in_still_air(V_now_fps: float, wind_change_fps: float, gust_alpha_r
     wind_change_fps : float
         ``(V - V_inertial)`` at the step's end less at its start.
     gust_alpha_rad : float
-        The vertical gust's angle ``gamma - gamma_air`` over the step (its ends' mean).
+        The vertical gust's angle ``gamma - gamma_air`` over the step (its ends' mean;
+        ``gamma_air`` from :func:`air_path_angle_rad`).
     gamma_prev_rad, gamma_now_rad : float
         The (inertial) flight-path angle at the step's start and end.
     dt_s, g_fps2 : float

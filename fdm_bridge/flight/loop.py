@@ -68,7 +68,7 @@ def _step(s: FlightSetup, k: int, t: float) -> str | None:
     yc = s.reference(t)
     observe = getattr(s.law, "observe_sensors", None)
     if observe is not None:  # a law that learns from the deflection applied, the air and inertial data (adaptive-id)
-        observe(s.plant.elevator_rad, m.alpha_rad, s.plant.inertial_speed_fps)
+        observe(s.plant.elevator_rad, m.alpha_rad, s.plant.inertial_speed_fps, s.plant.air_path_angle_rad)
     u = np.asarray(s.law.step(t, m.x, m.h_ft, yc), dtype=float)
     if not all(map(math.isfinite, u.tolist())):
         return f"law '{s.law.name}' gave a non-finite control at t = {t:.2f} s"

@@ -18,13 +18,11 @@ model is read):
 * failures: the ``fault/*`` properties of the Bonanza's own definition, or of a stock
   aircraft's wrapper (``fdm_bridge.plants.stock_wrapper``);
 * the terrain is 1,000 ft below sea level, so that sea-level design points are in free air
-  (the atmosphere depends on the altitude above sea level only);
-* fuel burn frozen, so the weight stays 3,400 lb;
+  (the atmosphere depends on the altitude above sea level only); fuel burn frozen;
 * turbulence (:meth:`JSBSimPlant.set_turbulence`): JSBSim's Milspec model
   (``atmosphere/turb-type`` 3) at the intensities of ``fdm_bridge.plants.turbulence``, seeded
   through ``simulation/randomseed``, switched on after the trim (which is in still air);
-* FlightGear (:meth:`JSBSimPlant.stream_to_flightgear`): JSBSim's own FlightGear output
-  (``fdm_bridge.plants.flightgear``), switched on after the trim.
+* FlightGear (:meth:`JSBSimPlant.stream_to_flightgear`): JSBSim's own output, after the trim.
 
 Trim: JSBSim's full trim, a governed propeller's blade angle iterated to the governor's speed
 (``jsbsim_trim``); loading and property access: ``jsbsim_aircraft``.
@@ -36,6 +34,7 @@ import math
 
 from controller.assumed.params import DEFAULT_AIRCRAFT
 from controller.assumed.vectors import State
+from controller.online.air_data import air_path_angle_rad
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.faults import jsbsim_writes, validate, value_in_force
@@ -107,8 +106,7 @@ class JSBSimPlant:
         return self._aircraft.get_property(name)
 
     def set_property(self, name: str, value: float) -> None:
-        """Write an existing JSBSim property; raises UnknownPropertyError when it does not exist
-        or the bridge's catalogue marks it read-only (:meth:`JSBSimAircraft.set_property`)."""
+        """Write a JSBSim property (UnknownPropertyError if absent or read-only; ``JSBSimAircraft``'s)."""
         self._aircraft.set_property(name, value)
 
     def _set(self, prop: jp.JSBSimProperty, value: float) -> None:
@@ -124,8 +122,8 @@ class JSBSimPlant:
         Raises
         ------
         PlantTrimError
-            When JSBSim's trim fails (e.g. beyond the power available) or the result is past
-            the stall; the plant stays usable (a fresh FDM is loaded on the next trim).
+            When JSBSim's trim fails (beyond the power available, say) or ends past the stall;
+            the plant stays usable (a fresh FDM is loaded on the next trim).
         """
         where = f"JSBSim trim at V = {V_fps:.2f} ft/s, h = {h_ft:.0f} ft, gamma = {math.degrees(gamma_rad):.2f} deg"
         if not all(map(math.isfinite, (V_fps, h_ft, gamma_rad))) or V_fps <= 0:
@@ -276,6 +274,11 @@ class JSBSimPlant:
     def inertial_speed_fps(self) -> float:
         """Speed over the ground (ft/s): the airspeed less the gusts (the inertial sensors')."""
         return math.hypot(self._get(jp.GROUND_SPEED), self._get(jp.DOWN_VELOCITY))
+
+    @property
+    def air_path_angle_rad(self) -> float:
+        """Flight path relative to the air (rad), from the air data and the attitude."""
+        return air_path_angle_rad(self.alpha_rad, self._get(jp.SIDESLIP), self._get(jp.ROLL_ANGLE), self.theta_rad)
 
     @property
     def h_ft(self) -> float:

@@ -197,6 +197,13 @@ class ModelPlant:
         return float(self._y[ITHETA] - self._air_relative(self._y)[1])
 
     @property
+    def air_path_angle_rad(self) -> float:
+        """Flight path relative to the air (rad): ``gamma`` in still air."""
+        if self._gusts is None:
+            return float(self._y[IGAMMA])
+        return self._air_relative(self._y)[1]
+
+    @property
     def inertial_speed_fps(self) -> float:
         """Speed over the ground (ft/s): the state's inertial speed (the airspeed in still air)."""
         return float(self._y[IV])

@@ -89,6 +89,11 @@ class Plant(Protocol):
     def alpha_rad(self) -> float: ...
 
     @property
+    def air_path_angle_rad(self) -> float:
+        """Flight path relative to the air (``gamma_rad`` less the vertical gust's turn)."""
+        ...
+
+    @property
     def inertial_speed_fps(self) -> float:
         """Speed over the ground (the airspeed ``V_fps`` less the gusts)."""
         ...
