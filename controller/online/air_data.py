@@ -4,7 +4,8 @@ The assumed model (thesis eqs 143-149) flies through still air: its speed is bot
 airspeed that sets the aerodynamic forces and the speed whose rate they set. In a gust the
 two differ. The plant measures the airspeed (the pitot's ``V``), the angle of attack (the
 vane's ``alpha``) and, from its inertial sensors, the flight-path angle ``gamma`` and the speed
-over the ground; the differences between them are the gust:
+over the ground, and the attitude (bank ``phi``, pitch ``theta``) and sideslip ``beta``; the
+differences between them are the gust:
 
 * the vertical gust turns the air path: ``gamma - gamma_air`` (:func:`air_path_angle_rad`; wings
   level ``alpha - (theta - gamma)``, which in a bank also holds the bank's geometry);
@@ -13,7 +14,7 @@ over the ground; the differences between them are the gust:
 A one-step prediction of the airspeed from the model, started at the measured airspeed, misses
 the step's change of ``w`` (the gust itself, ~0.7 ft/s a step in light turbulence, 100 times
 the still-air step's change of the speed) and the share of the aerodynamic normal force ``N``
-that the turned air path puts along the inertial path, ``N sin(gust_alpha) / m`` (lift is
+that the turned air path puts along the inertial path, ``N sin(gamma - gamma_air) / m`` (lift is
 normal to the air path, the speed's rate is along the ground path). :func:`airspeed_in_still_air`
 removes both from the measured airspeed, so that a regression of the model's speed row sees the
 forces, not the gust. :class:`GustMeter` measures how hard the air moves: the longitudinal gust's
