@@ -87,9 +87,9 @@ class AdaptiveIdLaw(AdaptiveLaw):
     on the model in use at the detection) wherever the held elevator has an equilibrium at
     the command; elsewhere the adaptive critic keeps the throttle.
 
-    The loop reports the plant's elevator deflection, angle of attack and inertial speed before
-    each step (:meth:`observe_sensors`); without them the commanded elevator is taken as
-    applied and the air as still.
+    The loop reports the plant's elevator deflection, angle of attack, inertial speed and
+    flight path relative to the air before each step (:meth:`observe_sensors`); without them
+    the commanded elevator is taken as applied and the air as still.
     """
 
     def __init__(self, design: Design, dt_s: float, config: DHPConfig = DHPConfig(),
