@@ -25,6 +25,10 @@ from controller.assumed.vectors import IY_GAMMA, IY_V, OUTPUT_STATE_INDEX
 from controller.design.phase import set_point_matrices
 from controller.errors import TrimError
 
+#: Altitude band (ft) of the set point's trims: re-trimmed when the flown altitude leaves it
+#: (the ISA density changes 0.3 % per 100 ft at low altitude).
+H_QUANTUM_FT = 10.0
+
 
 class LinearSetPoint:
     """Set point from one linear model (eq 86)."""
@@ -54,7 +58,7 @@ class TrimSetPoint:
         (e.g. the nominal aircraft's, for a failed one that cannot fly level).
     """
 
-    def __init__(self, params: ModelParams, h_quantum_ft: float = 10.0, fallback=None):
+    def __init__(self, params: ModelParams, h_quantum_ft: float = H_QUANTUM_FT, fallback=None):
         self.params = params
         self.h_quantum_ft = h_quantum_ft
         self.fallback = fallback

@@ -9,8 +9,8 @@ instead: its set point is the assumed model's equilibrium with the elevator held
 stuck at the commanded flight path (``controller.assumed.trim.solve_fixed_elevator_trim``: the
 speed is what the held elevator trims at), its gains the throttle-only PI-LQR designed there
 at engagement (``controller.design.throttle_only``), its integral the flight-path error's, with the PI
-laws' conditional anti-windup. The equilibrium is solved again when the command or the
-altitude band (10 ft, as ``controller.laws.setpoint.TrimSetPoint``) changes. The flight-path
+laws' conditional anti-windup. The equilibrium is solved again when the command or the altitude
+band (``controller.laws.setpoint.H_QUANTUM_FT``, as ``TrimSetPoint``'s) changes. The flight-path
 integral starts at 0: on five c182 development runs a bumpless start (the integral set so
 that the throttle does not jump at engagement) gave J / J_pinn 0.19, 1.53, 0.47, 0.48, 0.13
 against 0.30, 0.93, 0.32, 0.52, 0.22 from 0, the larger tail from a wound integral.
@@ -27,8 +27,7 @@ from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.design.config import DesignConfig
 from controller.design.throttle_only import throttle_only_gains
 from controller.errors import DesignError
-
-H_QUANTUM_FT = 10.0
+from controller.laws.setpoint import H_QUANTUM_FT
 
 
 class ThrottleOnlyLoop:

@@ -136,7 +136,7 @@ class ParameterEstimator:
         self._keep = np.sqrt(np.outer(lam, lam))
         self._noise = np.asarray(config.noise, float)
         self._residual_noise = ResidualNoise(len(_ROWS), dt_s, config.noise_mean_time_s, config.noise_time_s)
-        self._gust_level = 0.0
+        self._level = self._residual_noise.level  # the last step's, with the turbulence floor
         self._factors = (None, None)
         self._pred, self._pred_nominal = np.empty(N_STATE), np.empty(N_STATE)
         self._H = np.empty((N_STATE, n))
@@ -182,7 +182,7 @@ class ParameterEstimator:
     def noise_level(self) -> float:
         """The residual variance over the still-air one, largest row with the last gust level's
         floor (``controller.online.residual_noise``; 1 in still air)."""
-        return float(np.max(self._residual_noise.floored(self._gust_level)))
+        return float(np.max(self._level))
 
     def params(self, weight: float = 1.0) -> ModelParams:
         """The assumed model with ``weight`` times the estimated change (1: the learned model)."""
@@ -216,7 +216,6 @@ class ParameterEstimator:
         moving from ``u_prev`` to ``u_now`` over the step at the actuators' rate, the vertical
         gust's angle ``gust_alpha_rad`` over the step and the measured turbulence level (module
         docstring)."""
-        self._gust_level = gust_level
         c = self.config
         u_prev, u_now, engine_index, lag_gap, throttle_lead = self._engine_response(u_prev, u_now)
         np.matmul(self._D, self.z, out=self._pv)
@@ -234,7 +233,8 @@ class ParameterEstimator:
         e_nominal = (x_now[_ROWS] - self._pred_nominal[_ROWS]) / self._noise
         self.innovation, self.innovation_nominal = float(e @ e), float(e_nominal @ e_nominal)
         self._residual_noise.update(e)
-        R = self._residual_noise.floored(gust_level) + (self._h_throttle[_ROWS] * throttle_lead / self._noise) ** 2
+        self._level = self._residual_noise.floored(gust_level)
+        R = self._level + (self._h_throttle[_ROWS] * throttle_lead / self._noise) ** 2
         H = self._H[_ROWS] / self._noise[:, None]
         S = H @ self.P @ H.T + np.diag(R)
         self.residual_sigma = float(np.sqrt(e @ np.linalg.solve(S, e) / len(_ROWS)))

@@ -191,14 +191,12 @@ class ModelPlant:
 
     @property
     def alpha_rad(self) -> float:
-        """Angle of attack ``theta - gamma_a`` (rad), ``gamma_a`` the air-path angle (``gamma`` in still air)."""
-        if self._gusts is None:
-            return float(self._y[ITHETA] - self._y[IGAMMA])
-        return float(self._y[ITHETA] - self._air_relative(self._y)[1])
+        """Angle of attack ``theta - gamma_a`` (rad), ``gamma_a`` the air-path angle."""
+        return float(self._y[ITHETA]) - self.air_path_angle_rad
 
     @property
     def air_path_angle_rad(self) -> float:
-        """Flight path relative to the air (rad): ``gamma`` in still air."""
+        """Flight path relative to the air ``gamma_a`` (rad): ``gamma`` in still air."""
         if self._gusts is None:
             return float(self._y[IGAMMA])
         return self._air_relative(self._y)[1]
