@@ -85,3 +85,31 @@ def test_adaptation_keeps_the_network_structure(design, params):
         x = op.x0 + np.array([3.0, 0.02, 0.01, 0.03]) * np.cos(0.3 * k)
         dhp.step(x, np.array([2.0, 0.01]), op.x0, op.u0, op.x0[:2], op.h_ft, a)
     assert np.all(nets.action.V[zero_V] == 0) and np.all(nets.action.Wp[zero_Wp] == 0)
+
+
+def test_compiled_step_is_eqs_138_141_in_numpy(design, params):
+    """One step away from the fixed point, the compiled step's output and critic target are
+    the numpy statement of eqs 138 (through the returned target) and 141."""
+    import copy
+
+    pt = design.points[36]
+    op = pt.linear.op
+    a = (op.V_fps, op.h_ft)
+    nets, dhp = _adapter(design, AssumedModelPrediction(params, 0.05))
+    x, xi = op.x0 + np.array([4.0, 0.03, 0.04, 0.06]), np.array([5.0, 0.04])
+    xa = np.concatenate([x - op.x0, xi])
+    before = copy.deepcopy(nets)
+    u0 = before.action(xa, a)
+    uD, xa_next, Phi, Gam, *_ = dhp.action_target(FlownStep(x, xi, op.x0, op.u0, op.x0[:2], op.h_ft, a), u0,
+                                                    pt.Ma, pt.Ra)
+    u_new = dhp.step(x, xi, op.x0, op.u0, op.x0[:2], op.h_ft, a)
+    assert dhp.diagnostics["action_updated"] and dhp.diagnostics["critic_updated"]
+    assert np.allclose(u_new, nets.action(xa, a), rtol=1e-12)  # the adapted network's output
+    assert not np.array_equal(nets.action.V, before.action.V)
+    K_a = nets.action.jacobian(xa, a)
+    lam_next = before.critic(xa_next + Gam @ (u_new - u0), a)
+    dL_du = pt.Ma.T @ xa + pt.Ra @ u_new + Gam.T @ lam_next
+    lamD = pt.Qa @ xa + pt.Ma @ u_new + Phi.T @ lam_next + K_a.T @ dL_du
+    gap = np.linalg.norm(before.critic(xa, a) - lamD)
+    assert dhp.diagnostics["critic_target_gap_norm"] == pytest.approx(gap, rel=1e-9)
+    assert dhp.diagnostics["action_target_gap_norm"] == pytest.approx(np.linalg.norm(u0 - uD), rel=1e-9)

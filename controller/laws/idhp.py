@@ -27,16 +27,6 @@ from controller.online.idhp import IDHPConfig, IncrementalModel, IncrementalPred
 from controller.online.prediction import AssumedModelPrediction
 
 
-class _Frozen:
-    """The trainer of a network that is not updated (learning rates 0)."""
-
-    def train(self, layer, output, target, tolerance) -> bool:
-        return False
-
-    def distance(self) -> float:
-        return 0.0
-
-
 def prior_jacobians(design: Design, V_fps: float, h_ft: float, dt_s: float):
     """``(F0, G0)``: the assumed model's exact discrete Jacobians (``controller.online.prediction``)
     at its level trim at (V, h), the prior of the incremental model."""
@@ -69,10 +59,7 @@ class IDHPLaw(PILaw):
         self.adapter = DHPAdapter(
             self.networks, self.prediction, MatrixSchedule(design, DHP_MATRICES),
             1.0 if design.config.lqr.time == "discrete" else dt_s, config.dhp_config(),
-            u_limits=(self.u_min, self.u_max))
-        for network in ("action", "critic"):
-            if not config.learns(network):
-                setattr(self.adapter, network, _Frozen())
+            u_limits=(self.u_min, self.u_max), learns=(config.learns("action"), config.learns("critic")))
         self._learns = config.learns("action") or config.learns("critic")
         self._history: list[tuple[np.ndarray, np.ndarray]] = []  # (x, u applied) of the last two steps
 

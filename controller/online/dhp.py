@@ -24,6 +24,9 @@ the 20 Hz design, or ``dt`` times the continuous ones, so that ``V(k) = L(k) + V
 the recurrence whose solution initialised the critic. With the discrete design and the
 linear model this is an exact fixed point: the targets equal the initialised networks'
 outputs and no weight moves (tested). The scheduling input ``a`` is held over the step.
+
+The step runs as one compiled call (``controller.online.dhp_kernel``); this module holds
+its settings and state.
 """
 
 from __future__ import annotations
@@ -35,8 +38,8 @@ import numpy as np
 
 from controller.design.schedule import MatrixSchedule
 from controller.networks.pinn import PinnNetworks
-from controller.networks.sigmoid import HiddenLayer, MirroredNetwork
-from controller.online import dhp_algebra
+from controller.networks.sigmoid import MirroredNetwork
+from controller.online import dhp_algebra, dhp_kernel
 from controller.online.rprop import ModifiedRprop
 
 NEWTON_TOLERANCE = 1e-7  # |g| relative to the size of its terms at which Newton stops
@@ -124,30 +127,17 @@ def _typical_output(net: MirroredNetwork) -> float:
 
 
 class _NetworkTrainer:
-    """Modified Rprop on a network's adaptable layers: output weights and deviation inputs
-    (their non-zero entries, ``controller.online.rprop`` point 4), updated in place."""
+    """Modified-Rprop state of a network's adaptable layers: output weights and deviation
+    inputs (their non-zero entries, ``controller.online.rprop`` point 4), which the compiled
+    step (``controller.online.dhp_kernel``) updates in place with the network's weights."""
 
     def __init__(self, net: MirroredNetwork, step_init, step_min, step_max, bound, typical_output: float):
-        self.net = net
-        self.typical_output = typical_output
-        self.opt_V = ModifiedRprop(net.V, step_init, step_min, step_max, bound)
-        self.opt_Wp = ModifiedRprop(net.Wp, step_init, step_min, step_max, bound)
-
-    def train(self, layer: HiddenLayer, output, target, tolerance: float) -> bool:
-        """One step of ``E = 1/2 |z - target|^2`` at the evaluated hidden layer, ``z`` its
-        ``output``; returns False (no step) inside the dead band."""
-        V, Wp = self.opt_V, self.opt_Wp
-        moved, distance_V, distance_Wp = dhp_algebra.train_layers(
-            self.net.V, self.net.Wp, output, target, layer.s, layer.s0, layer.slope, layer.p_normalised, tolerance,
-            1e-3 * self.typical_output, V.w0, V.step, V.prev_sign, Wp.w0, Wp.step, Wp.prev_sign, V.step_min,
-            V.step_max, V.bound)
-        if moved:
-            V.distance, Wp.distance = distance_V, distance_Wp
-        return moved
-
-    def distance(self) -> float:
-        """Largest weight change since initialisation, as a fraction of the bound."""
-        return max(self.opt_V.distance, self.opt_Wp.distance)
+        opt_V = ModifiedRprop(net.V, step_init, step_min, step_max, bound)
+        opt_Wp = ModifiedRprop(net.Wp, step_init, step_min, step_max, bound)
+        self.rprop = (opt_V.w0, opt_V.step, opt_V.prev_sign, opt_Wp.w0, opt_Wp.step, opt_Wp.prev_sign)
+        self.steps = np.array([step_min, step_max, bound], float)
+        self.floor = 1e-3 * typical_output  # the dead band's floor (DHPConfig.target_tolerance)
+        self.distance = 0.0  # largest weight change since initialisation, as a fraction of the bound
 
 
 #: The design matrices a DHP step reads at the flown condition: the utility's weights and,
@@ -163,7 +153,8 @@ class DHPAdapter:
     networks : PinnNetworks
         The initialised networks; adapted in place.
     prediction : object
-        ``step(x, xi, u, yc, h)`` and ``step_with_jacobians(...)`` (``controller.online.prediction``).
+        ``kernel_model(h_ft)``: the one-step prediction as the compiled step reads it
+        (``controller.online.prediction.kernel_model``).
     matrices : MatrixSchedule
         The design's :data:`DHP_MATRICES` at a flight condition.
     weight_scale : float
@@ -172,20 +163,25 @@ class DHPAdapter:
     u_limits : (ndarray, ndarray), optional
         Control limits ``(u_min, u_max)``: while the network's control is outside them the
         action network is not updated. None: never saturated.
+    learns : (bool, bool)
+        Whether the action and the critic network are updated at all.
     """
 
     def __init__(self, networks: PinnNetworks, prediction, matrices: MatrixSchedule, weight_scale: float,
-                 config: DHPConfig = DHPConfig(), u_limits=None):
+                 config: DHPConfig = DHPConfig(), u_limits=None, learns=(True, True)):
         self.nets = networks
         self.prediction = prediction
         self.matrices, self.weight_scale = matrices, weight_scale
         self.config = config
-        self.u_limits = u_limits
+        self.u_limits = (np.zeros(0), np.zeros(0)) if u_limits is None else tuple(np.asarray(u, float) for u in u_limits)
+        self.learns = tuple(bool(b) for b in learns)
         c = config
         self.action = _NetworkTrainer(networks.action, c.action_step_init, c.action_step_min, c.action_step_max, c.bound,
                                       _typical_output(networks.action))
         self.critic = _NetworkTrainer(networks.critic, c.critic_step_init, c.critic_step_min, c.critic_step_max, c.bound,
                                       _typical_output(networks.critic))
+        self._arrays = (networks.action.arrays(), networks.critic.arrays())
+        self._diagnostics = np.zeros(len(dhp_kernel.DIAGNOSTICS))
         self.diagnostics = {}
 
     def action_target(self, flown: FlownStep, u0, Ma, Ra):
@@ -194,28 +190,12 @@ class DHPAdapter:
         ``u0`` is the action network's output; ``xa(k+1), Phi, Gam`` are those at it.
         ``Ma, Ra`` are the utility's weights (eq 120).
         """
-        xa, x, xi, xc, uc, yc, h_ft, a = flown.xa, flown.x, flown.xi, flown.xc, flown.uc, flown.yc, flown.h_ft, flown.a
-        xn, xin, Phi, Gam = self.prediction.step_with_jacobians(x, xi, uc + u0, yc, h_ft)
-        xa_next = dhp_algebra.augmented(xn, xc, xin)
-        critic = self.nets.critic
-        layer = critic.hidden(xa_next, a)
-        dL_du_fixed, g, g0, H, converged = dhp_algebra.newton_start(
-            Ma, xa, Ra, u0, Gam, critic.output(layer), critic.jacobian_times(layer, Gam), NEWTON_TOLERANCE)
-        u, g_norm = u0, g0
-        for _ in range(self.config.newton_iterations):
-            if g_norm <= converged:
-                break
-            solvable, step, u_try = dhp_algebra.newton_step(H, g, u)
-            if not solvable:
-                raise np.linalg.LinAlgError("singular Newton matrix")
-            xn, xin = self.prediction.step(x, xi, uc + u_try, yc, h_ft)
-            # Broyden's update of H restores the dropped d(Gam)/du~ term: superlinear convergence
-            better, g, g_norm, H = dhp_algebra.newton_try(
-                dL_du_fixed, Ra, u_try, Gam, critic(dhp_algebra.augmented(xn, xc, xin), a), g, g_norm, H, step)
-            if not better:
-                break
-            u = u_try
-        return u, xa_next, Phi, Gam, g0, g_norm
+        status, *target = dhp_kernel.action_target(
+            self.prediction.kernel_model(flown.h_ft), self._arrays[1],
+            *_floats(flown.x, flown.xi, flown.xc, flown.uc, flown.yc, flown.a), np.asarray(u0, float),
+            np.ascontiguousarray(Ma, float), np.ascontiguousarray(Ra, float), flown.xa, self.config.newton_iterations, NEWTON_TOLERANCE)
+        _check(status)
+        return tuple(target)
 
     def step(self, x, xi, xc, uc, yc, h_ft: float, a) -> np.ndarray:
         """One DHP adaptation at the flown state (updates the networks in place).
@@ -225,35 +205,27 @@ class DHPAdapter:
         Qa, Ma, Ra, gains, Pa = self.matrices(*a)
         if self.weight_scale != 1.0:
             Qa, Ma, Ra = (m * self.weight_scale for m in (Qa, Ma, Ra))
-        action, critic = self.nets.action, self.nets.critic
-        flown = FlownStep(x, xi, xc, uc, yc, h_ft, a)
-        xa = flown.xa
-        layer = action.hidden(xa, a)
-        u0 = action.output(layer)
-        u_uc = uc + u0
-        saturated = self.u_limits is not None and bool(((u_uc > self.u_limits[1]) | (u_uc < self.u_limits[0])).any())
-        uD, xa_next, Phi, Gam, g0, g = self.action_target(flown, u0, Ma, Ra)
-        tol = self.config.target_tolerance
-        action_moved = False if saturated else self.action.train(layer, u0, uD, tol)
-        if action_moved:
-            layer = action.hidden(xa, a)
-        u_new, K_a = action.output(layer), action.jacobian_at(layer)
-        lam_next = critic(xa_next + Gam @ (u_new - u0), a)
-        lamD = dhp_algebra.critic_target(Qa, xa, Ma, u_new, Phi, lam_next, K_a, Ra, Gam)
-        critic_layer = critic.hidden(xa, a)
-        lam = critic.output(critic_layer)
-        critic_moved = self.critic.train(critic_layer, lam, lamD, tol)
-        action_gap, critic_gap, jacobian_error, lambda_error = dhp_algebra.diagnostic_norms(
-            u0, uD, lam, lamD, K_a, gains, Pa, xa)
-        self.diagnostics = {
-            "action_target_residual_rel": g / g0 if g0 > 0 else 0.0,
-            "action_target_gap_norm": action_gap,
-            "critic_target_gap_norm": critic_gap,
-            "action_updated": float(action_moved),
-            "critic_updated": float(critic_moved),
-            "action_weight_change_frac": self.action.distance(),
-            "critic_weight_change_frac": self.critic.distance(),
-            "action_jacobian_error_rel": jacobian_error,
-            "critic_lambda_error_rel": lambda_error,
-        }
+        c, action, critic, out = self.config, self.action, self.critic, self._diagnostics
+        status, u_new = dhp_kernel.dhp_step(
+            self.prediction.kernel_model(h_ft), *self._arrays, action.rprop, critic.rprop, action.steps,
+            critic.steps, self.learns, (action.floor, critic.floor),
+            *_floats(x, xi, xc, uc, yc, a), Qa, Ma, Ra, gains, Pa, *self.u_limits,
+            c.newton_iterations, NEWTON_TOLERANCE, c.target_tolerance, out)
+        _check(status)
+        if out[3]:
+            action.distance = out[5]
+        if out[4]:
+            critic.distance = out[6]
+        out[5], out[6] = action.distance, critic.distance
+        self.diagnostics = dict(zip(dhp_kernel.DIAGNOSTICS, out.tolist()))
         return u_new
+
+
+def _floats(*vectors) -> tuple:
+    """The vectors as float arrays (the compiled step's arguments)."""
+    return tuple(np.asarray(v, float) for v in vectors)
+
+
+def _check(status: int) -> None:
+    if status == dhp_kernel.SINGULAR:
+        raise np.linalg.LinAlgError("singular Newton matrix")

@@ -44,6 +44,7 @@ import numpy as np
 
 from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, STATE_SCALE, output_matrix
 from controller.online.dhp import DHPConfig
+from controller.online.prediction import INCREMENTAL, kernel_model
 
 #: Scale of the per-step increments the RLS regresses on: ``[dV_fps, dgamma_rad, dq_radps,
 #: dtheta_rad, dthrottle, delevator_rad]``, a typical deviation (``STATE_SCALE``; throttle
@@ -201,6 +202,12 @@ class IncrementalPrediction:
         xn = x + m.F @ (x - self._x_prev) + m.G @ (np.asarray(u, float) - self._u_prev)
         xin = np.asarray(xi, float) + self.dt_s * (self._H @ (0.5 * (x + xn)) - np.asarray(yc, float))
         return xn, xin
+
+    def kernel_model(self, h_ft: float) -> tuple:
+        """This prediction for the compiled DHP step (``controller.online.prediction.kernel_model``)."""
+        m = self.model
+        return kernel_model(INCREMENTAL, factors=(self.dt_s,), A=m.F, B=m.G, x_prev=self._x_prev, u_prev=self._u_prev,
+                            H=self._H)
 
     def step_with_jacobians(self, x, xi, u, yc, h_ft: float):
         """Prediction and its Jacobians ``Phi`` (6x6) and ``Gam`` (6x2) (class docstring)."""

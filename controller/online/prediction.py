@@ -20,6 +20,21 @@ from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE
 from controller.compiled import compiled
 
 
+#: The kinds of one-step prediction the compiled DHP step knows (``controller.online.dhp_kernel``).
+ASSUMED_MODEL, INCREMENTAL, LINEAR = 0, 1, 2
+_NONE_1D, _NONE_2D, _NONE_PARAMS = np.zeros(0), np.zeros((0, 0)), np.zeros(0)
+_NONE_PARAMS.setflags(write=False)  # the type of packed_params' vector
+
+
+def kernel_model(kind: int, params=_NONE_PARAMS, factors=_NONE_1D, A=_NONE_2D, B=_NONE_2D, x_prev=_NONE_1D,
+                 u_prev=_NONE_1D, H=_NONE_2D) -> tuple:
+    """A prediction as the compiled DHP step reads it (``controller.online.dhp_kernel.predict``):
+    ``(kind, params, factors, A, B, x_prev, u_prev, H)``, the entries a kind does not use empty
+    (one type for every kind, so the step is compiled once)."""
+    return (kind, params, np.asarray(factors, float), *(np.ascontiguousarray(m, dtype=float) for m in (A, B)),
+            *(np.asarray(v, float) for v in (x_prev, u_prev)), np.ascontiguousarray(H, dtype=float))
+
+
 class AssumedModelPrediction:
     """RK4 prediction of ``[x, xi]`` with the assumed model (command and control held)."""
 
@@ -42,16 +57,20 @@ class AssumedModelPrediction:
 
     def step_with_jacobians(self, x, xi, u, yc, h_ft: float):
         """Prediction and its exact Jacobians ``Phi`` (6x6) and ``Gam`` (6x2) (see
-        :func:`_rk4_kernel`). Deviations from a held set point have the same Jacobians as the
+        :func:`rk4_kernel`). Deviations from a held set point have the same Jacobians as the
         absolute variables."""
         z, jac = np.empty(N_AUGMENTED), np.empty((N_AUGMENTED, N_AUGMENTED + N_CONTROL))
         self._run(x, xi, u, yc, h_ft, z, jac)
         return z[:N_STATE], z[N_STATE:], jac[:, :N_AUGMENTED], jac[:, N_AUGMENTED:]
 
+    def kernel_model(self, h_ft: float) -> tuple:
+        """This prediction at altitude ``h_ft`` for the compiled DHP step (:func:`kernel_model`)."""
+        return kernel_model(ASSUMED_MODEL, self._packed, (*self._flight_factors(h_ft), self.dt_s))
+
     def _run(self, x, xi, u, yc, h_ft, z, jac):
         half_rho_S, eta_p_full = self._flight_factors(h_ft)
         vec = [np.ascontiguousarray(v, dtype=np.float64) for v in (x, xi, u, yc)]
-        _rk4_kernel(*vec, self._packed, half_rho_S, eta_p_full, self.dt_s, z, jac)
+        rk4_kernel(*vec, self._packed, half_rho_S, eta_p_full, self.dt_s, z, jac)
 
 
 _NO_JACOBIAN = np.empty((0, N_AUGMENTED + N_CONTROL))
@@ -59,7 +78,7 @@ _OUT = OUTPUT_STATE_INDEX
 
 
 @compiled
-def _rk4_kernel(x, xi, u, yc, pv, half_rho_S, eta_p_full, dt, z, jac):
+def rk4_kernel(x, xi, u, yc, pv, half_rho_S, eta_p_full, dt, z, jac):
     """One RK4 step of ``[x, xi]`` into ``z`` and, unless ``jac`` has no rows, its exact
     Jacobian ``[Phi Gam]`` over ``[x, xi, u]`` into ``jac`` (6x8).
 
@@ -137,3 +156,7 @@ class LinearPrediction:
     def step_with_jacobians(self, x, xi, u, yc, h_ft: float):
         xn, xin = self.step(x, xi, u, yc, h_ft)
         return xn, xin, self.Phi, self.Gam
+
+    def kernel_model(self, h_ft: float) -> tuple:
+        """This map for the compiled DHP step (:func:`kernel_model`)."""
+        return kernel_model(LINEAR, A=self.Phi, B=self.Gam)
