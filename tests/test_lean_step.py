@@ -123,3 +123,33 @@ def test_branch_free_rprop_equals_the_branching_one():
         assert fast.distance == d
     assert np.array_equal(W_fast, W_slow) and np.array_equal(fast.step, slow.step)
     assert not np.array_equal(W_fast, W0)  # it did adapt
+
+
+def test_compiled_information_update_equals_the_numpy_statement():
+    """The identification's residual test and information step (``identification_kernel``)
+    against their numpy statement, on random well-posed data (LAPACK's solves in another order
+    of operations: equal to ~1e-12, not to the bit)."""
+    from controller.online.identification_kernel import information_step, residual_sigma
+
+    rng = np.random.default_rng(11)
+    n, m = 13, 3
+    for used in (True, False):
+        for _ in range(20):
+            A = rng.normal(size=(n, n))
+            J, J0 = A @ A.T + n * np.eye(n), np.eye(n) * rng.uniform(1, 4)
+            lam = rng.uniform(0.98, 1.0, n)
+            keep = np.sqrt(np.outer(lam, lam))
+            z, H, R, e = rng.normal(size=n) * 0.1, rng.normal(size=(m, n)), rng.uniform(0.5, 2, m), rng.normal(size=m)
+            lo, hi = np.full(n, -0.3), np.full(n, 0.3)
+            S = H @ np.linalg.inv(J) @ H.T + np.diag(R)
+            assert residual_sigma(H, J, R, e) == pytest.approx(np.sqrt(e @ np.linalg.solve(S, e) / m), rel=1e-12)
+            J_past = keep * J
+            J_ref = J_past + (1 - keep) * J0
+            z_ref = np.linalg.solve(J_ref, J_past @ z)
+            if used:
+                Ht_Rinv = H.T / R
+                J_ref = J_ref + Ht_Rinv @ H
+                z_ref = z_ref + np.linalg.solve(J_ref, Ht_Rinv @ (e - H @ (z_ref - z)))
+            z_new, J_new = information_step(J, J0, keep, z, H, R, e, used, lo, hi)
+            assert np.allclose(J_new, J_ref, rtol=1e-13, atol=0)
+            assert np.allclose(z_new, np.clip(z_ref, lo, hi), rtol=1e-11, atol=1e-14)

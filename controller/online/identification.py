@@ -88,8 +88,10 @@ from controller.online.identification_kernel import (
     ID_OFFSETS,
     ID_PARAMETERS,
     applied_control,
+    information_step,
     parameter_directions,
     predict_and_sensitivities,
+    residual_sigma,
 )
 from controller.online.residual_noise import ResidualNoise
 
@@ -135,6 +137,7 @@ class ParameterEstimator:
         lam[self._n_model:] = config.engine_forgetting
         self._keep = np.sqrt(np.outer(lam, lam))
         self._noise = np.asarray(config.noise, float)
+        self._z_bounds = _parameter_bounds(config, self._theta_nominal, n - self._n_model)
         self._residual_noise = ResidualNoise(len(_ROWS), dt_s, config.noise_mean_time_s, config.noise_time_s)
         self._level = self._residual_noise.level  # the last step's, with the turbulence floor
         self._factors = (None, None)
@@ -236,32 +239,14 @@ class ParameterEstimator:
         self._level = self._residual_noise.floored(gust_level)
         R = self._level + (self._h_throttle[_ROWS] * throttle_lead / self._noise) ** 2
         H = self._H[_ROWS] / self._noise[:, None]
-        S = H @ self.P @ H.T + np.diag(R)
-        self.residual_sigma = float(np.sqrt(e @ np.linalg.solve(S, e) / len(_ROWS)))
+        self.residual_sigma = residual_sigma(H, self._J, R, e)
         self.used = self._residual_noise.known and self.residual_sigma <= c.outlier_sigma
         self._change += min(1.0, self.dt_s / c.change_time_s) * (self.residual_sigma**2 - self._change)
         if self._change > c.change_sigma**2 and self._residual_noise.known:
             self._forget(len(ID_PARAMETERS))
             self._change = 0.0
             self.changes += 1
-        # stabilised forgetting: the information decays towards the prior's, the estimate with it
-        J_past = self._keep * self._J
-        J_pred = J_past + (1.0 - self._keep) * self._J0
-        z_pred = np.linalg.solve(J_pred, J_past @ self.z)
-        if self.used:
-            Ht_Rinv = H.T / R
-            J_new = J_pred + Ht_Rinv @ H
-            # the residual linearised at z_pred (it was evaluated at z)
-            z_new = z_pred + np.linalg.solve(J_new, Ht_Rinv @ (e - H @ (z_pred - self.z)))
-        else:
-            J_new, z_new = J_pred, z_pred
-        n_mult = len(ID_PARAMETERS)
-        z_new[:n_mult] = np.clip(z_new[:n_mult], c.lower / self._theta_nominal - 1.0,
-                                 c.upper / self._theta_nominal - 1.0)
-        z_new[n_mult:self._n_model] = np.clip(z_new[n_mult:self._n_model], -c.offset_bound, c.offset_bound)
-        z_new[self._n_model:] = np.clip(z_new[self._n_model:], -ENGINE_FRACTION_PRIOR / ENGINE_FRACTION_UNIT,
-                                        (1.0 - ENGINE_FRACTION_PRIOR) / ENGINE_FRACTION_UNIT)
-        self.z, self._J = z_new, J_new
+        self.z, self._J = information_step(self._J, self._J0, self._keep, self.z, H, R, e, self.used, *self._z_bounds)
 
     @property
     def P(self) -> np.ndarray:
@@ -281,3 +266,14 @@ class ParameterEstimator:
         fraction = ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[index]
         u_prev[ITHROTTLE] = u_now[ITHROTTLE] = throttle + fraction * gap
         return u_prev, u_now, index, gap, throttle - lagged_end
+
+
+def _parameter_bounds(config: IdentificationConfig, theta_nominal: np.ndarray, n_engine: int):
+    """``(lower, upper)`` of the normalised parameters: the multipliers' ``[lower, upper]``,
+    the offsets' ``+-offset_bound``, the engine fractions' ``[0, 1]``."""
+    n_offsets = len(ID_OFFSETS)
+    lower = np.concatenate([config.lower / theta_nominal - 1.0, np.full(n_offsets, -config.offset_bound),
+                            np.full(n_engine, -ENGINE_FRACTION_PRIOR / ENGINE_FRACTION_UNIT)])
+    upper = np.concatenate([config.upper / theta_nominal - 1.0, np.full(n_offsets, config.offset_bound),
+                            np.full(n_engine, (1.0 - ENGINE_FRACTION_PRIOR) / ENGINE_FRACTION_UNIT)])
+    return lower, upper

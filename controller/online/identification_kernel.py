@@ -1,7 +1,7 @@
 """The identification's parametrisation and per-step numerics: the learned model's parameters
 and their directions in the packed parameter vector, the controls the plant applied, and,
-compiled, the one-step RK4 predictions of the learned and the nominal model and the
-sensitivities of the learned one to its parameters.
+compiled, the one-step RK4 predictions of the learned and the nominal model, the
+sensitivities of the learned one to its parameters, and the estimate's information update.
 
 The learned model is the assumed model's packed parameter vector moved along fixed
 directions, ``pv = pv_nominal + D z`` (``controller.online.identification``), so no
@@ -10,6 +10,8 @@ is evaluated on vectors.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -103,3 +105,29 @@ def predict_and_sensitivities(x, u0, u1, rate, pv, pv_nominal, D, half_rho_S, et
     model_kernel(x, u, pv, half_rho_S, eta_p_full, shifted, no_jacobian)
     for r in range(N_STATE):
         h_throttle[r] = (shifted[r] - base[r]) * dt / delta
+
+
+@compiled
+def residual_sigma(H, J, R, e) -> float:
+    """``sqrt(e' S^-1 e / m)``, ``S = H J^-1 H' + diag(R)``: the normalised residual ``e`` (m rows)
+    against its predicted covariance, the parameters' (information ``J``, regressors ``H``) and
+    the rows' noise ``R``."""
+    S = np.dot(H, np.linalg.solve(J, np.ascontiguousarray(H.T))) + np.diag(R)
+    return math.sqrt(np.dot(e, np.linalg.solve(S, e)) / e.shape[0])
+
+
+@compiled
+def information_step(J, J0, keep, z, H, R, e, used, z_lo, z_hi):
+    """One step of the estimate ``(z, J)`` (``controller.online.identification``, module
+    docstring): stabilised forgetting (the information decays by ``keep`` towards the prior's
+    ``J0``, the estimate with it), then, if ``used``, the measurement's information added and the
+    residual ``e``, relinearised at the forgotten estimate, fitted; ``z`` clipped to
+    ``[z_lo, z_hi]``. Returns the new ``(z, J)``."""
+    J_past = keep * J
+    J_new = J_past + (1.0 - keep) * J0
+    z_new = np.linalg.solve(J_new, np.dot(J_past, z))
+    if used:
+        Ht_Rinv = np.ascontiguousarray(H.T) / R
+        J_new = J_new + np.dot(Ht_Rinv, H)
+        z_new = z_new + np.linalg.solve(J_new, np.dot(Ht_Rinv, e - np.dot(H, z_new - z)))
+    return np.minimum(np.maximum(z_new, z_lo), z_hi), J_new
