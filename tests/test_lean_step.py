@@ -153,3 +153,20 @@ def test_compiled_information_update_equals_the_numpy_statement():
             z_new, J_new = information_step(J, J0, keep, z, H, R, e, used, lo, hi)
             assert np.allclose(J_new, J_ref, rtol=1e-13, atol=0)
             assert np.allclose(z_new, np.clip(z_ref, lo, hi), rtol=1e-11, atol=1e-14)
+
+
+def test_compiled_trim_interpolation_equals_the_numpy_formula():
+    from controller.laws.trim_map import cubic_weights, interpolate
+
+    rng = np.random.default_rng(13)
+    for _ in range(50):
+        stencil, t = rng.normal(size=(64, 6)), rng.random(3)
+
+        def w(s):
+            return np.array([-s * (s - 1) * (s - 2) / 6, (s + 1) * (s - 1) * (s - 2) / 2,
+                             -(s + 1) * s * (s - 2) / 2, (s + 1) * s * (s - 1) / 6])
+
+        assert all(np.array_equal(cubic_weights(s), w(s)) for s in t)
+        wV, wg, wh = (w(s) for s in t)
+        weights = (wV[:, None, None] * wg[None, :, None] * wh[None, None, :]).ravel()
+        assert np.array_equal(interpolate(stencil, *t), weights @ stencil)

@@ -32,6 +32,7 @@ import numpy as np
 
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IGAMMA, IQ, IV, N_STATE
+from controller.compiled import compiled
 from controller.laws.setpoint import TrimSetPoint, model_equilibrium
 
 #: Equilibrium solver ``(V_fps, gamma_rad, h_ft) -> (x0, u0)`` or None where there is none.
@@ -50,14 +51,28 @@ class GridSpacing:
 DEFAULT_SPACING = GridSpacing()
 
 
+@compiled
 def cubic_weights(t: float) -> np.ndarray:
     """Lagrange weights of the nodes at -1, 0, 1, 2 for a point ``t`` in [0, 1) of cell [0, 1]."""
-    return np.array([
-        -t * (t - 1.0) * (t - 2.0) / 6.0,
-        (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0,
-        -(t + 1.0) * t * (t - 2.0) / 2.0,
-        (t + 1.0) * t * (t - 1.0) / 6.0,
-    ])
+    w = np.empty(4)
+    w[0] = -t * (t - 1.0) * (t - 2.0) / 6.0
+    w[1] = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0
+    w[2] = -(t + 1.0) * t * (t - 2.0) / 2.0
+    w[3] = (t + 1.0) * t * (t - 1.0) / 6.0
+    return w
+
+
+@compiled
+def interpolate(stencil, tV: float, tg: float, th: float) -> np.ndarray:
+    """Tensor-product cubic interpolation of a ``(64, n)`` stencil (nodes in V-major order) at
+    the point ``(tV, tg, th)`` of its central cell, each in [0, 1)."""
+    wV, wg, wh = cubic_weights(tV), cubic_weights(tg), cubic_weights(th)
+    weights = np.empty(64)
+    for i in range(4):
+        for j in range(4):
+            for k in range(4):
+                weights[16 * i + 4 * j + k] = wV[i] * wg[j] * wh[k]
+    return np.dot(weights, stencil)
 
 
 class TrimGrid:
@@ -121,9 +136,7 @@ class TrimGrid:
         kind, stencil = self._stencil(cell)
         if stencil is None:
             return kind, None
-        wV, wg, wh = (cubic_weights(s - c) for s, c in zip(scaled, cell))
-        weights = (wV[:, None, None] * wg[None, :, None] * wh[None, None, :]).ravel()
-        return kind, weights @ stencil
+        return kind, interpolate(stencil, scaled[0] - cell[0], scaled[1] - cell[1], scaled[2] - cell[2])
 
 
 _GRIDS: dict[tuple, TrimGrid] = {}
