@@ -42,3 +42,24 @@ def test_no_trim_raises_typed_error(params, V_fps, h_ft, why):
 
 def test_trim_error_is_a_runtime_error():
     assert issubclass(TrimError, RuntimeError)
+
+
+@pytest.mark.parametrize("faults", [{}, {"cdk_scale": 1.6, "thrust_scale": 0.7}, {"cm_alpha_scale": 0.5}])
+def test_newton_from_a_nearby_trim_finds_the_trim_from_scratch(params, faults):
+    """The set point's fast path (``trim_newton``) lands on the root the full solver finds, over
+    the envelope's speeds, flight paths and altitudes, started from the trim one step of a
+    ramp away; and gives up (None) rather than jump far."""
+    from controller.assumed.trim_newton import newton_equilibrium
+    from controller.laws.setpoint import model_equilibrium
+
+    p = params.with_faults(**faults)
+    for V, g_deg, h in [(150.0, -3.0, 0.0), (190.0, 0.0, 4000.0), (230.0, 2.5, 9000.0), (260.0, 1.0, 12000.0)]:
+        g = np.radians(g_deg)
+        start, _ = model_equilibrium(p, V - 0.05, g - 1e-4, h)
+        fast = newton_equilibrium(p, V, g, h, start)
+        exact, _ = model_equilibrium(p, V, g, h)
+        assert fast is not None
+        for a, b in zip(fast, exact):
+            assert np.allclose(a, b, rtol=1e-12, atol=1e-13)
+        far = (start[0] + np.array([0.0, 0.0, 0.0, 0.5]), start[1])  # alpha 29 deg off
+        assert newton_equilibrium(p, V, g, h, far) is None

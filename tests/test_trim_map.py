@@ -171,8 +171,9 @@ def test_jsbsim_yardstick_trims_held_commands_exactly_and_falls_back_where_jsbsi
     x, u = mapped(steep, 3040.0)
     assert mapped.grid.lookup(181.23, math.radians(-6.0), 3040.0)[0] == "none"
     x_model, u_model = TrimSetPoint(P)(steep, 3040.0)
-    np.testing.assert_array_equal(x, x_model)
-    np.testing.assert_array_equal(u, u_model)
+    # the yardstick's model set point solved from its last trim (Newton), the fresh one from scratch
+    np.testing.assert_allclose(x, x_model, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(u, u_model, rtol=1e-12, atol=1e-15)
 
 
 @pytest.mark.jsbsim

@@ -21,6 +21,7 @@ import numpy as np
 from controller.assumed.linearize import LinearModel
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import RESIDUAL_TOL, equilibrium, solve_level_trim
+from controller.assumed.trim_newton import newton_equilibrium
 from controller.assumed.vectors import IY_GAMMA, IY_V, OUTPUT_STATE_INDEX
 from controller.design.phase import set_point_matrices
 from controller.errors import TrimError
@@ -55,7 +56,8 @@ class TrimSetPoint:
         moves by more than this (density changes 0.3 % per 100 ft).
     fallback : callable, optional
         Set point used where this model has no equilibrium at all before any was found
-        (e.g. the nominal aircraft's, for a failed one that cannot fly level).
+        (e.g. the nominal aircraft's, for a failed one that cannot fly level); its ``last``
+        set point, where it has one, starts this one's first trim.
     """
 
     def __init__(self, params: ModelParams, h_quantum_ft: float = H_QUANTUM_FT, fallback=None):
@@ -86,13 +88,22 @@ class TrimSetPoint:
             self._key = key
         return self._value
 
+    @property
+    def last(self):
+        """The last set point ``(xc, uc)``, None before the first."""
+        return self._value
+
     def _equilibrium(self, V_fps: float, gamma_rad: float, h_ft: float):
-        """``((xc, uc), message)`` of the exact trim, or ``(None, message)`` where it has no solution."""
-        return model_equilibrium(self.params, V_fps, gamma_rad, h_ft)
+        """``((xc, uc), message)`` of the exact trim, or ``(None, message)`` where it has no
+        solution; started from the last set point (or the fallback's) where there is one."""
+        start = self._value if self._value is not None else getattr(self.fallback, "last", None)
+        return model_equilibrium(self.params, V_fps, gamma_rad, h_ft, start)
 
 
-def model_equilibrium(params: ModelParams, V_fps: float, gamma_rad: float, h_ft: float):
-    """The assumed model's equilibrium at (V, gamma, h), controls unlimited (eq 14).
+def model_equilibrium(params: ModelParams, V_fps: float, gamma_rad: float, h_ft: float, start=None):
+    """The assumed model's equilibrium at (V, gamma, h), controls unlimited (eq 14): by
+    Newton's method from ``start``, a trim ``(x, u)`` nearby, where given and converging
+    (``controller.assumed.trim_newton``), else solved from scratch.
 
     Returns
     -------
@@ -102,6 +113,10 @@ def model_equilibrium(params: ModelParams, V_fps: float, gamma_rad: float, h_ft:
     message : str
         The solver's message.
     """
+    if start is not None:
+        found = newton_equilibrium(params, V_fps, gamma_rad, h_ft, start)
+        if found is not None:
+            return found, "Newton's method from a nearby trim converged"
     z, res, _, message = solve_level_trim(V_fps, h_ft, params, gamma_rad=gamma_rad)
     if np.all(np.isfinite(res)) and np.max(np.abs(res)) <= RESIDUAL_TOL:
         return equilibrium(z, V_fps, gamma_rad), message
