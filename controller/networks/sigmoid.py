@@ -103,6 +103,17 @@ def zero_node_outputs(Wa, d, a, offset, scale, s0):
 
 
 @compiled
+def evaluate(Wp, Wa, d, V, p_scale, offset, scale, p, a):
+    """``z(p, a) = V [s(n0 + Wp p / p_scale) - s(n0)]`` in one call (the arguments of
+    :meth:`MirroredNetwork.arrays`): :func:`zero_node_outputs`, :func:`node_outputs` and the
+    output product, the same values as the three calls."""
+    s0, s, pn = np.empty(d.shape[0]), np.empty(d.shape[0]), np.empty(p.shape[0])
+    n0 = zero_node_outputs(Wa, d, a, offset, scale, s0)
+    node_outputs(Wp, n0, p, p_scale, s, pn)
+    return np.dot(V, s - s0)
+
+
+@compiled
 def _output(V, s, s0):
     """``V (s - s0)``."""
     return np.dot(V, s - s0)
@@ -185,7 +196,7 @@ class MirroredNetwork:
 
     def __call__(self, p, a) -> np.ndarray:
         """Outputs ``z(p, a)`` (exactly zero at ``p = 0``)."""
-        return self.output(self.hidden(p, a))
+        return evaluate(*self.arrays(), np.asarray(p, float), np.asarray(a, float))
 
     def jacobian(self, p, a) -> np.ndarray:
         """``dz/dp`` in physical units, shape (m, e)."""
