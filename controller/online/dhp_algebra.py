@@ -1,9 +1,9 @@
-"""The small linear algebra of a DHP step (``controller.online.dhp``), compiled.
+"""The small linear algebra of a DHP step (``controller.online.dhp``), compiled, and called
+from the compiled step (``controller.online.dhp_kernel``).
 
-A DHP step does some fifty products, sums and norms of 2- to 6-element arrays; as numpy
-calls their per-call cost was most of the step's time outside the networks' tanh. Here each
-group of them is one compiled call, computing the same values to the bit as the numpy
-expressions they replace (written beside each), so the flown numbers do not change:
+A DHP step does some fifty products, sums and norms of 2- to 6-element arrays. Each group of
+them is one compiled function, computing the same values to the bit as the numpy expressions
+written beside each (tested):
 
 * numba's ``np.dot`` and ``np.vdot`` call the BLAS routines numpy's ``@`` and ``vdot``
   call, for the same operand layouts;
@@ -13,8 +13,8 @@ expressions they replace (written beside each), so the flown numbers do not chan
 * elementwise operations are the same IEEE operations in the same order (numba does not
   contract them into fused multiply-adds without ``fastmath``).
 
-The networks' tanh stays numpy's (``controller.networks.sigmoid``): numba's differs from it
-in the last bit for about a third of the arguments.
+The networks' sigmoid is eq 50's exponential form (``controller.networks.sigmoid.node_outputs``),
+within 2 ulp of numpy's ``tanh(n/2)``.
 """
 
 from __future__ import annotations
