@@ -1,0 +1,84 @@
+"""How much of a flight's cost J is its integral-state term, law against law, on benchmark runs.
+
+J (eq 120, ``controller.online.cost``) charges ``1/2 xi' Q_xi xi`` at every step, ``xi`` the
+integral of the command error since the start, so an error made early is charged again at every
+later step. This flies the named runs of campaign files with two laws and splits each J into
+that term (the integral block of the yardstick's ``Qa``, without its cross terms) and the rest:
+
+    python tools/cost_split.py CAMPAIGN_DIR CAMPAIGN:RUN [...] [--laws pinn adaptive-id]
+    python tools/cost_split.py CAMPAIGN_DIR --from BENCH_OUT [...] [--above 1.10] [--laws ...]
+
+``CAMPAIGN:RUN`` names a campaign file ``CAMPAIGN_DIR/CAMPAIGN.toml`` and a run index; with
+``--from``, the runs are those of the benchmark output folders (``tools/benchmark.py run``; a law
+flown in two of them, the first's flight) where the second law's J exceeds ``--above`` times the
+first's. Printed per run: both
+J and their integral parts, the ratio with and without them, and the share of the difference
+the integral parts make; then the medians.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from controller.design.aircraft import aircraft_design
+from controller.design.phase import design_at
+from fdm_bridge.campaigns.campaign_file import parse_campaign
+from fdm_bridge.flight.flights import fly_one
+from fdm_bridge.plants.plant import CONTROL_DT_S
+
+
+def integral_cost(log: pd.DataFrame, Q_xi: np.ndarray) -> float:
+    """``sum_k 1/2 xi_k' Q_xi xi_k`` over the steps, ``xi_k`` the meter's integrals before step k."""
+    xi = np.column_stack([log["xi_V_ft"].to_numpy(), np.radians(log["xi_gamma_deg_s"].to_numpy())])
+    before = np.vstack([np.zeros(2), xi[:-1]])  # the log holds them after each step
+    return 0.5 * float(np.einsum("ki,ij,kj->", before, Q_xi, before))
+
+
+def runs_above(bench_outs: list[Path], laws: list[str], above: float) -> list[str]:
+    """``CAMPAIGN:RUN`` of the runs where ``laws[1]``'s J exceeds ``above`` times ``laws[0]``'s
+    (a law flown in two of the folders: the first one's flight)."""
+    frames = [pd.read_csv(f).assign(campaign=f.parent.name) for out in bench_outs for f in sorted(out.rglob("campaign.csv"))]
+    table = pd.concat(frames).drop_duplicates(["campaign", "run", "law"]).set_index(["campaign", "run", "law"])
+    J = table["cost_total"].unstack("law")
+    done = table["completed"].unstack("law").astype(bool)
+    chosen = J[(done[laws[0]] & done[laws[1]]) & (J[laws[1]] > above * J[laws[0]])].index
+    return [f"{campaign.removeprefix('benchmark-')}:{run}" for campaign, run in chosen]
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("campaigns", type=Path)
+    parser.add_argument("runs", nargs="*")
+    parser.add_argument("--laws", nargs=2, default=["pinn", "adaptive-id"])
+    parser.add_argument("--from", dest="bench_outs", type=Path, nargs="+")
+    parser.add_argument("--above", type=float, default=1.10)
+    args = parser.parse_args(argv)
+    runs = args.runs + (runs_above(args.bench_outs, args.laws, args.above) if args.bench_outs else [])
+    ratio, without, share = [], [], []
+    for item in runs:
+        name, index = item.rsplit(":", 1)
+        path = args.campaigns / f"{name}.toml"
+        campaign = parse_campaign(tomllib.loads(path.read_text()), path)
+        scenario = campaign.runs[int(index)].scenario
+        design = aircraft_design(scenario.design_aircraft)
+        point = design_at(aircraft_design(scenario.plant.aircraft), scenario.initial.V_fps, scenario.initial.h_ft)
+        Q_xi = point.Qa[4:, 4:] * (1.0 if point.dt_s is not None else CONTROL_DT_S)  # as the meter scales it
+        (J0, I0), (J1, I1) = ((s["cost_total"], integral_cost(log, Q_xi))
+                              for log, s in (fly_one(scenario, law, campaign.plant, design) for law in args.laws))
+        ratio.append(J1 / J0)
+        without.append((J1 - I1) / (J0 - I0))
+        share.append((I1 - I0) / (J1 - J0) if J1 != J0 else float("nan"))
+        print(f"{item:24s} J {J0:9.2f} (integral {I0:9.2f})  {J1:9.2f} ({I1:9.2f})  ratio {ratio[-1]:.3f}, "
+              f"without the integral parts {without[-1]:.3f}, share of the difference {share[-1]:.2f}", flush=True)
+    if runs:
+        print(f"{len(runs)} runs: ratio median {np.median(ratio):.3f}; without the integral parts median "
+              f"{np.median(without):.3f} (max {max(without):.3f}); share of the difference median {np.nanmedian(share):.2f}")
+
+
+if __name__ == "__main__":
+    main()
