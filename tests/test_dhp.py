@@ -113,3 +113,46 @@ def test_compiled_step_is_eqs_138_141_in_numpy(design, params):
     gap = np.linalg.norm(before.critic(xa, a) - lamD)
     assert dhp.diagnostics["critic_target_gap_norm"] == pytest.approx(gap, rel=1e-9)
     assert dhp.diagnostics["action_target_gap_norm"] == pytest.approx(np.linalg.norm(u0 - uD), rel=1e-9)
+
+
+def test_the_compiled_prediction_is_each_prediction_classes(design, params):
+    """``dhp_kernel.predict`` on each kind's arrays (``kernel_model``) gives the prediction and
+    Jacobians of the class it stands for: the assumed model's RK4, idhp's incremental model,
+    a linear map."""
+    from controller.laws.idhp import prior_jacobians
+    from controller.online.dhp_kernel import predict
+    from controller.online.idhp import IncrementalModel, IncrementalPrediction
+
+    pt = design.points[36]
+    incremental = IncrementalPrediction(IncrementalModel(*prior_jacobians(design, 211.74, 5000.0, 0.05)), 0.05)
+    incremental.anchor(np.array([211.0, 0.01, 0.0, 0.05]), np.array([0.5, -0.01]))
+    x, xi, u, yc = np.array([211.3, 0.012, 0.002, 0.051]), np.array([1.0, 0.1]), np.array([0.52, -0.012]), \
+        np.array([212.0, 0.02])
+    for prediction in (AssumedModelPrediction(params, 0.05), incremental, LinearPrediction(pt.Aa, pt.Ba)):
+        xn, xin, Phi, Gam = prediction.step_with_jacobians(x, xi, u, yc, 5000.0)
+        z, jac = np.empty(6), np.empty((6, 8))
+        predict(prediction.kernel_model(5000.0), x, xi, u, yc, z, jac)
+        np.testing.assert_allclose(z, np.concatenate([xn, xin]), rtol=1e-14, atol=1e-14)
+        np.testing.assert_allclose(jac, np.hstack([Phi, Gam]), rtol=1e-13, atol=1e-15)
+
+
+def test_a_saturated_control_leaves_the_action_network_and_a_frozen_critic_stays(design, params):
+    pt = design.points[36]
+    op = pt.linear.op
+    a = (op.V_fps, op.h_ft)
+    x, xi = op.x0 + np.array([4.0, 0.03, 0.04, 0.06]), np.array([5.0, 0.04])
+    nets = initialise_networks(design)
+    limits = (op.u0 + 1.0, op.u0 + 2.0)  # the set point's control itself is below the lower limit
+    dhp = DHPAdapter(nets, AssumedModelPrediction(params, 0.05), MatrixSchedule(design, DHP_MATRICES), 1.0,
+                     u_limits=limits, learns=(True, False))
+    before = [w.copy() for w in (nets.action.V, nets.action.Wp, nets.critic.V, nets.critic.Wp)]
+    for _ in range(5):
+        dhp.step(x, xi, op.x0, op.u0, op.x0[:2], op.h_ft, a)
+    assert not dhp.diagnostics["action_updated"] and not dhp.diagnostics["critic_updated"]
+    assert dhp.diagnostics["critic_target_gap_norm"] > 0  # there was something to learn
+    after = (nets.action.V, nets.action.Wp, nets.critic.V, nets.critic.Wp)
+    assert all(np.array_equal(b, c) for b, c in zip(before, after))
+    free = DHPAdapter(initialise_networks(design), AssumedModelPrediction(params, 0.05),
+                      MatrixSchedule(design, DHP_MATRICES), 1.0)
+    free.step(x, xi, op.x0, op.u0, op.x0[:2], op.h_ft, a)
+    assert free.diagnostics["action_updated"] and free.diagnostics["critic_updated"]
