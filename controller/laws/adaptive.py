@@ -198,9 +198,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
     def diagnostics(self) -> dict[str, float]:
         out = super().diagnostics()
         e, s = self.estimator, self.supervisor
-        out.update({f"id_{name}": float(v) for name, v in zip(ID_PARAMETERS, e.theta)})
-        out.update({f"id_{name}{unit}": float(v) for name, unit, v in zip(ID_OFFSETS, OFFSET_UNITS, e.offsets)})
-        out.update({f"id_engine_fraction_{d}": float(v) for d, v in zip(ENGINE_DIRECTIONS, e.engine_fractions)})
+        estimates = (*e.theta.tolist(), *e.offsets.tolist(), *e.engine_fractions.tolist())
+        out.update(zip(ESTIMATE_COLUMNS, estimates))
         out.update(id_residual_sigma=e.residual_sigma, id_update_used=float(e.used), id_noise_level=e.noise_level,
                    id_gust_level=self._gusts.level,
                    id_weight=s.weight, id_error_learned=s.error_learned, id_error_nominal=s.error_nominal,
@@ -213,3 +212,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
 
 #: The units in the offsets' log column names.
 OFFSET_UNITS = ("_fps2", "_radps", "_radps2")
+#: The log columns of the estimate: the multipliers, the offsets (with their units) and the
+#: engine fractions, in the estimator's order.
+ESTIMATE_COLUMNS = (*(f"id_{name}" for name in ID_PARAMETERS),
+                    *(f"id_{name}{unit}" for name, unit in zip(ID_OFFSETS, OFFSET_UNITS)),
+                    *(f"id_engine_fraction_{d}" for d in ENGINE_DIRECTIONS))
