@@ -63,3 +63,25 @@ def test_newton_from_a_nearby_trim_finds_the_trim_from_scratch(params, faults):
             assert np.allclose(a, b, rtol=1e-12, atol=1e-13)
         far = (start[0] + np.array([0.0, 0.0, 0.0, 0.5]), start[1])  # alpha 29 deg off
         assert newton_equilibrium(p, V, g, h, far) is None
+
+
+def test_newton_from_a_nearby_trim_stays_on_the_lifts_branch(params):
+    """Near the stall the trim equations have a second root past the stall angle (the lift
+    falls again there). Started at the stall angle (at 113 ft/s, 3,000 ft: trims at 13.4 deg and,
+    past the stall, 14.7 deg) Newton's iteration converges to the root past it within the
+    0.02 rad it may move; the set point's fast path gives that up, and solved from scratch the
+    trim is the one before the stall."""
+    from controller.assumed.model import flight_factors, packed_params
+    from controller.assumed.trim import RESIDUAL_TOL
+    from controller.assumed.trim_newton import MAX_ALPHA_MOVE_RAD, MAX_ITERATIONS, _newton, newton_equilibrium
+    from controller.laws.setpoint import model_equilibrium
+
+    V, g, h = 113.0, 0.0, 3000.0
+    (x0, u0), _ = model_equilibrium(params, V, g, h)
+    assert x0[3] - x0[1] < params.alpha_stall_rad
+    z0 = np.array([params.alpha_stall_rad, u0[0], u0[1]])
+    converged, z = _newton(z0, V, g, packed_params(params), *flight_factors(h, params), RESIDUAL_TOL * 1e-2,
+                           MAX_ITERATIONS)
+    assert converged and params.alpha_stall_rad < z[0] < z0[0] + MAX_ALPHA_MOVE_RAD  # the other branch, close by
+    start = (np.array([V, g, 0.0, g + params.alpha_stall_rad]), u0)
+    assert newton_equilibrium(params, V, g, h, start) is None

@@ -6,8 +6,9 @@ small move from the last trim. Newton's method on the trim equations
 analytic Jacobian (``controller.assumed.model.model_kernel``), converges from there in two or
 three iterations to the root ``controller.assumed.trim.solve_level_trim`` finds from scratch
 (to rounding: both stop at a residual below ``RESIDUAL_TOL / 100``), at a twentieth of its
-cost. Where it does not converge, or lands more than :data:`MAX_ALPHA_MOVE_RAD` from the start
-(another branch of the trim equations, past the stall), the caller solves from scratch.
+cost. Where it does not converge, lands more than :data:`MAX_ALPHA_MOVE_RAD` from the start, or
+crosses the stall angle (where the lift peaks: the trim equations' other branch), the caller
+solves from scratch.
 """
 
 from __future__ import annotations
@@ -57,8 +58,8 @@ def _newton(z0, V_fps, gamma_rad, pv, half_rho_S, eta_p_full, tolerance, iterati
 def newton_equilibrium(params: ModelParams, V_fps: float, gamma_rad: float, h_ft: float, start):
     """The assumed model's equilibrium ``(x0, u0)`` at (V, gamma, h) by Newton's method from
     the trim ``start = (x, u)`` nearby, or None where it does not converge to a residual below
-    ``RESIDUAL_TOL / 100`` within :data:`MAX_ITERATIONS` or moves alpha by more than
-    :data:`MAX_ALPHA_MOVE_RAD` (module docstring)."""
+    ``RESIDUAL_TOL / 100`` within :data:`MAX_ITERATIONS`, moves alpha by more than
+    :data:`MAX_ALPHA_MOVE_RAD` or crosses the stall angle (module docstring)."""
     x_start, u_start = start
     z0 = np.array([x_start[ITHETA] - x_start[IGAMMA], u_start[ITHROTTLE], u_start[IELEVATOR]], dtype=float)
     if not np.all(np.isfinite(z0)):
@@ -66,6 +67,7 @@ def newton_equilibrium(params: ModelParams, V_fps: float, gamma_rad: float, h_ft
     half_rho_S, eta_p_full = flight_factors(h_ft, params)
     converged, z = _newton(z0, float(V_fps), float(gamma_rad), packed_params(params), half_rho_S, eta_p_full,
                            RESIDUAL_TOL * 1e-2, MAX_ITERATIONS)
-    if not converged or abs(z[0] - z0[0]) > MAX_ALPHA_MOVE_RAD:
+    crossed_stall = (z[0] > params.alpha_stall_rad) != (z0[0] > params.alpha_stall_rad)  # the lift's other branch
+    if not converged or abs(z[0] - z0[0]) > MAX_ALPHA_MOVE_RAD or crossed_stall:
         return None
     return equilibrium(z, V_fps, gamma_rad)
