@@ -26,10 +26,17 @@ import numpy as np
 import pandas as pd
 
 from controller.design.aircraft import aircraft_design
-from controller.design.phase import design_at
 from fdm_bridge.campaigns.campaign_file import parse_campaign
-from fdm_bridge.flight.flights import fly_one
-from fdm_bridge.plants.plant import CONTROL_DT_S
+from fdm_bridge.flight.loop import fly
+from fdm_bridge.flight.setup import set_up_flight
+
+
+def flown_costs(scenario, law: str, plant: str, design) -> tuple[float, float]:
+    """``(J, its integral-state term)`` of one flight, the term with the flight's own meter's
+    weights (``CostMeter.Qa``'s integral block, scaled as the meter scales it)."""
+    setup = set_up_flight(scenario, law, plant, design)
+    log = fly(setup).log
+    return float(log["cost"].iloc[-1]), integral_cost(log, setup.meter.Qa[4:, 4:])
 
 
 def integral_cost(log: pd.DataFrame, Q_xi: np.ndarray) -> float:
@@ -42,7 +49,8 @@ def integral_cost(log: pd.DataFrame, Q_xi: np.ndarray) -> float:
 def runs_above(bench_outs: list[Path], laws: list[str], above: float) -> list[str]:
     """``CAMPAIGN:RUN`` of the runs where ``laws[1]``'s J exceeds ``above`` times ``laws[0]``'s
     (a law flown in two of the folders: the first one's flight)."""
-    frames = [pd.read_csv(f).assign(campaign=f.parent.name) for out in bench_outs for f in sorted(out.rglob("campaign.csv"))]
+    files = [f for out in bench_outs for f in sorted(out.rglob("campaign.csv"))]
+    frames = [pd.read_csv(f).assign(campaign=f.parent.name) for f in files]
     table = pd.concat(frames).drop_duplicates(["campaign", "run", "law"]).set_index(["campaign", "run", "law"])
     J = table["cost_total"].unstack("law")
     done = table["completed"].unstack("law").astype(bool)
@@ -66,10 +74,7 @@ def main(argv=None) -> None:
         campaign = parse_campaign(tomllib.loads(path.read_text()), path)
         scenario = campaign.runs[int(index)].scenario
         design = aircraft_design(scenario.design_aircraft)
-        point = design_at(aircraft_design(scenario.plant.aircraft), scenario.initial.V_fps, scenario.initial.h_ft)
-        Q_xi = point.Qa[4:, 4:] * (1.0 if point.dt_s is not None else CONTROL_DT_S)  # as the meter scales it
-        (J0, I0), (J1, I1) = ((s["cost_total"], integral_cost(log, Q_xi))
-                              for log, s in (fly_one(scenario, law, campaign.plant, design) for law in args.laws))
+        (J0, I0), (J1, I1) = (flown_costs(scenario, law, campaign.plant, design) for law in args.laws)
         ratio.append(J1 / J0)
         without.append((J1 - I1) / (J0 - I0))
         share.append((I1 - I0) / (J1 - J0) if J1 != J0 else float("nan"))
@@ -77,7 +82,8 @@ def main(argv=None) -> None:
               f"without the integral parts {without[-1]:.3f}, share of the difference {share[-1]:.2f}", flush=True)
     if runs:
         print(f"{len(runs)} runs: ratio median {np.median(ratio):.3f}; without the integral parts median "
-              f"{np.median(without):.3f} (max {max(without):.3f}); share of the difference median {np.nanmedian(share):.2f}")
+              f"{np.median(without):.3f} (max {max(without):.3f}); share of the difference median "
+              f"{np.nanmedian(share):.2f}")
 
 
 if __name__ == "__main__":

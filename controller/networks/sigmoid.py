@@ -71,8 +71,20 @@ class HiddenLayer:
     def slope(self) -> np.ndarray:
         """``s'(n) = (1 - s^2) / 2`` at the deviation (evaluated once per layer)."""
         if self._slope is None:
-            self._slope = 0.5 * (1.0 - self.s**2)
+            self._slope = node_slopes(self.s)
         return self._slope
+
+
+@compiled
+def _sigmoid_exp(n: float) -> float:
+    """Eq 50's ``s(n) = (e^n - 1)/(e^n + 1)`` as ``1 - 2 / (e^n + 1)`` (:func:`node_outputs`)."""
+    return 1.0 - 2.0 / (math.exp(n) + 1.0)
+
+
+@compiled
+def node_slopes(s):
+    """``s'(n) = (1 - s^2) / 2`` from the node outputs ``s``."""
+    return 0.5 * (1.0 - s * s)
 
 
 @compiled
@@ -89,7 +101,7 @@ def node_outputs(Wp, n0, p, p_scale, s, pn):
         n = n0[i]
         for j in range(e):
             n += Wp[i, j] * pn[j]
-        s[i] = 1.0 - 2.0 / (math.exp(n) + 1.0)
+        s[i] = _sigmoid_exp(n)
 
 
 @compiled
@@ -98,7 +110,7 @@ def zero_node_outputs(Wa, d, a, offset, scale, s0):
     (returned) and ``s0 = sigmoid(n0)`` (as :func:`node_outputs`)."""
     n0 = np.dot(Wa, (a - offset) / scale) + d
     for i in range(n0.shape[0]):
-        s0[i] = 1.0 - 2.0 / (math.exp(n0[i]) + 1.0)
+        s0[i] = _sigmoid_exp(n0[i])
     return n0
 
 
@@ -110,23 +122,23 @@ def evaluate(Wp, Wa, d, V, p_scale, offset, scale, p, a):
     s0, s, pn = np.empty(d.shape[0]), np.empty(d.shape[0]), np.empty(p.shape[0])
     n0 = zero_node_outputs(Wa, d, a, offset, scale, s0)
     node_outputs(Wp, n0, p, p_scale, s, pn)
-    return np.dot(V, s - s0)
+    return layer_output(V, s, s0)
 
 
 @compiled
-def _output(V, s, s0):
+def layer_output(V, s, s0):
     """``V (s - s0)``."""
     return np.dot(V, s - s0)
 
 
 @compiled
-def _jacobian(V, slope, Wp, p_scale):
+def layer_jacobian(V, slope, Wp, p_scale):
     """``(V diag(s')) Wp / p_scale``."""
     return np.dot(V * slope, Wp) / p_scale
 
 
 @compiled
-def _jacobian_times(V, slope, Wp, M, p_scale):
+def layer_jacobian_times(V, slope, Wp, M, p_scale):
     """``V (s' * (Wp (M / p_scale)))``."""
     return np.dot(V, slope[:, None] * np.dot(Wp, M / p_scale[:, None]))
 
@@ -183,16 +195,16 @@ class MirroredNetwork:
 
     def output(self, layer: HiddenLayer) -> np.ndarray:
         """``z`` from an evaluated hidden layer."""
-        return _output(self.V, layer.s, layer.s0)
+        return layer_output(self.V, layer.s, layer.s0)
 
     def jacobian_at(self, layer: HiddenLayer) -> np.ndarray:
         """``dz/dp`` (physical units) from an evaluated hidden layer."""
-        return _jacobian(self.V, layer.slope, self.Wp, self.p_scale)
+        return layer_jacobian(self.V, layer.slope, self.Wp, self.p_scale)
 
     def jacobian_times(self, layer: HiddenLayer, M: np.ndarray) -> np.ndarray:
         """``(dz/dp) M`` from an evaluated hidden layer, without forming ``dz/dp``: cheaper
         when ``M`` has fewer columns than the network has deviation inputs."""
-        return _jacobian_times(self.V, layer.slope, self.Wp, M, self.p_scale)
+        return layer_jacobian_times(self.V, layer.slope, self.Wp, M, self.p_scale)
 
     def __call__(self, p, a) -> np.ndarray:
         """Outputs ``z(p, a)`` (exactly zero at ``p = 0``)."""

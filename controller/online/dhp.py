@@ -173,7 +173,8 @@ class DHPAdapter:
         self.prediction = prediction
         self.matrices, self.weight_scale = matrices, weight_scale
         self.config = config
-        self.u_limits = (np.zeros(0), np.zeros(0)) if u_limits is None else tuple(np.asarray(u, float) for u in u_limits)
+        no_limits = (np.zeros(0), np.zeros(0))
+        self.u_limits = no_limits if u_limits is None else tuple(np.asarray(u, float) for u in u_limits)
         self.learns = tuple(bool(b) for b in learns)
         c = config
         self.action = _NetworkTrainer(networks.action, c.action_step_init, c.action_step_min, c.action_step_max, c.bound,
@@ -193,7 +194,8 @@ class DHPAdapter:
         status, *target = dhp_kernel.action_target(
             self.prediction.kernel_model(flown.h_ft), self._arrays[1],
             *_floats(flown.x, flown.xi, flown.xc, flown.uc, flown.yc, flown.a), np.asarray(u0, float),
-            np.ascontiguousarray(Ma, float), np.ascontiguousarray(Ra, float), flown.xa, self.config.newton_iterations, NEWTON_TOLERANCE)
+            np.ascontiguousarray(Ma, float), np.ascontiguousarray(Ra, float), flown.xa, self.config.newton_iterations,
+            NEWTON_TOLERANCE)
         _check(status)
         return tuple(target)
 

@@ -24,7 +24,14 @@ import numpy as np
 
 from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_STATE
 from controller.compiled import compiled
-from controller.networks.sigmoid import node_outputs, zero_node_outputs
+from controller.networks.sigmoid import (
+    layer_jacobian,
+    layer_jacobian_times,
+    layer_output,
+    node_outputs,
+    node_slopes,
+    zero_node_outputs,
+)
 from controller.online import dhp_algebra
 from controller.online.prediction import ASSUMED_MODEL, LINEAR, rk4_kernel
 
@@ -70,9 +77,8 @@ def predict(model, x, xi, u, yc, z, jac):
 @compiled
 def _layer(net, s0, n0, p, s, pn):
     """The network's hidden layer at deviation ``p`` into ``s`` and ``pn``; its output."""
-    Wp, V, p_scale = net[0], net[3], net[4]
-    node_outputs(Wp, n0, p, p_scale, s, pn)
-    return np.dot(V, s - s0)
+    node_outputs(net[0], n0, p, net[4], s, pn)
+    return layer_output(net[3], s, s0)
 
 
 @compiled
@@ -105,8 +111,7 @@ def action_target(model, critic, x, xi, xc, uc, yc, a, u0, Ma, Ra, xa, newton_it
     n0, s0 = _zero(critic, a)
     s, pn = np.empty(n0.shape[0]), np.empty(N_AUGMENTED)
     lam = _layer(critic, s0, n0, xa_next, s, pn)
-    slope = 0.5 * (1.0 - s * s)
-    JG = np.dot(critic[3], slope.reshape(-1, 1) * np.dot(critic[0], Gam / critic[4].reshape(-1, 1)))
+    JG = layer_jacobian_times(critic[3], node_slopes(s), critic[0], Gam, critic[4])
     dL_du_fixed, g, g0, H, converged = dhp_algebra.newton_start(Ma, xa, Ra, u0, Gam, lam, JG, tolerance)
     u, g_norm = u0, g0
     for _ in range(newton_iterations):
@@ -129,8 +134,7 @@ def _train(net, rprop, s, s0, pn, output, target, tolerance, floor, steps):
     """One modified-Rprop step of the network at its evaluated layer (``dhp_algebra.train_layers``);
     ``steps = [step_min, step_max, bound]``. Returns ``(moved, distance of V, of Wp)``."""
     V_w0, V_step, V_sign, Wp_w0, Wp_step, Wp_sign = rprop
-    slope = 0.5 * (1.0 - s * s)
-    return dhp_algebra.train_layers(net[3], net[0], output, target, s, s0, slope, pn, tolerance, floor, V_w0,
+    return dhp_algebra.train_layers(net[3], net[0], output, target, s, s0, node_slopes(s), pn, tolerance, floor, V_w0,
                                     V_step, V_sign, Wp_w0, Wp_step, Wp_sign, steps[0], steps[1], steps[2])
 
 
@@ -162,8 +166,7 @@ def dhp_step(model, action, critic, action_rprop, critic_rprop, action_steps, cr
         action_moved, d_action_V, d_action_Wp = _train(action, action_rprop, s, s0, pn, u0, uD, target_tolerance,
                                                        floors[0], action_steps)
     u_new = _layer(action, s0, n0, xa, s, pn) if action_moved else u0
-    slope = 0.5 * (1.0 - s * s)
-    K_a = np.dot(action[3] * slope, action[0]) / action[4]
+    K_a = layer_jacobian(action[3], node_slopes(s), action[0], action[4])
     cn0, cs0 = _zero(critic, a)
     cs, cpn = np.empty(cn0.shape[0]), np.empty(N_AUGMENTED)
     lam_next = _layer(critic, cs0, cn0, xa_next + np.dot(Gam, u_new - u0), cs, cpn)
