@@ -8,7 +8,8 @@ that term (the integral block of the yardstick's ``Qa``, without its cross terms
     python tools/cost_split.py CAMPAIGN_DIR CAMPAIGN:RUN [...] [--laws pinn adaptive-id]
     python tools/cost_split.py CAMPAIGN_DIR --from BENCH_OUT [...] [--above 1.10] [--laws ...]
 
-``CAMPAIGN:RUN`` names a campaign file ``CAMPAIGN_DIR/CAMPAIGN.toml`` and a run index; with
+``CAMPAIGN:RUN`` names a campaign file of ``CAMPAIGN_DIR`` (its file name without ``.toml``, or
+its campaign's ``name``) and a run index; with
 ``--from``, the runs are those of the benchmark output folders (``tools/benchmark.py run``; a law
 flown in two of them, the first's flight) where the second law's J exceeds ``--above`` times the
 first's. Printed per run: both
@@ -55,7 +56,18 @@ def runs_above(bench_outs: list[Path], laws: list[str], above: float) -> list[st
     J = table["cost_total"].unstack("law")
     done = table["completed"].unstack("law").astype(bool)
     chosen = J[(done[laws[0]] & done[laws[1]]) & (J[laws[1]] > above * J[laws[0]])].index
-    return [f"{campaign.removeprefix('benchmark-')}:{run}" for campaign, run in chosen]
+    return [f"{campaign}:{run}" for campaign, run in chosen]
+
+
+def campaign_files(folder: Path) -> dict[str, Path]:
+    """Each campaign file of ``folder`` by its stem and by its campaign's ``name``."""
+    files = {}
+    for path in sorted(folder.glob("*.toml")):
+        files[path.stem] = path
+        name = tomllib.loads(path.read_text()).get("name")
+        if isinstance(name, str):
+            files[name] = path
+    return files
 
 
 def main(argv=None) -> None:
@@ -68,9 +80,12 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
     runs = args.runs + (runs_above(args.bench_outs, args.laws, args.above) if args.bench_outs else [])
     ratio, without, share = [], [], []
+    files = campaign_files(args.campaigns)
     for item in runs:
         name, index = item.rsplit(":", 1)
-        path = args.campaigns / f"{name}.toml"
+        if name not in files:
+            parser.error(f"{item}: no campaign file named {name!r} (by its file name or its 'name') in {args.campaigns}")
+        path = files[name]
         campaign = parse_campaign(tomllib.loads(path.read_text()), path)
         scenario = campaign.runs[int(index)].scenario
         design = aircraft_design(scenario.design_aircraft)
