@@ -7,6 +7,7 @@ import pytest
 from flying import fly_law
 
 from controller.online.identification import ID_PARAMETERS
+from controller.online.residual_noise import ResidualNoise
 from fdm_bridge.flight.loop import run_scenario
 from fdm_bridge.flight.scenario import load_scenario, parse_scenario
 
@@ -107,3 +108,27 @@ def test_a_midflight_thrust_loss_is_identified_within_10_percent_in_1_s(flown, d
     t, thrust = _thrust_estimate(flown, design, plant)
     after = thrust[t >= LOSS_T_S + 1.0]
     assert np.all(np.abs(after - LOSS_SCALE) <= 0.1 * LOSS_SCALE), (after.min(), after.max())
+
+
+def test_the_residual_noise_level_is_the_mean_square_then_the_clipped_spread_about_the_recent_mean():
+    # controller.online.residual_noise's docstring restated in numpy: the plain mean of the
+    # squares over the first mean_time_s, then an exponential average over time_s of the
+    # squared deviations from the recent mean, each clipped to 9 times the level, at least 1;
+    # the flight-path and pitch rows floored at the gust level
+    dt, mean_time, level_time = 0.05, 0.5, 3.0
+    noise = ResidualNoise(3, dt, mean_time, level_time)
+    rng = np.random.default_rng(5)
+    level, mean = np.ones(3), np.zeros(3)
+    for n in range(1, 200):
+        e = rng.normal(0.0, 3.0, 3) + (40.0 if n == 120 else 0.0)  # one outlier, clipped
+        noise.update(e)
+        mean += min(1.0, dt / mean_time) * (e - mean)
+        if n * dt > mean_time:
+            a, sample = dt / level_time, np.minimum((e - mean) ** 2, 9.0 * level)
+        else:
+            a, sample = 1.0 / n, e**2
+        level = np.maximum(1.0, (1.0 - a) * level + a * sample)
+        np.testing.assert_array_equal(noise.level, level)
+    assert noise.known and 4.0 < level.mean() < 16.0  # ~ the variance 9, the outlier clipped
+    np.testing.assert_array_equal(noise.floored(100.0), [level[0], 100.0, 100.0])
+    np.testing.assert_array_equal(noise.floored(0.0), level)

@@ -13,7 +13,9 @@ the ``OUT`` folders (a law flown in two of them, the same runs drawn from the sa
 counts once) and prints, per plant and law: runs, completion and stall rates, runs that ended early
 where the PINN completed, median and p95 of ``J / J_pinn`` (same run), the median gap closed
 ``(J_pinn - J) / (J_pinn - J_oracle)`` on the runs whose oracle gap ``1 - J_oracle / J_pinn``
-exceeds 20 %, the medians of the tracking nMAE of gamma and V and of the control smoothness;
+exceeds 20 %, the medians of the tracking nMAE of gamma and V and of the control smoothness, and the median
+and p95 of the tracking ratio (the nMAE of gamma plus that of V over the PINN's, same run: the
+flying, without the cost's charge on the integrated error);
 then ``J / J_pinn`` by turbulence level; and draws the distributions of ``J / J_pinn`` per law.
 """
 
@@ -52,11 +54,13 @@ def _per_run(table: pd.DataFrame) -> pd.DataFrame:
     key = ["label", "campaign", "run"]
     costs = table.pivot_table(index=key, columns="law", values="cost_total", aggfunc="first")
     completed = table.pivot_table(index=key, columns="law", values="completed", aggfunc="first")
+    tracking = (table.pivot_table(index=key, columns="law", values="gamma_nmae", aggfunc="first")
+                + table.pivot_table(index=key, columns="law", values="V_nmae", aggfunc="first"))
     rows = []
     for law in costs.columns:
         both = (completed[law] == True) & (completed["pinn"] == True)  # noqa: E712
         ratio = (costs[law] / costs["pinn"]).where(both)
-        frame = pd.DataFrame({"law": law, "ratio": ratio,
+        frame = pd.DataFrame({"law": law, "ratio": ratio, "tracking_ratio": (tracking[law] / tracking["pinn"]).where(both),
                               "early": completed[law].notna() & (completed[law] != True)  # noqa: E712
                               & (completed["pinn"] == True)})  # noqa: E712
         if "oracle" in costs.columns:
@@ -93,6 +97,7 @@ def report(outs: list[Path], figure: Path | None) -> pd.DataFrame:
             "stalled": t["stalled"].eq(True).mean(), "ended_early_where_pinn_completed": int(r["early"].sum()),
             "J/J_pinn median": r["ratio"].median(), "J/J_pinn p95": r["ratio"].quantile(0.95),
             "worse_than_pinn_by_3pct": int((r["ratio"] > 1.03).sum()),
+            "tracking/pinn median": r["tracking_ratio"].median(), "tracking/pinn p95": r["tracking_ratio"].quantile(0.95),
             "gap_closed median": r["gap_closed"].median() if "gap_closed" in r else np.nan,
             "gap_runs": int(r["gap_closed"].notna().sum()) if "gap_closed" in r else 0,
             "gamma_nmae": done["gamma_nmae"].median(), "V_nmae": done["V_nmae"].median(),

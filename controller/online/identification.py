@@ -76,7 +76,7 @@ import numpy as np
 
 from controller.assumed.model import flight_factors, packed_params
 from controller.assumed.params import ModelParams
-from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_STATE
+from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV
 from controller.online.engine_response import (
     ENGINE_DIRECTIONS,
     ENGINE_FRACTION_PRIOR,
@@ -88,16 +88,14 @@ from controller.online.identification_kernel import (
     ID_OFFSETS,
     ID_PARAMETERS,
     applied_control,
-    information_step,
+    estimation_step,
     parameter_directions,
-    predict_and_sensitivities,
-    residual_sigma,
 )
-from controller.online.residual_noise import ResidualNoise
+from controller.online.residual_noise import GUST_FLOORED_ROWS, ResidualNoise
 
 __all__ = ["ID_OFFSETS", "ID_PARAMETERS", "IdentificationConfig", "ParameterEstimator", "applied_control"]
 
-_ROWS = [IV, IGAMMA, IQ]
+_ROWS = np.array([IV, IGAMMA, IQ])
 _DELTA = 1e-4  # the sensitivities' difference step, in normalised units
 
 
@@ -139,11 +137,9 @@ class ParameterEstimator:
         self._noise = np.asarray(config.noise, float)
         self._z_bounds = _parameter_bounds(config, self._theta_nominal, n - self._n_model)
         self._residual_noise = ResidualNoise(len(_ROWS), dt_s, config.noise_mean_time_s, config.noise_time_s)
-        self._level = self._residual_noise.level  # the last step's, with the turbulence floor
+        self._level = self._residual_noise.level.copy()  # the last step's, with the turbulence floor
         self._factors = (None, None)
-        self._pred, self._pred_nominal = np.empty(N_STATE), np.empty(N_STATE)
-        self._H = np.empty((N_STATE, n))
-        self._h_throttle = np.empty(N_STATE)
+        self._tests = (config.outlier_sigma, config.change_sigma, min(1.0, dt_s / config.change_time_s))
         self._engine_lag = EngineLag(dt_s, config.engine_lag_s)
         self.residual_sigma = 0.0
         self._change = 0.0  # the mean square normalised residual over change_time_s
@@ -219,34 +215,21 @@ class ParameterEstimator:
         moving from ``u_prev`` to ``u_now`` over the step at the actuators' rate, the vertical
         gust's angle ``gust_alpha_rad`` over the step and the measured turbulence level (module
         docstring)."""
-        c = self.config
         u_prev, u_now, engine_index, lag_gap, throttle_lead = self._engine_response(u_prev, u_now)
         np.matmul(self._D, self.z, out=self._pv)
         self._pv += self._pv_nominal
         half_rho_S, eta_p_full = self._flight_factors(h_ft)
         x_prev = np.array(x_prev, dtype=np.float64)
         x_prev[ITHETA] += gust_alpha_rad  # the model's alpha is theta - gamma: now the aerodynamic one
-        predict_and_sensitivities(x_prev, u_prev, u_now, self._rate, self._pv,
-                                  self._pv_nominal, self._D_model, half_rho_S, eta_p_full, self.dt_s, _DELTA,
-                                  self._pred, self._pred_nominal, self._H, self._h_throttle)
-        self._H[:, self._n_model:] = 0.0
-        self._H[:, engine_index] = self._h_throttle * lag_gap * ENGINE_FRACTION_UNIT
-        x_now = np.asarray(x_now, float)
-        e = (x_now[_ROWS] - self._pred[_ROWS]) / self._noise
-        e_nominal = (x_now[_ROWS] - self._pred_nominal[_ROWS]) / self._noise
-        self.innovation, self.innovation_nominal = float(e @ e), float(e_nominal @ e_nominal)
-        self._residual_noise.update(e)
-        self._level = self._residual_noise.floored(gust_level)
-        R = self._level + (self._h_throttle[_ROWS] * throttle_lead / self._noise) ** 2
-        H = self._H[_ROWS] / self._noise[:, None]
-        self.residual_sigma = residual_sigma(H, self._J, R, e)
-        self.used = self._residual_noise.known and self.residual_sigma <= c.outlier_sigma
-        self._change += min(1.0, self.dt_s / c.change_time_s) * (self.residual_sigma**2 - self._change)
-        if self._change > c.change_sigma**2 and self._residual_noise.known:
-            self._forget(len(ID_PARAMETERS))
-            self._change = 0.0
-            self.changes += 1
-        self.z, self._J = information_step(self._J, self._J0, self._keep, self.z, H, R, e, self.used, *self._z_bounds)
+        noise = self._residual_noise
+        (self.z, self._J, noise.n, self.innovation, self.innovation_nominal, self.residual_sigma, self.used,
+         self._change, changed) = estimation_step(
+            x_prev, u_prev, u_now, np.asarray(x_now, float), self._rate, self._pv, self._pv_nominal, self._D_model,
+            half_rho_S, eta_p_full, self.dt_s, _DELTA, (engine_index, lag_gap, ENGINE_FRACTION_UNIT, throttle_lead),
+            _ROWS, self._noise, (noise.level, noise.mean, noise.n, noise.mean_time_s, noise.time_s, GUST_FLOORED_ROWS),
+            float(gust_level), self._J, self._J0, self._keep, self.z, self._z_bounds, self._tests, self._change,
+            len(ID_PARAMETERS), self._level)
+        self.changes += int(changed)
 
     @property
     def P(self) -> np.ndarray:

@@ -21,6 +21,7 @@ from controller.assumed.model import PACKED_INDEX, model_kernel, packed_params
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, ITHROTTLE, N_CONTROL, N_STATE
 from controller.compiled import compiled
+from controller.online.residual_noise import floored_level, level_update
 
 #: The multipliers estimated: those the fault catalogue marks identifiable, in its order.
 ID_PARAMETERS = tuple(f.model_parameter for f in FAILURES.values() if f.identifiable)
@@ -131,3 +132,56 @@ def information_step(J, J0, keep, z, H, R, e, used, z_lo, z_hi):
         J_new = J_new + np.dot(Ht_Rinv, H)
         z_new = z_new + np.linalg.solve(J_new, np.dot(Ht_Rinv, e - np.dot(H, z_new - z)))
     return np.minimum(np.maximum(z_new, z_lo), z_hi), J_new
+
+
+@compiled
+def estimation_step(x_prev, u_prev, u_now, x_now, rate, pv, pv_nominal, D_model, half_rho_S, eta_p_full, dt, delta,
+                    engine, rows, noise, noise_state, gust_level, J, J0, keep, z, z_bounds, tests, change,
+                    n_multipliers, out):
+    """One estimation step (``controller.online.identification``, ``ParameterEstimator.update``)
+    from the predictions to the new estimate, as one compiled call.
+
+    ``x_prev`` is the previous state with the gust's angle in its attitude, ``u_prev, u_now``
+    the applied controls with the regression's throttle, ``pv`` the learned model's packed
+    parameters; ``engine`` is ``(column of the engine fraction in use, the lagged throttle's
+    mean less the throttle, the fractions' unit, the throttle's lead over its lagged value)``; ``noise_state`` the
+    residual level's ``(level, mean, n, mean_time_s, time_s, floored_rows)``
+    (``controller.online.residual_noise``, level and mean updated in place); ``tests`` is
+    ``(outlier_sigma, change_sigma, change gain a step)``. ``out`` receives the floored level.
+    Returns ``(z, J, n, innovation, innovation_nominal, residual sigma, used, change, changed)``.
+    """
+    n_state, n_par = x_prev.shape[0], J.shape[0]
+    pred, pred_nominal = np.empty(n_state), np.empty(n_state)
+    H_full, h_throttle = np.zeros((n_state, n_par)), np.empty(n_state)  # the engine columns' 0 but the one in use
+    predict_and_sensitivities(x_prev, u_prev, u_now, rate, pv, pv_nominal, D_model, half_rho_S, eta_p_full, dt, delta,
+                              pred, pred_nominal, H_full, h_throttle)
+    engine_index, lag_gap, engine_unit, throttle_lead = engine
+    m = rows.shape[0]
+    e, e_nominal, R, H = np.empty(m), np.empty(m), np.empty(m), np.empty((m, n_par))
+    for i in range(m):
+        r = rows[i]
+        H_full[r, engine_index] = h_throttle[r] * lag_gap * engine_unit
+        e[i] = (x_now[r] - pred[r]) / noise[i]
+        e_nominal[i] = (x_now[r] - pred_nominal[r]) / noise[i]
+    level, mean, count, mean_time_s, time_s, floored_rows = noise_state
+    count = level_update(level, mean, count, e, dt, mean_time_s, time_s)
+    floored_level(level, floored_rows, gust_level, out)
+    for i in range(m):
+        r = rows[i]
+        R[i] = out[i] + (h_throttle[r] * throttle_lead / noise[i]) ** 2
+        for j in range(n_par):
+            H[i, j] = H_full[r, j] / noise[i]
+    sigma = residual_sigma(H, J, R, e)
+    known = count * dt > mean_time_s
+    outlier_sigma, change_sigma, change_gain = tests
+    used = known and sigma <= outlier_sigma
+    change += change_gain * (sigma**2 - change)
+    changed = change > change_sigma**2 and known
+    if changed:  # the multipliers' information back to the prior's (ParameterEstimator._forget)
+        kept = np.diag(J)[n_multipliers:].copy()
+        J = J0.copy()
+        for i in range(n_multipliers, J.shape[0]):
+            J[i, i] = kept[i - n_multipliers]
+        change = 0.0
+    z_new, J_new = information_step(J, J0, keep, z, H, R, e, used, z_bounds[0], z_bounds[1])
+    return z_new, J_new, count, np.dot(e, e), np.dot(e_nominal, e_nominal), sigma, used, change, changed

@@ -47,6 +47,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controller.compiled import compiled
+
 
 @dataclass(frozen=True)
 class SupervisorConfig:
@@ -64,6 +66,23 @@ class SupervisorConfig:
     evidence_noise: float = 20.0
     reject_locked: bool = True
     initial_weight: float = 0.0
+
+
+@compiled
+def activity_step(moves, a, change, reference_change, activity, activity_reference, ratio, floor) -> bool:
+    """Average one step's control changes into ``moves`` (rows: the law's mean change and mean
+    magnitude of change, the reference's) and the activities from them (in place; module
+    docstring); whether any control's activity exceeds ``ratio`` times the reference's plus ``floor``."""
+    over = False
+    for j in range(change.shape[0]):
+        moves[0, j] += a * (change[j] - moves[0, j])
+        moves[1, j] += a * (abs(change[j]) - moves[1, j])
+        moves[2, j] += a * (reference_change[j] - moves[2, j])
+        moves[3, j] += a * (abs(reference_change[j]) - moves[3, j])
+        activity[j] = moves[1, j] - abs(moves[0, j])
+        activity_reference[j] = moves[3, j] - abs(moves[2, j])
+        over = over or activity[j] > ratio * activity_reference[j] + floor
+    return over
 
 
 class ModelSupervisor:
@@ -118,14 +137,11 @@ class ModelSupervisor:
         a_evidence = a / max(1.0, np.sqrt(noise_level) / c.evidence_noise)
         self._evidence[0] += a_evidence * (innovation_learned - self._evidence[0])
         self._evidence[1] += a_evidence * (innovation_nominal - self._evidence[1])
-        d, d_reference = np.asarray(control_change, float), np.asarray(reference_change, float)
-        self._moves += a * (np.array([d, np.abs(d), d_reference, np.abs(d_reference)]) - self._moves)
-        self.activity = self._moves[1] - np.abs(self._moves[0])
-        self.activity_reference = self._moves[3] - np.abs(self._moves[2])
+        over = activity_step(self._moves, a, np.asarray(control_change, float), np.asarray(reference_change, float),
+                             self.activity, self.activity_reference, c.activity_ratio, c.activity_floor)
         judged = self._steps * self.dt_s >= c.window_s  # enough changes averaged to judge
         was_active = self.too_active
-        self.too_active = judged and bool(np.any(self.activity > c.activity_ratio * self.activity_reference
-                                                  + c.activity_floor))
+        self.too_active = judged and over
         if self.too_active:
             self.trips += not was_active
             hold_s = min(c.activity_hold_s * c.activity_hold_growth ** (self.trips - 1), c.activity_hold_max_s)

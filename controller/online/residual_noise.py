@@ -27,8 +27,33 @@ from __future__ import annotations
 
 import numpy as np
 
+from controller.compiled import compiled
+
 #: Which rows of ``[V, gamma, q]`` the gust level floors (the flight path and the pitch rate).
 GUST_FLOORED_ROWS = np.array([False, True, True])
+
+
+@compiled
+def level_update(level, mean, n, e, dt_s, mean_time_s, time_s):
+    """One step's normalised residual ``e`` into the level and the recent mean (in place,
+    module docstring) after ``n`` steps; returns the new count of steps."""
+    g = min(1.0, dt_s / mean_time_s)
+    for r in range(e.shape[0]):
+        mean[r] += g * (e[r] - mean[r])
+    n += 1
+    known = n * dt_s > mean_time_s
+    a = dt_s / time_s if known else 1.0 / n
+    for r in range(e.shape[0]):
+        sample = min((e[r] - mean[r]) ** 2, 9.0 * level[r]) if known else e[r] ** 2
+        level[r] = max(1.0, (1.0 - a) * level[r] + a * sample)
+    return n
+
+
+@compiled
+def floored_level(level, floored_rows, gust_level, out):
+    """``out``: the level with the rows ``floored_rows`` floored at ``gust_level``."""
+    for r in range(level.shape[0]):
+        out[r] = max(level[r], gust_level) if floored_rows[r] else level[r]
 
 
 class ResidualNoise:
@@ -43,30 +68,33 @@ class ResidualNoise:
     mean_time_s, time_s : float
         ``noise_mean_time_s`` (the recent mean's time constant and the first window) and
         ``noise_time_s`` (the level's) of ``IdentificationConfig``.
+
+    Attributes
+    ----------
+    level, mean : ndarray
+        The level and the residual's recent mean (updated in place by :func:`level_update`).
+    n : int
+        Steps taken.
     """
 
     def __init__(self, n_rows: int, dt_s: float, mean_time_s: float, time_s: float):
         self.dt_s, self.mean_time_s, self.time_s = dt_s, mean_time_s, time_s
         self.level = np.ones(n_rows)
-        self._mean = np.zeros(n_rows)
-        self._n = 0
+        self.mean = np.zeros(n_rows)
+        self.n = 0
 
     @property
     def known(self) -> bool:
         """Whether the level has been averaged over ``mean_time_s`` yet."""
-        return self._n * self.dt_s > self.mean_time_s
+        return self.n * self.dt_s > self.mean_time_s
 
     def update(self, e) -> None:
         """Take one step's normalised residual ``e``."""
-        self._mean += min(1.0, self.dt_s / self.mean_time_s) * (e - self._mean)
-        self._n += 1
-        if self.known:
-            a = self.dt_s / self.time_s
-            sample = np.minimum((e - self._mean) ** 2, 9.0 * self.level)
-        else:
-            a, sample = 1.0 / self._n, e**2
-        self.level = np.maximum(1.0, (1.0 - a) * self.level + a * sample)
+        self.n = level_update(self.level, self.mean, self.n, np.asarray(e, float), self.dt_s, self.mean_time_s,
+                              self.time_s)
 
     def floored(self, gust_level: float) -> np.ndarray:
         """The level with the flight-path and pitch rows floored at ``gust_level`` (module docstring)."""
-        return np.where(GUST_FLOORED_ROWS, np.maximum(self.level, gust_level), self.level)
+        out = np.empty_like(self.level)
+        floored_level(self.level, GUST_FLOORED_ROWS, float(gust_level), out)
+        return out
