@@ -27,15 +27,16 @@ EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 
 def _cmd_design(args: argparse.Namespace) -> int:
     from controller.assumed.envelope import flight_envelope
     from controller.design.aircraft import aircraft_design
+    from fdm_bridge.flight.output_folder import claimed_folder
     from fdm_bridge.reports.design_report import write_design_outputs
 
-    start = time.perf_counter()
-    design = aircraft_design(args.aircraft)
-    elapsed = time.perf_counter() - start
-    params, cfg = design.params, design.config
-    envelope = flight_envelope(params)
-    out = Path(args.out)
-    table = write_design_outputs(design, envelope, out)
+    with claimed_folder(Path(args.out)) as out:  # checked before the design: bad input leaves no folder
+        start = time.perf_counter()
+        design = aircraft_design(args.aircraft)
+        elapsed = time.perf_counter() - start
+        params, cfg = design.params, design.config
+        envelope = flight_envelope(params)
+        table = write_design_outputs(design, envelope, out)
     shown = table[
         ["V_fps", "h_ft", "alpha_trim_deg", "throttle_trim_norm", "elevator_trim_deg", "zeta_sp_closed", "zeta_p_closed"]
     ]
@@ -117,7 +118,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from controller.laws.registry import LAW_NAMES
     from fdm_bridge.flight.flights import run_one
 
-    scenario, plant, design = _load_flight_inputs(args, [args.law] if args.law else [])
+    scenario, plant, design = _load_flight_inputs(args, [] if args.law is None else [args.law])
     stream = _flightgear_stream(args, plant)
     law = args.law or (scenario.law.kind if scenario.law is not None else None) or LAW_NAMES[0]
     summary = run_one(scenario, law, plant, design, Path(args.out), args.scenario, stream)
@@ -154,14 +155,15 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 def _cmd_plant_vs_model(args: argparse.Namespace) -> int:
     from controller.assumed.params import aircraft_dir
+    from fdm_bridge.flight.output_folder import claimed_folder
     from fdm_bridge.plants.jsbsim_linearize import METHOD
     from fdm_bridge.reports.plant_vs_model import summary, write_outputs
 
     aircraft_dir(args.aircraft)  # unknown aircraft: ParameterError, exit 2
-    out = Path(args.out)
-    start = time.perf_counter()
-    df = write_outputs(out, args.aircraft)
-    elapsed = time.perf_counter() - start
+    with claimed_folder(Path(args.out)) as out:  # a malformed aircraft file found inside leaves no folder
+        start = time.perf_counter()
+        df = write_outputs(out, args.aircraft)
+        elapsed = time.perf_counter() - start
     print(summary(df).to_string(index=False, float_format=lambda v: f"{v:.4f}"))
     failed = df[df["jsbsim_trim_error"] != ""]
     for _, row in failed.iterrows():

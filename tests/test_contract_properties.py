@@ -22,9 +22,9 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from controller.errors import ParameterError
+from controller.toml_input import MAX_NESTING
 from fdm_bridge.campaigns.campaign_file import load_campaign
 from fdm_bridge.cli import main
-from fdm_bridge.flight.tomlio import MAX_NESTING
 
 FAULT_KINDS = ("elevator_effectiveness", "thrust", "cm_alpha", "cm_q", "cdk", "alpha_stall", "elevator_stuck")
 FAST_LAWS = ("lqr", "scheduled", "pinn", "oracle", "tecs")

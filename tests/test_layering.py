@@ -4,8 +4,8 @@ Every module's imports, function-level ones included, are read with ``ast``:
 
 * ``controller`` imports neither ``jsbsim`` nor ``fdm_bridge``;
 * within ``controller`` the chain ``assumed -> design -> networks -> online -> laws``: a
-  subpackage imports only earlier ones and itself; ``controller.errors`` and
-  ``controller.compiled`` are shared by all (and import no subpackage);
+  subpackage imports only earlier ones and itself; ``controller.errors``,
+  ``controller.compiled`` and ``controller.toml_input`` are shared by all (and import no subpackage);
 * within ``fdm_bridge`` the chain ``plants -> flight -> {campaigns, reports, derive} -> cli``
   (``campaigns``, ``reports`` and ``derive`` are siblings: none imports another);
   ``fdm_bridge.errors`` is shared;
@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("controller", "fdm_bridge")
 #: rank of each subpackage (or top-level module) in its package's chain; shared modules: -1
 CHAIN = {
-    "controller": {"errors": -1, "compiled": -1, "assumed": 0, "design": 1, "networks": 2, "online": 3, "laws": 4},
+    "controller": {"errors": -1, "compiled": -1, "toml_input": -1, "assumed": 0, "design": 1, "networks": 2, "online": 3, "laws": 4},
     "fdm_bridge": {"errors": -1, "plants": 0, "flight": 1, "campaigns": 2, "reports": 2, "derive": 2, "cli": 3},
 }
 MAX_LINES = 300

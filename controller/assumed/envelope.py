@@ -21,6 +21,7 @@ from controller.assumed.model import cl_max
 from controller.assumed.params import ModelParams
 from controller.assumed.propulsion import power_available_ftlbfps, thrust_lbf
 from controller.assumed.trim import solve_level_trim
+from controller.errors import DesignError
 
 SERVICE_CEILING_ROC_FPS = 100.0 / 60.0  # 100 ft/min, the service-ceiling definition
 _V_SEARCH_MAX_FPS = 600.0
@@ -132,7 +133,7 @@ def design_grid(p: ModelParams, altitudes_ft, n_speeds: int, upper_margin_fps: f
         v_lo = float(min_thrust_speed_fps(h, p))
         v_hi = max_level_speed_fps(float(h), p) - upper_margin_fps
         if not v_hi > v_lo:
-            raise ValueError(f"no design band at h = {h} ft (min-thrust {v_lo:.1f} ft/s, max {v_hi:.1f} ft/s)")
+            raise DesignError(f"no design band at h = {h} ft (min-thrust {v_lo:.1f} ft/s, max {v_hi:.1f} ft/s)")
         points.extend((v, float(h)) for v in np.linspace(v_lo, v_hi, n_speeds))
     points.extend((float(v), float(h)) for v, h in extra_points)
     return np.array(points)

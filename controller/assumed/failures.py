@@ -72,8 +72,8 @@ def _lift_slope_multiplier(value: float, params: ModelParams) -> str | None:
 
 
 def _stall_angle(value: float, params: ModelParams) -> str | None:
-    if value <= 0:
-        return f"must be > 0 deg, got {value}"
+    if not 0 < value < 90:
+        return f"must be > 0 and < 90 deg (an angle of attack), got {value}"
     return None
 
 

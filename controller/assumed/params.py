@@ -10,12 +10,12 @@ from __future__ import annotations
 import math
 import os
 import re
-import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from controller.assumed.failures import MULTIPLIERS, FailureMultipliers
 from controller.errors import ParameterError
+from controller.toml_input import read_toml
 
 # (section, key in file, field name, converter to internal units)
 _DEG = math.radians
@@ -188,12 +188,7 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
         One line naming the file, the key and what is allowed.
     """
     path = Path(path) if path is not None else aircraft_dir(aircraft) / "assumed_model.toml"
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise ParameterError(f"{path}: file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{path}: not valid TOML ({exc})") from None
+    data = read_toml(path, ParameterError, "aircraft model")
 
     known = {(sec, key) for sec, key, _, _ in _SCHEMA}
     for section, table in data.items():

@@ -7,10 +7,13 @@ from __future__ import annotations
 import functools
 import hashlib
 
+import numpy as np
+
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir, load_params
 from controller.design.config import load_design_config
 from controller.design.design_cache import entry_path, load_design, save_design
 from controller.design.phase import Design, run_design
+from controller.errors import DesignError, ParameterError, TrimError
 
 #: The files of ``aircraft/<name>/`` that a design is made from.
 DESIGN_FILES = ("assumed_model.toml", "design.toml")
@@ -27,8 +30,11 @@ def aircraft_design(aircraft: str = DEFAULT_AIRCRAFT) -> Design:
     Raises
     ------
     ParameterError
-        When the aircraft does not exist or one of its files is invalid (one line naming the
-        file and the key).
+        When the aircraft does not exist, one of its files is invalid (one line naming the
+        file and the key), or its numbers, each valid alone, admit no design (no band of
+        speeds between the minimum-thrust and the maximum level speed at a grid altitude, a
+        design point without a trim, no damping that meets the ideal model, a floating-point
+        overflow or invalid operation on them): one line naming the folder and the reason.
     """
     folder = aircraft_dir(aircraft)
     digest = hashlib.sha256()
@@ -46,6 +52,11 @@ def _design(aircraft: str, digest: str) -> Design:
     path, key = entry_path(aircraft, digest)
     design = load_design(path, key, params, config)
     if design is None:
-        design = run_design(params, config)
+        try:
+            with np.errstate(over="raise", invalid="raise", divide="raise"):
+                design = run_design(params, config)
+        except (DesignError, TrimError, FloatingPointError) as exc:
+            raise ParameterError(f"{folder}: no design can be built from its {' and '.join(DESIGN_FILES)} "
+                                 f"({type(exc).__name__}: {exc})") from None
         save_design(path, key, design)
     return design

@@ -2,18 +2,19 @@
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
+from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir
 from controller.errors import ParameterError
+from controller.toml_input import read_toml
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class GridConfig(_Strict):
@@ -25,8 +26,16 @@ class GridConfig(_Strict):
     @field_validator("altitudes_ft")
     @classmethod
     def _increasing(cls, v):
-        if any(b <= a for a, b in zip(v, v[1:])) or v[0] < 0:
-            raise ValueError("must be >= 0 and strictly increasing")
+        if any(b <= a for a, b in zip(v, v[1:])) or v[0] < 0 or v[-1] > TROPOPAUSE_FT:
+            raise ValueError(f"must be >= 0, strictly increasing and at most {TROPOPAUSE_FT:.0f} ft (the "
+                             f"tropopause: the atmosphere model's top)")
+        return v
+
+    @field_validator("extra_points")
+    @classmethod
+    def _inside(cls, v):
+        if any(not (speed > 0 and 0 <= h <= TROPOPAUSE_FT) for speed, h in v):
+            raise ValueError(f"each point [V_fps, h_ft] must have V_fps > 0 and 0 <= h_ft <= {TROPOPAUSE_FT:.0f}")
         return v
 
 
@@ -73,13 +82,9 @@ class DesignConfig(_Strict):
 def load_design_config(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT) -> DesignConfig:
     """Load ``design.toml``; raises ParameterError with one line naming file and key."""
     path = Path(path) if path is not None else aircraft_dir(aircraft) / "design.toml"
+    data = read_toml(path, ParameterError, "design")
     try:
-        data = tomllib.loads(path.read_text())
         return DesignConfig.model_validate(data)
-    except FileNotFoundError:
-        raise ParameterError(f"{path}: file not found") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{path}: not valid TOML ({exc})") from None
     except ValidationError as exc:
         err = exc.errors()[0]
         key = ".".join(str(k) for k in err["loc"])

@@ -75,11 +75,12 @@ from pydantic import ValidationError
 from controller.assumed.failures import FAILURES
 from controller.assumed.params import DEFAULT_AIRCRAFT, ModelParams, load_params, shipped_aircraft
 from controller.errors import ParameterError
+from controller.toml_input import read_toml
 from fdm_bridge.campaigns.campaign_schema import ITEM_KEY, NO_FAULT, SECTION_KEY, CampaignFile, allowed_keys
 from fdm_bridge.flight.commands import SHAPES
 from fdm_bridge.flight.scenario import ScenarioError, load_scenario, parse_scenario
 from fdm_bridge.flight.scenario_schema import Scenario
-from fdm_bridge.flight.tomlio import pydantic_message, read_toml
+from fdm_bridge.flight.tomlio import pydantic_message
 
 SEED_LIMIT = 2**31  # scenario seeds are in 0 .. 2**31 - 1
 

@@ -99,6 +99,17 @@ def claim_folder(folder: Path, campaign: Campaign) -> None:
 
 
 def finished_stems(folder: Path) -> set[str]:
-    """Stems of the finished tasks; removes temporary files a killed campaign left behind."""
+    """Stems of the finished tasks: their run files read as a result (a file damaged since,
+    by hand or by a disk, is not one: that task is flown again and its file replaced); removes
+    temporary files a killed campaign left behind."""
     remove_stale_temporaries(folder / RUN_FOLDER)
-    return {p.stem for p in (folder / RUN_FOLDER).glob("*.json")}
+    return {p.stem for p in (folder / RUN_FOLDER).glob("*.json") if _is_result(p)}
+
+
+def _is_result(path: Path) -> bool:
+    """Whether ``path`` holds a task's result (a JSON object with its ``status``)."""
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError):
+        return False
+    return isinstance(record, dict) and "status" in record

@@ -5,6 +5,7 @@ also draws its values), the keys that can vary and the bounds ``MAX_RUNS`` and `
 
 from __future__ import annotations
 
+import math
 import re
 from typing import Annotated, Literal
 
@@ -24,8 +25,8 @@ _MAX_REDRAWS = 1000
 MAX_RUNS = 10_000
 MAX_VARY = 20
 
-SECTION_KEY = re.compile(r"^(initial|plant)\.(\w+)$")
-ITEM_KEY = re.compile(r"^(command|fault)\[(\d+)\]\.(\w+)$")
+SECTION_KEY = re.compile(r"^(initial|plant)\.(\w+)$", re.ASCII)
+ITEM_KEY = re.compile(r"^(command|fault)\[(\d+)\]\.(\w+)$", re.ASCII)
 _NUMERIC_LEAVES = {"initial": ("V_fps", "h_ft", "gamma_deg"), "command": ("delta", "t_s", "duration_s", "period_s"),
                    "fault": ("scale", "deg", "t_s")}
 #: A varied fault kind ``none`` removes that fault from the run (singles and pairs in one campaign).
@@ -88,6 +89,9 @@ class Vary(_Strict):
                 raise ValueError(f"distribution '{d}' takes {', '.join(needs + optional)}, not '{name}'")
         if self.low is not None and self.high is not None and not self.low < self.high:
             raise ValueError(f"needs low < high, got low = {self.low}, high = {self.high}")
+        if self.low is not None and self.high is not None and not math.isfinite(self.high - self.low):
+            raise ValueError(f"needs a range high - low that is a finite number, got low = {self.low}, "
+                             f"high = {self.high}")
         if self.is_text and (d in ("uniform", "normal") or self.values is None):
             raise ValueError(f"'{self.key}' takes a choice or a grid of values, not '{d}'")
         if self.values is not None:
@@ -138,13 +142,21 @@ class CampaignFile(_Strict):
 
     name: Annotated[str, Field(pattern=r"^[a-z0-9-]+$", max_length=MAX_NAME_LENGTH)]
     description: str = ""
-    scenario: str
+    scenario: Annotated[str, Field(min_length=1)]
     laws: Annotated[list[str], Field(min_length=1)]
     plant: Literal[PLANT_KINDS] | None = None
     runs: Annotated[int, Field(ge=1, le=MAX_RUNS)]
     seed: Annotated[int, Field(ge=0, lt=2**63)]
     duration_s: Annotated[float, Field(gt=0)] | None = None
     vary: Annotated[list[Vary], Field(max_length=MAX_VARY)] = []
+
+    @field_validator("scenario")
+    @classmethod
+    def _a_path(cls, v: str) -> str:
+        if "\x00" in v:
+            raise ValueError("the base scenario's file name holds a NUL character; allowed: a path relative to "
+                             "the campaign file")
+        return v
 
     @field_validator("laws")
     @classmethod

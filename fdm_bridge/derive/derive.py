@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import math
 import time
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 from controller.assumed.params import aircraft_dir, load_params
+from controller.design.config import load_design_config
 from controller.errors import ParameterError, TrimError
 from fdm_bridge.derive.aero_fit import ALPHA_STEP_RAD, ELEVATOR_STEP_RAD, GRAVITY_TILT_RAD, Q_STEP_RADPS, fit_aero
 from fdm_bridge.derive.aircraft_source import (
@@ -50,9 +50,7 @@ def default_altitudes(aircraft: str) -> tuple[float, ...]:
     except ParameterError:
         return DEFAULT_ALTITUDES_FT
     if path.is_file():
-        altitudes = tomllib.loads(path.read_text()).get("grid", {}).get("altitudes_ft")
-        if altitudes:
-            return tuple(float(h) for h in altitudes)
+        return tuple(load_design_config(path).grid.altitudes_ft)  # a malformed file: one line naming it
     return DEFAULT_ALTITUDES_FT
 
 

@@ -44,9 +44,10 @@ from pydantic import ValidationError
 
 from controller.assumed.params import ModelParams, load_params
 from controller.errors import ParameterError
-from fdm_bridge.flight.scenario_checks import semantic_errors
+from controller.toml_input import read_toml
+from fdm_bridge.flight.scenario_checks import first_semantic_error
 from fdm_bridge.flight.scenario_schema import Scenario, allowed_keys
-from fdm_bridge.flight.tomlio import pydantic_message, read_toml
+from fdm_bridge.flight.tomlio import pydantic_message
 
 
 class ScenarioError(ParameterError):
@@ -75,8 +76,9 @@ def parse_scenario(data: dict, source: str, params: ModelParams | None = None, a
         raise ScenarioError(f"{source}: '{key}': {msg}") from None
     if params is None:
         params = load_params(aircraft=scenario.plant.aircraft)
-    for key, msg in semantic_errors(scenario, params):
-        raise ScenarioError(f"{source}: '{key}': {msg}")
+    error = first_semantic_error(scenario, params)
+    if error is not None:
+        raise ScenarioError(f"{source}: '{error[0]}': {error[1]}")
     return scenario
 
 

@@ -22,8 +22,19 @@ from fdm_bridge.plants.plant import CONTROL_DT_S
 MIN_SINE_STEPS = 4  # control steps per sine period
 
 
-def semantic_errors(s: Scenario, params: ModelParams):
-    """Cross-field rules of ``fdm_bridge.flight.scenario``'s docstring, as ``(key, message)`` pairs."""
+def first_semantic_error(s: Scenario, params: ModelParams) -> tuple[str, str] | None:
+    """The first broken cross-field rule of ``fdm_bridge.flight.scenario``'s docstring, as
+    ``(key, message)``, in the rules' order (a later rule may assume an earlier one holds); None.
+
+    Numbers that overflow (commands summing past the largest float, an aircraft model whose
+    weight or stall angle admits no envelope) give NaN or inf here, which every rule reads as
+    outside what is allowed: an error, with no floating-point warnings printed beside it.
+    """
+    with np.errstate(all="ignore"):
+        return next(_rules(s, params), None)
+
+
+def _rules(s: Scenario, params: ModelParams):
     for section, items in (("command", s.command), ("fault", s.fault)):
         for i, item in enumerate(items):
             if item.t_s >= s.duration_s:

@@ -85,13 +85,14 @@ class DHPSettings(_Strict):
     """Optional settings of the adaptive law's online phase (``controller.online.dhp.DHPConfig``);
     any key left out keeps its documented default."""
 
-    action_step_init: float | None = Field(default=None, gt=0)
-    action_step_min: float | None = Field(default=None, gt=0)
-    action_step_max: float | None = Field(default=None, gt=0)
-    critic_step_init: float | None = Field(default=None, gt=0)
-    critic_step_min: float | None = Field(default=None, gt=0)
-    critic_step_max: float | None = Field(default=None, gt=0)
-    bound: float | None = Field(default=None, gt=0)
+    # the Rprop steps and the bound are fractions of each weight's initial magnitude: at most 1
+    action_step_init: float | None = Field(default=None, gt=0, le=1)
+    action_step_min: float | None = Field(default=None, gt=0, le=1)
+    action_step_max: float | None = Field(default=None, gt=0, le=1)
+    critic_step_init: float | None = Field(default=None, gt=0, le=1)
+    critic_step_min: float | None = Field(default=None, gt=0, le=1)
+    critic_step_max: float | None = Field(default=None, gt=0, le=1)
+    bound: float | None = Field(default=None, gt=0, le=1)
     newton_iterations: int | None = Field(default=None, ge=0, le=50)
     target_tolerance: float | None = Field(default=None, ge=0)
 
@@ -113,13 +114,13 @@ class IDHPSettings(_Strict):
     covariance_init: float | None = Field(default=None, gt=0)
     covariance_max: float | None = Field(default=None, gt=0)
     model_bound: float | None = Field(default=None, gt=0)
-    action_step_init: float | None = Field(default=None, ge=0)
-    action_step_min: float | None = Field(default=None, ge=0)
-    action_step_max: float | None = Field(default=None, ge=0)
-    critic_step_init: float | None = Field(default=None, ge=0)
-    critic_step_min: float | None = Field(default=None, ge=0)
-    critic_step_max: float | None = Field(default=None, ge=0)
-    bound: float | None = Field(default=None, gt=0)
+    action_step_init: float | None = Field(default=None, ge=0, le=1)  # fractions of each weight, as in DHPSettings
+    action_step_min: float | None = Field(default=None, ge=0, le=1)
+    action_step_max: float | None = Field(default=None, ge=0, le=1)
+    critic_step_init: float | None = Field(default=None, ge=0, le=1)
+    critic_step_min: float | None = Field(default=None, ge=0, le=1)
+    critic_step_max: float | None = Field(default=None, ge=0, le=1)
+    bound: float | None = Field(default=None, gt=0, le=1)
     newton_iterations: int | None = Field(default=None, ge=0, le=50)
     target_tolerance: float | None = Field(default=None, ge=0)
 

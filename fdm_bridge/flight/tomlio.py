@@ -1,60 +1,8 @@
-"""Reading the TOML input files (scenarios, campaigns): one reader, one error mapping, one key-path formatter.
-
-Every way a file can fail to be read becomes one line naming the file: missing, a folder,
-unreadable (permissions, a symlink loop, a name longer than the system allows), larger
-than ``MAX_FILE_BYTES``, not UTF-8, nested too deep, or not TOML. A UTF-8 byte-order mark
-(which some editors write) is accepted and dropped.
+"""The input files' errors as one line (scenarios, campaigns): the key path of a value and
+pydantic's message with what is allowed. The files are read by ``controller.toml_input``.
 """
 
 from __future__ import annotations
-
-import tomllib
-from pathlib import Path
-
-MAX_FILE_BYTES = 1_000_000  # a scenario or campaign file is a few hundred bytes
-MAX_NESTING = 32  # arrays and tables nested deeper than any input file needs
-
-
-def _depth(text: str) -> int:
-    """Upper bound on the bracket/brace nesting of ``text`` (strings not excluded: an over-estimate
-    only for files with many brackets inside strings, which no input file has)."""
-    depth = deepest = 0
-    for ch in text:
-        if ch in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        elif ch in "]}":
-            depth = max(depth - 1, 0)
-    return deepest
-
-
-def read_toml(path: Path, error: type[Exception], what: str) -> dict:
-    """Parse ``path``; raises ``error`` with one line naming the file when it cannot be read
-    (``what`` names the kind of file: ``scenario``, ``campaign``)."""
-    path = Path(path)
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read(MAX_FILE_BYTES + 1)
-    except (FileNotFoundError, NotADirectoryError):
-        raise error(f"{path}: {what} file not found") from None
-    except IsADirectoryError:
-        raise error(f"{path}: is a folder; a {what} file (TOML) is needed") from None
-    except OSError as exc:  # permissions, symlink loops, over-long names, devices
-        raise error(f"{path}: cannot read the {what} file ({exc.strerror or exc})") from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise error(f"{path}: larger than {MAX_FILE_BYTES} bytes; a {what} file is a short TOML text")
-    try:
-        text = raw.decode("utf-8").removeprefix("\ufeff")
-    except UnicodeDecodeError:
-        raise error(f"{path}: not a UTF-8 text file") from None
-    if _depth(text) > MAX_NESTING:
-        raise error(f"{path}: arrays or tables nested more than {MAX_NESTING} deep")
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise error(f"{path}: not valid TOML ({exc})") from None
-    except RecursionError:
-        raise error(f"{path}: arrays or tables nested too deep") from None
 
 
 def key_path(loc) -> str:

@@ -27,7 +27,6 @@ exit 2 at the command line).
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -37,6 +36,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from controller.assumed.failures import MULTIPLIERS
 from controller.assumed.params import aircraft_dir
 from controller.errors import ParameterError
+from controller.toml_input import read_toml
 from fdm_bridge.errors import PlantConfigError, UnknownAircraftError
 
 PLANT_FILE = "plant.toml"
@@ -231,10 +231,7 @@ def load_plant_config(name: str) -> PlantConfig:
     if not path.is_file():
         raise PlantConfigError(f"aircraft '{name}': no {PLANT_FILE} in {folder} (the plant adapter the JSBSim "
                                "bridge needs: docs/architecture.md, 'a new aircraft')")
-    try:
-        raw = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise PlantConfigError(f"{path}: not valid TOML: {exc}") from None
+    raw = read_toml(path, PlantConfigError, "plant")
     try:
         return PlantConfig(name=name, path=path, **raw)
     except ValidationError as exc:

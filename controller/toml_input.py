@@ -1,0 +1,58 @@
+"""Reading a TOML input file: every way it can fail to be read as one line naming the file.
+
+Missing, a folder, unreadable (permissions, a symlink loop, a name longer than the system
+allows), larger than ``MAX_FILE_BYTES``, not UTF-8, nested too deep, or not TOML: each is the
+caller's error type with one line. A UTF-8 byte-order mark (which some editors write) is
+accepted and dropped. Used for the scenarios and campaigns (``fdm_bridge.flight.tomlio``) and
+the aircraft's files (``assumed_model.toml``, ``design.toml``, ``plant.toml``).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+MAX_FILE_BYTES = 1_000_000  # an input file is a few hundred bytes to a few kilobytes
+MAX_NESTING = 32  # arrays and tables nested deeper than any input file needs
+
+
+def _depth(text: str) -> int:
+    """Upper bound on the bracket/brace nesting of ``text`` (strings not excluded: an over-estimate
+    only for files with many brackets inside strings, which no input file has)."""
+    depth = deepest = 0
+    for ch in text:
+        if ch in "[{":
+            depth += 1
+            deepest = max(deepest, depth)
+        elif ch in "]}":
+            depth = max(depth - 1, 0)
+    return deepest
+
+
+def read_toml(path: Path, error: type[Exception], what: str) -> dict:
+    """Parse ``path``; raises ``error`` with one line naming the file when it cannot be read
+    (``what`` names the kind of file: ``scenario``, ``campaign``, ``aircraft model``)."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+    except (FileNotFoundError, NotADirectoryError):
+        raise error(f"{path}: {what} file not found") from None
+    except IsADirectoryError:
+        raise error(f"{path}: is a folder; a {what} file (TOML) is needed") from None
+    except OSError as exc:  # permissions, symlink loops, over-long names, devices
+        raise error(f"{path}: cannot read the {what} file ({exc.strerror or exc})") from None
+    if len(raw) > MAX_FILE_BYTES:
+        raise error(f"{path}: larger than {MAX_FILE_BYTES} bytes; a {what} file is a short TOML text")
+    try:
+        text = raw.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError:
+        raise error(f"{path}: not a UTF-8 text file") from None
+    if _depth(text) > MAX_NESTING:
+        raise error(f"{path}: arrays or tables nested more than {MAX_NESTING} deep")
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{path}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise error(f"{path}: arrays or tables nested too deep") from None

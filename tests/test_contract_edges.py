@@ -1,0 +1,152 @@
+"""Bad input at the edges of the contract (issue 16's rules), each found by flying a fuzzer
+over the command line: exit 2 with one line naming the file or option, no floating-point
+warning beside it, nothing left behind; a damaged result file is flown again."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import warnings
+
+import pytest
+from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, write
+
+from controller.assumed.params import aircraft_dir
+
+MINE = "my-c182"
+
+
+def _quiet_cli(argv, capsys):
+    """``cli`` with any RuntimeWarning (numpy's overflow and invalid-value warnings) an error:
+    the one line on stderr must be the only one."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        return cli(argv, capsys)
+
+
+@pytest.fixture
+def mine(tmp_path, monkeypatch):
+    """A copy of the stock c182's folder on ``$ACFC_AIRCRAFT_PATH``, to be broken by a test."""
+    folder = tmp_path / "aircraft" / MINE
+    shutil.copytree(aircraft_dir("c182"), folder)
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder
+
+
+def _edit(path, pattern, replacement):
+    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.MULTILINE)
+    assert n == 1, pattern
+    path.write_text(text)
+
+
+def _fly_mine(tmp_path, capsys):
+    scenario = write(tmp_path / "in", "m.toml", SHORT.replace("211.74", "180.0") + f'\n[plant]\naircraft = "{MINE}"\n')
+    out = tmp_path / "out"
+    code, err = _quiet_cli(["run", scenario, "--plant", "model", "--law", "lqr", "--out", out], capsys)
+    return code, err, out
+
+
+@pytest.mark.parametrize("command", ["design", "plant-vs-model"])
+def test_an_output_that_is_a_file_is_bad_input_for_every_command(tmp_path, capsys, command):
+    target = write(tmp_path, "f", "")
+    code, err = cli([command, "--out", target], capsys)
+    assert code == 2 and err.count("\n") == 1 and "is a file, not a folder" in err, err
+
+
+@pytest.mark.parametrize("vary, words", [
+    ('distribution = "uniform"\nlow = -1e308\nhigh = 1e308', ("vary[0]", "finite")),
+    ('distribution = "grid"\nlow = -1e308\nhigh = 1e308\nn = 3', ("vary[0]", "finite")),
+])
+def test_a_range_whose_width_overflows_is_bad_input(tmp_path, capsys, vary, words):
+    write(tmp_path / "in", "short.toml", SHORT)
+    text = CAMPAIGN.replace('distribution = "uniform"\nlow = -1.0\nhigh = 1.0', vary)
+    path = write(tmp_path / "in", "c.toml", text)
+    code, err = _quiet_cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", str(path), *words)
+
+
+@pytest.mark.parametrize("text, words", [
+    (CAMPAIGN.replace('scenario = "short.toml"', 'scenario = "sh\\u0000ort.toml"'), ("'scenario'", "NUL")),
+    (CAMPAIGN.replace("command[0].delta", "command[\u0660].delta"), ("vary[0].key", "cannot vary")),
+])
+def test_a_campaign_names_its_file_and_key_in_ascii(tmp_path, capsys, text, words):
+    write(tmp_path / "in", "short.toml", SHORT)
+    path = write(tmp_path / "in", "c.toml", text)
+    code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", *words)
+
+
+@pytest.mark.parametrize("extra, words", [
+    ('[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.0\ndelta = 1e308\n\n'
+     '[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.1\ndelta = 1e308\n', ("commanded speed reaches inf",)),
+    ('[[fault]]\nkind = "alpha_stall"\ndeg = 1e308\n', ("fault[0].deg", "< 90")),
+    ('[[fault]]\nkind = "alpha_stall"\ndeg = 90.0\n', ("fault[0].deg", "< 90")),
+    ('[law]\nkind = "adaptive"\n\n[law.dhp]\naction_step_init = 1e308\naction_step_max = 1e308\n',
+     ("law.dhp.action_step_init", "less than or equal to 1")),
+    ('[law]\nkind = "idhp"\n\n[law.idhp]\ncritic_step_init = 1e308\ncritic_step_max = 1e308\n',
+     ("law.idhp.critic_step_init", "less than or equal to 1")),
+])
+def test_numbers_that_overflow_are_refused_without_a_warning(tmp_path, capsys, extra, words):
+    path = write(tmp_path / "in", "s.toml", SHORT + "\n" + extra)
+    code, err = _quiet_cli(["run", path, "--plant", "model", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", str(path), *words)
+
+
+def test_an_empty_law_name_is_bad_input(tmp_path, capsys):
+    path = write(tmp_path / "in", "s.toml", SHORT)
+    code, err = cli(["run", path, "--plant", "model", "--law", "", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", "--law ''", "allowed: lqr")
+
+
+@pytest.mark.parametrize("name", ["assumed_model.toml", "design.toml"])
+def test_an_aircraft_file_that_is_not_utf8_is_named(tmp_path, capsys, mine, name):
+    with open(mine / name, "ab") as fh:
+        fh.write("# caf\u00e9\n".encode("latin-1"))
+    code, err, out = _fly_mine(tmp_path, capsys)
+    assert_bad_input(code, err, out, str(mine / name), "not a UTF-8 text file")
+
+
+@pytest.mark.parametrize("name, pattern, replacement, words", [
+    ("design.toml", r"^upper_margin_fps = .*$", "upper_margin_fps = 1e6", ("no design can be built", "no design band")),
+    ("design.toml", r"^extra_points = .*$", "extra_points = [[1e6, 5000.0]]", ("no design can be built", "TrimError")),
+    ("design.toml", r"^altitudes_ft = .*$", "altitudes_ft = [0.0, 1e308]", ("grid.altitudes_ft", "tropopause")),
+    ("assumed_model.toml", r"(^Cm_alpha_per_rad = \{ value = )[-0-9.e]+", r"\g<1>5.0", ("no pitch damping",)),
+    ("assumed_model.toml", r"(^alpha_stall_deg = \{ value = )[-0-9.e]+", r"\g<1>0.1", ("initial.h_ft", "ceiling")),
+    ("assumed_model.toml", r"(^weight_lbf = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("initial.h_ft", "ceiling")),
+])
+def test_aircraft_numbers_that_admit_no_design_or_flight_are_bad_input(tmp_path, capsys, mine, name, pattern,
+                                                                       replacement, words):
+    # each number passes its own check; together they leave no design band, no trim at a
+    # design point, no damping for the ideal model, or no level flight at the scenario's altitude
+    _edit(mine / name, pattern, replacement)
+    code, err, out = _fly_mine(tmp_path, capsys)
+    assert_bad_input(code, err, out, *words)
+
+
+def test_derive_model_names_a_malformed_design_file(tmp_path, capsys, mine):
+    (mine / "design.toml").write_text("[grid\n")
+    out = tmp_path / "model.toml"
+    code, err = cli(["derive-model", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine / "design.toml"), "not valid TOML")
+
+
+def test_plant_vs_model_with_a_malformed_plant_file_leaves_no_folder(tmp_path, capsys, mine):
+    (mine / "plant.toml").write_text("[jsbsim\n")
+    out = tmp_path / "pvm"
+    code, err = cli(["plant-vs-model", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine / "plant.toml"), "not valid TOML")
+    assert not out.exists()
+
+
+def test_a_damaged_run_file_is_flown_again_when_the_campaign_resumes(tmp_path, capsys):
+    write(tmp_path / "in", "short.toml", SHORT)
+    path = write(tmp_path / "in", "c.toml", CAMPAIGN)
+    argv = ["campaign", path, "--workers", "1", "--out", tmp_path / "out"]
+    assert cli(argv, capsys)[0] == 0
+    damaged = sorted((tmp_path / "out" / "camp" / "runs").glob("*.json"))[0]
+    intact = damaged.read_text()
+    damaged.write_text("{not json")
+    code, err = cli(argv, capsys)
+    assert code == 0, err
+    assert damaged.read_text().startswith("{") and '"status"' in damaged.read_text()
+    assert len(damaged.read_text()) >= 0.5 * len(intact)
