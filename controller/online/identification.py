@@ -89,6 +89,7 @@ from controller.online.identification_kernel import (
     ID_PARAMETERS,
     applied_control,
     estimation_step,
+    forgotten,
     parameter_directions,
 )
 from controller.online.residual_noise import GUST_FLOORED_ROWS, ResidualNoise
@@ -195,14 +196,8 @@ class ParameterEstimator:
         """Back to the nominal model and the prior covariance (the supervisor's way back); the
         engine fractions, which no failure changes and no model locks onto, are kept."""
         self.z[:self._n_model] = 0.0
-        self._forget(self._n_model)
+        self._J = forgotten(self._J, self._J0, self._n_model)
 
-    def _forget(self, n: int) -> None:
-        """The first ``n`` parameters' information back to the prior's; the others' own
-        information kept (not their correlation with the first, gone with the first's memory)."""
-        kept = np.diag(self._J)[n:].copy()
-        self._J = self._J0.copy()
-        self._J[range(n, self.z.size), range(n, self.z.size)] = kept
 
     def _flight_factors(self, h_ft: float):
         if self._factors[0] != h_ft:

@@ -1,7 +1,8 @@
 """The identification's parametrisation and per-step numerics: the learned model's parameters
 and their directions in the packed parameter vector, the controls the plant applied, and,
 compiled, the one-step RK4 predictions of the learned and the nominal model, the
-sensitivities of the learned one to its parameters, and the estimate's information update.
+sensitivities of the learned one to its parameters, the estimate's information update, and
+the whole estimation step from the predictions to the new estimate (:func:`estimation_step`).
 
 The learned model is the assumed model's packed parameter vector moved along fixed
 directions, ``pv = pv_nominal + D z`` (``controller.online.identification``), so no
@@ -135,6 +136,16 @@ def information_step(J, J0, keep, z, H, R, e, used, z_lo, z_hi):
 
 
 @compiled
+def forgotten(J, J0, n):
+    """The information ``J`` with its first ``n`` parameters' back to the prior's ``J0``: the
+    others keep their own (diagonal) information, not their correlation with the first."""
+    out = J0.copy()
+    for i in range(n, J.shape[0]):
+        out[i, i] = J[i, i]
+    return out
+
+
+@compiled
 def estimation_step(x_prev, u_prev, u_now, x_now, rate, pv, pv_nominal, D_model, half_rho_S, eta_p_full, dt, delta,
                     engine, rows, noise, noise_state, gust_level, J, J0, keep, z, z_bounds, tests, change,
                     n_multipliers, out):
@@ -177,11 +188,8 @@ def estimation_step(x_prev, u_prev, u_now, x_now, rate, pv, pv_nominal, D_model,
     used = known and sigma <= outlier_sigma
     change += change_gain * (sigma**2 - change)
     changed = change > change_sigma**2 and known
-    if changed:  # the multipliers' information back to the prior's (ParameterEstimator._forget)
-        kept = np.diag(J)[n_multipliers:].copy()
-        J = J0.copy()
-        for i in range(n_multipliers, J.shape[0]):
-            J[i, i] = kept[i - n_multipliers]
+    if changed:  # the multipliers' information back to the prior's
+        J = forgotten(J, J0, n_multipliers)
         change = 0.0
     z_new, J_new = information_step(J, J0, keep, z, H, R, e, used, z_bounds[0], z_bounds[1])
     return z_new, J_new, count, np.dot(e, e), np.dot(e_nominal, e_nominal), sigma, used, change, changed
