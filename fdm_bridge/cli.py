@@ -26,7 +26,8 @@ EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 
 
 def _cmd_design(args: argparse.Namespace) -> int:
     from controller.assumed.envelope import flight_envelope
-    from controller.design.aircraft import aircraft_design
+    from controller.assumed.params import aircraft_dir
+    from controller.design.aircraft import aircraft_design, numbers_of
     from fdm_bridge.flight.output_folder import claimed_folder
     from fdm_bridge.reports.design_report import write_design_outputs
 
@@ -35,7 +36,8 @@ def _cmd_design(args: argparse.Namespace) -> int:
         design = aircraft_design(args.aircraft)
         elapsed = time.perf_counter() - start
         params, cfg = design.params, design.config
-        envelope = flight_envelope(params)
+        with numbers_of(aircraft_dir(args.aircraft), "flight envelope"):
+            envelope = flight_envelope(params)
         table = write_design_outputs(design, envelope, out)
     shown = table[
         ["V_fps", "h_ft", "alpha_trim_deg", "throttle_trim_norm", "elevator_trim_deg", "zeta_sp_closed", "zeta_p_closed"]

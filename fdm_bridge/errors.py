@@ -18,10 +18,6 @@ class UnknownPropertyError(PlantError, KeyError):
         return str(self.args[0]) if self.args else ""
 
 
-class AircraftNotFoundError(PlantError, FileNotFoundError):
-    """The aircraft folder or its JSBSim definition does not exist."""
-
-
 class FaultError(ValueError):
     """An unknown fault kind, or a fault value outside its allowed range."""
 
@@ -29,6 +25,15 @@ class FaultError(ValueError):
 class PlantConfigError(ParameterError):
     """An aircraft's plant adapter (``plant.toml``) is missing, malformed or names what its JSBSim
     definition lacks, or a stock aircraft the jsbsim package does not ship (exit 2)."""
+
+
+class AircraftNotFoundError(PlantError, FileNotFoundError, PlantConfigError):
+    """The aircraft folder or its JSBSim definition does not exist (exit 2)."""
+
+
+class AircraftDefinitionError(PlantError, PlantConfigError):
+    """JSBSim cannot load an aircraft's definition (its XML, or the wrapper ``plant.toml``'s
+    tables make of a stock one): exit 2, naming the file and JSBSim's reason."""
 
 
 class UnknownAircraftError(AircraftNotFoundError, PlantConfigError):

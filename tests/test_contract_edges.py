@@ -113,6 +113,9 @@ def test_an_aircraft_file_that_is_not_utf8_is_named(tmp_path, capsys, mine, name
     ("assumed_model.toml", r"(^Cm_alpha_per_rad = \{ value = )[-0-9.e]+", r"\g<1>5.0", ("no pitch damping",)),
     ("assumed_model.toml", r"(^alpha_stall_deg = \{ value = )[-0-9.e]+", r"\g<1>0.1", ("initial.h_ft", "ceiling")),
     ("assumed_model.toml", r"(^weight_lbf = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("initial.h_ft", "ceiling")),
+    ("assumed_model.toml", r"(^Iyy_slugft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("no design", "LinAlgError")),
+    ("assumed_model.toml", r"(^wing_area_ft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("plant.aircraft", "envelope")),
+    ("design.toml", r"^speeds_per_altitude = .*$", "speeds_per_altitude = 10000", ("speeds_per_altitude", "50")),
 ])
 def test_aircraft_numbers_that_admit_no_design_or_flight_are_bad_input(tmp_path, capsys, mine, name, pattern,
                                                                        replacement, words):
@@ -150,3 +153,24 @@ def test_a_damaged_run_file_is_flown_again_when_the_campaign_resumes(tmp_path, c
     assert code == 0, err
     assert damaged.read_text().startswith("{") and '"status"' in damaged.read_text()
     assert len(damaged.read_text()) >= 0.5 * len(intact)
+
+
+def test_design_names_the_folder_whose_numbers_have_no_envelope(tmp_path, capsys, mine):
+    _edit(mine / "assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>1e300")
+    out = tmp_path / "design"
+    code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine), "no flight envelope")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("pattern, replacement, words", [
+    (r"^map_commands = \[0, 0.05,", "map_commands = [0.05, 0,", ("map_commands", "strictly increasing")),
+    (r"^map_altitudes_ft = .*$", "map_altitudes_ft = [0, 3000, 6000, 9000, 15000, 12000]",
+     ("map_altitudes_ft", "strictly increasing")),
+    (r'^source = "jsbsim"', 'source = "acfc"', ("no JSBSim definition",)),
+])
+def test_a_plant_file_jsbsim_cannot_load_is_bad_input(tmp_path, capsys, mine, pattern, replacement, words):
+    _edit(mine / "plant.toml", pattern, replacement)
+    scenario = write(tmp_path / "in", "m.toml", SHORT.replace("211.74", "180.0") + f'\n[plant]\naircraft = "{MINE}"\n')
+    code, err = _quiet_cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", "plant.toml", *words)

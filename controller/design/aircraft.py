@@ -4,6 +4,7 @@ and on disk across processes: ``controller.design.design_cache``)."""
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import hashlib
 
@@ -34,7 +35,8 @@ def aircraft_design(aircraft: str = DEFAULT_AIRCRAFT) -> Design:
         file and the key), or its numbers, each valid alone, admit no design (no band of
         speeds between the minimum-thrust and the maximum level speed at a grid altitude, a
         design point without a trim, no damping that meets the ideal model, a floating-point
-        overflow or invalid operation on them): one line naming the folder and the reason.
+        overflow or invalid operation on them, a root finder or Riccati solver that fails on
+        them): one line naming the folder and the reason.
     """
     folder = aircraft_dir(aircraft)
     digest = hashlib.sha256()
@@ -52,11 +54,25 @@ def _design(aircraft: str, digest: str) -> Design:
     path, key = entry_path(aircraft, digest)
     design = load_design(path, key, params, config)
     if design is None:
-        try:
-            with np.errstate(over="raise", invalid="raise", divide="raise"):
-                design = run_design(params, config)
-        except (DesignError, TrimError, FloatingPointError) as exc:
-            raise ParameterError(f"{folder}: no design can be built from its {' and '.join(DESIGN_FILES)} "
-                                 f"({type(exc).__name__}: {exc})") from None
+        with numbers_of(folder, "design"):
+            design = run_design(params, config)
         save_design(path, key, design)
     return design
+
+
+@contextlib.contextmanager
+def numbers_of(folder, what: str):
+    """Run the design phase's computations (``what``: "design", "flight envelope") on the
+    numbers of the aircraft folder ``folder`` under ``np.errstate`` raising on overflow,
+    invalid operations and division by zero; their failures on numbers that pass each file's
+    own checks but that no aircraft has (DesignError, TrimError, a floating-point error, scipy's
+    root finders and Riccati solvers: ValueError, LinAlgError) become a ParameterError naming
+    the folder (exit 2)."""
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise"):
+            yield
+    except ParameterError:
+        raise
+    except (DesignError, TrimError, FloatingPointError, ValueError, np.linalg.LinAlgError) as exc:
+        raise ParameterError(f"{folder}: no {what} can be built from its {' and '.join(DESIGN_FILES)} "
+                             f"({type(exc).__name__}: {exc})") from None

@@ -17,11 +17,16 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
+#: The most design points along each axis (the thesis's grid is 6 x 6): each point is a trim,
+#: a linearisation and an LQR design, so the bound keeps a design phase to minutes.
+MAX_GRID = 50
+
+
 class GridConfig(_Strict):
-    altitudes_ft: list[float] = Field(min_length=2)
-    speeds_per_altitude: int = Field(ge=2)
+    altitudes_ft: list[float] = Field(min_length=2, max_length=MAX_GRID)
+    speeds_per_altitude: int = Field(ge=2, le=MAX_GRID)
     upper_margin_fps: float = Field(ge=0.0)
-    extra_points: list[tuple[float, float]] = []
+    extra_points: list[tuple[float, float]] = Field(default=[], max_length=MAX_GRID)
 
     @field_validator("altitudes_ft")
     @classmethod

@@ -14,7 +14,7 @@ from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
 from controller.assumed.failures import FAILURES
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import trim
-from controller.errors import TrimError
+from controller.errors import ParameterError, TrimError
 from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
 from fdm_bridge.flight.scenario_schema import Initial, Scenario
 from fdm_bridge.plants.plant import CONTROL_DT_S
@@ -28,10 +28,18 @@ def first_semantic_error(s: Scenario, params: ModelParams) -> tuple[str, str] | 
 
     Numbers that overflow (commands summing past the largest float, an aircraft model whose
     weight or stall angle admits no envelope) give NaN or inf here, which every rule reads as
-    outside what is allowed: an error, with no floating-point warnings printed beside it.
+    outside what is allowed: an error, with no floating-point warnings printed beside it. A
+    model so far from an aircraft that the envelope's root finders fail on it (no sign change,
+    NaN) is the error of ``plant.aircraft``.
     """
     with np.errstate(all="ignore"):
-        return next(_rules(s, params), None)
+        try:
+            return next(_rules(s, params), None)
+        except ParameterError:
+            raise
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            return "plant.aircraft", (f"the {s.plant.aircraft}'s assumed model has no flight envelope to check the "
+                                      f"scenario against ({type(exc).__name__}: {exc})")
 
 
 def _rules(s: Scenario, params: ModelParams):

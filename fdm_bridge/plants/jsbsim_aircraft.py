@@ -22,7 +22,13 @@ from typing import TYPE_CHECKING
 
 import jsbsim
 
-from fdm_bridge.errors import AircraftNotFoundError, PlantConfigError, PlantError, UnknownPropertyError
+from fdm_bridge.errors import (
+    AircraftDefinitionError,
+    AircraftNotFoundError,
+    PlantConfigError,
+    PlantError,
+    UnknownPropertyError,
+)
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import DefinitionPaths, wrapped_definition
@@ -121,8 +127,8 @@ class JSBSimAircraft:
 
         Raises
         ------
-        PlantError
-            When JSBSim cannot load the aircraft.
+        AircraftDefinitionError
+            When JSBSim cannot load the aircraft (a PlantError and bad input: exit 2).
         """
         jsbsim.FGJSBBase().debug_lvl = 0  # JSBSim's global level: no startup banner on stdout
         fdm = jsbsim.FGFDMExec(root_dir=str(self.paths.root_dir))
@@ -133,9 +139,11 @@ class JSBSimAircraft:
         try:
             loaded = fdm.load_model(self.paths.model)
         except jsbsim.BaseError as exc:
-            raise PlantError(f"JSBSim could not load {self.paths.xml}: {exc}") from None
+            raise AircraftDefinitionError(f"JSBSim could not load {self.paths.xml}: {' '.join(str(exc).split())} "
+                                          f"(aircraft '{self.name}', {self.config.path})") from None
         if not loaded:
-            raise PlantError(f"JSBSim could not load {self.paths.xml}")
+            raise AircraftDefinitionError(f"JSBSim could not load {self.paths.xml} (aircraft '{self.name}', "
+                                          f"{self.config.path})")
         fdm.set_dt(FRAME_DT_S)
         if self.stream is not None:
             self.stream.attach(fdm)

@@ -46,7 +46,7 @@ TERM_MULTIPLIERS = tuple(m for m in MULTIPLIERS if m != "thrust_scale")
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class DefinitionConfig(_Section):
@@ -82,6 +82,12 @@ class ThrottleConfig(_Section):
             if len(self.map_levers) != len(self.map_commands) or any(
                     len(row) != len(self.map_altitudes_ft) for row in self.map_levers):
                 raise ValueError("map_levers needs a row per map_commands entry and a column per map_altitudes_ft entry")
+            for name, values in (("map_commands", self.map_commands), ("map_altitudes_ft", self.map_altitudes_ft)):
+                if len(values) < 2 or any(b <= a for a, b in zip(values, values[1:])):
+                    raise ValueError(f"{name} must be at least two strictly increasing numbers (a JSBSim table's "
+                                     f"lookup), got {values}")
+            if not (0.0 <= self.map_commands[0] and self.map_commands[-1] <= 1.0):
+                raise ValueError(f"map_commands are throttle commands within 0..1, got {self.map_commands}")
         return self
 
     def has_map(self) -> bool:
