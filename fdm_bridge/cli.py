@@ -26,7 +26,6 @@ EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 
 
 def _cmd_design(args: argparse.Namespace) -> int:
     from controller.assumed.envelope import flight_envelope
-    from controller.assumed.params import aircraft_dir
     from controller.design.aircraft import aircraft_design, numbers_of
     from fdm_bridge.flight.output_folder import claimed_folder
     from fdm_bridge.reports.design_report import write_design_outputs
@@ -36,7 +35,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
         design = aircraft_design(args.aircraft)
         elapsed = time.perf_counter() - start
         params, cfg = design.params, design.config
-        with numbers_of(aircraft_dir(args.aircraft), "flight envelope"):
+        with numbers_of(args.aircraft, "flight envelope"):
             envelope = flight_envelope(params)
         table = write_design_outputs(design, envelope, out)
     shown = table[

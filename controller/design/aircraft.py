@@ -54,16 +54,16 @@ def _design(aircraft: str, digest: str) -> Design:
     path, key = entry_path(aircraft, digest)
     design = load_design(path, key, params, config)
     if design is None:
-        with numbers_of(folder, "design"):
+        with numbers_of(aircraft, "design"):
             design = run_design(params, config)
         save_design(path, key, design)
     return design
 
 
 @contextlib.contextmanager
-def numbers_of(folder, what: str):
+def numbers_of(aircraft: str, what: str):
     """Run the design phase's computations (``what``: "design", "flight envelope") on the
-    numbers of the aircraft folder ``folder`` under ``np.errstate`` raising on overflow,
+    numbers of the shipped ``aircraft``'s folder under ``np.errstate`` raising on overflow,
     invalid operations and division by zero; their failures on numbers that pass each file's
     own checks but that no aircraft has (DesignError, TrimError, a floating-point error, scipy's
     root finders and Riccati solvers: ValueError, LinAlgError) become a ParameterError naming
@@ -74,5 +74,5 @@ def numbers_of(folder, what: str):
     except ParameterError:
         raise
     except (DesignError, TrimError, FloatingPointError, ValueError, np.linalg.LinAlgError) as exc:
-        raise ParameterError(f"{folder}: no {what} can be built from its {' and '.join(DESIGN_FILES)} "
+        raise ParameterError(f"{aircraft_dir(aircraft)}: no {what} can be built from its {' and '.join(DESIGN_FILES)} "
                              f"({type(exc).__name__}: {exc})") from None
