@@ -116,6 +116,7 @@ def test_an_aircraft_file_that_is_not_utf8_is_named(tmp_path, capsys, mine, name
     ("assumed_model.toml", r"(^Iyy_slugft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("no design", "LinAlgError")),
     ("assumed_model.toml", r"(^wing_area_ft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("plant.aircraft", "envelope")),
     ("design.toml", r"^speeds_per_altitude = .*$", "speeds_per_altitude = 10000", ("speeds_per_altitude", "50")),
+    ("assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>-0.5", ("propulsion.lapse_offset",)),
 ])
 def test_aircraft_numbers_that_admit_no_design_or_flight_are_bad_input(tmp_path, capsys, mine, name, pattern,
                                                                        replacement, words):
@@ -155,11 +156,12 @@ def test_a_damaged_run_file_is_flown_again_when_the_campaign_resumes(tmp_path, c
     assert len(damaged.read_text()) >= 0.5 * len(intact)
 
 
-def test_design_names_the_folder_whose_numbers_have_no_envelope(tmp_path, capsys, mine):
+def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsys, mine):
+    # a lapse offset of 1e300 passed every check and left the envelope's root finder no sign change
     _edit(mine / "assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>1e300")
     out = tmp_path / "design"
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
-    assert_bad_input(code, err, out, str(mine), "no flight envelope")
+    assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "propulsion.lapse_offset", "< 1")
     assert not out.exists()
 
 
@@ -168,6 +170,10 @@ def test_design_names_the_folder_whose_numbers_have_no_envelope(tmp_path, capsys
     (r"^map_altitudes_ft = .*$", "map_altitudes_ft = [0, 3000, 6000, 9000, 15000, 12000]",
      ("map_altitudes_ft", "strictly increasing")),
     (r'^source = "jsbsim"', 'source = "acfc"', ("no JSBSim definition",)),
+    (r'^command_property = .*$', 'command_property = ""', ("[elevator] command_property",)),
+    (r'^cm_alpha_scale = .*$', 'cm_alpha_scale = ["aero/coefficient/Cmalpha", "aero/coefficient/Cmalpha"]',
+     ("[failures] cm_alpha_scale", "once")),
+    (r'^teu_per_command_deg = .*$', "teu_per_command_deg = 1e300", ("[elevator] teu_per_command_deg", "90")),
 ])
 def test_a_plant_file_jsbsim_cannot_load_is_bad_input(tmp_path, capsys, mine, pattern, replacement, words):
     _edit(mine / "plant.toml", pattern, replacement)

@@ -47,6 +47,7 @@ def test_the_written_file_is_the_schema_the_controller_loads(tmp_path):
     bonanza = load_params(aircraft="bonanza")
     entries = {(s, k): (1.0, "test") for s, keys in SECTIONS.items() for k in keys}
     entries[("controls", "elevator_min_deg")] = (-20.0, "test")
+    entries[("propulsion", "lapse_offset")] = (0.5, "test")  # 1 would divide the lapse (sigma - c) / (1 - c) by 0
     write_model(tmp_path / "m.toml", ["a header"], entries)
     loaded = load_params(tmp_path / "m.toml")
     assert loaded.CL_alpha == 1.0 and loaded.alpha_stall_rad == pytest.approx(math.radians(1.0))

@@ -217,4 +217,10 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
             raise ParameterError(f"{where}.value must be > 0, got {value!r}")
     if values["elevator_min_rad"] >= 0:
         raise ParameterError(f"{path}: 'controls.elevator_min_deg' must be < 0 (trailing edge up)")
+    if not 0.0 <= values["lapse_offset"] < 1.0:
+        raise ParameterError(f"{path}: 'propulsion.lapse_offset' must be >= 0 and < 1 (the Gagg-Ferrar lapse's "
+                             f"c: the power left where the density ratio is c is none), got {values['lapse_offset']}")
+    if values["post_stall_slope_ratio"] < 0.0:
+        raise ParameterError(f"{path}: 'lift.post_stall_slope_ratio' must be >= 0 (the lift falls past the stall, "
+                             f"at this fraction of the lift slope), got {values['post_stall_slope_ratio']}")
     return ModelParams(**values)

@@ -26,13 +26,15 @@ exit 2 at the command line).
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import MULTIPLIERS
 from controller.assumed.params import aircraft_dir
 from controller.errors import ParameterError
@@ -47,6 +49,13 @@ TERM_MULTIPLIERS = tuple(m for m in MULTIPLIERS if m != "thrust_scale")
 
 class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+#: A JSBSim property's name: a path without spaces (``fcs/throttle-cmd-norm``); whether the
+#: definition has it is checked when the aircraft is loaded.
+Property = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$")]
+#: An angle of the elevator or of attack, deg.
+Angle = Annotated[float, Field(ge=-90.0, le=90.0)]
 
 
 class DefinitionConfig(_Section):
@@ -66,11 +75,11 @@ class ThrottleConfig(_Section):
     ``acfc`` aircraft) the definition's FCS maps it itself.
     """
 
-    property: str = "fcs/throttle-cmd-norm"
+    property: Property = "fcs/throttle-cmd-norm"
     meaning: Literal["power_fraction", "lever"]
-    map_altitudes_ft: list[float] | None = None
+    map_altitudes_ft: list[Annotated[float, Field(ge=0.0, le=TROPOPAUSE_FT)]] | None = None
     map_commands: list[float] | None = None
-    map_levers: list[list[float]] | None = None
+    map_levers: list[list[Annotated[float, Field(ge=0.0, le=1.0)]]] | None = None  # the lever's travel
     source: str
 
     @model_validator(mode="after")
@@ -83,7 +92,7 @@ class ThrottleConfig(_Section):
                     len(row) != len(self.map_altitudes_ft) for row in self.map_levers):
                 raise ValueError("map_levers needs a row per map_commands entry and a column per map_altitudes_ft entry")
             for name, values in (("map_commands", self.map_commands), ("map_altitudes_ft", self.map_altitudes_ft)):
-                if len(values) < 2 or any(b <= a for a, b in zip(values, values[1:])):
+                if len(values) < 2 or any(b <= a for a, b in itertools.pairwise(values)):
                     raise ValueError(f"{name} must be at least two strictly increasing numbers (a JSBSim table's "
                                      f"lookup), got {values}")
             if not (0.0 <= self.map_commands[0] and self.map_commands[-1] <= 1.0):
@@ -103,7 +112,7 @@ class MixtureConfig(_Section):
     the engine start, which resets it)."""
 
     mode: Literal["fcs", "auto", "held"]
-    property: str | None = None
+    property: Property | None = None
     value: float | None = Field(default=None, ge=0.0, le=1.0)
     source: str
 
@@ -120,7 +129,7 @@ class PropellerConfig(_Section):
     governing to minrpm + (maxrpm - minrpm) x lever of the propeller file), or ``fixed_pitch``."""
 
     mode: Literal["governor_rpm", "advance", "fixed_pitch"]
-    property: str | None = None
+    property: Property | None = None
     value: float | None = None
     source: str
 
@@ -130,6 +139,9 @@ class PropellerConfig(_Section):
             raise ValueError(f"mode '{self.mode}' needs 'property'")
         if self.mode == "advance" and (self.value is None or not 0.0 <= self.value <= 1.0):
             raise ValueError("mode 'advance' needs 'value' within 0..1 (the advance lever held)")
+        if self.mode == "governor_rpm" and self.value is not None and not 0.0 < self.value <= MAX_RPM:
+            raise ValueError(f"mode 'governor_rpm' takes a 'value' > 0 and <= {MAX_RPM:g} rpm (the governor's "
+                             f"set speed), got {self.value}")
         if self.mode == "fixed_pitch" and (self.property is not None or self.value is not None):
             raise ValueError("mode 'fixed_pitch' takes neither 'property' nor 'value'")
         return self
@@ -140,11 +152,11 @@ class ElevatorConfig(_Section):
     edge up) and +1 (``ted_per_command_deg``); each side is normalised by its own value.
     ``min_deg`` / ``max_deg``: the travel."""
 
-    command_property: str = "fcs/elevator-cmd-norm"
-    teu_per_command_deg: float = Field(gt=0.0)
-    ted_per_command_deg: float = Field(gt=0.0)
-    min_deg: float = Field(lt=0.0)
-    max_deg: float = Field(gt=0.0)
+    command_property: Property = "fcs/elevator-cmd-norm"
+    teu_per_command_deg: float = Field(gt=0.0, le=90.0)
+    ted_per_command_deg: float = Field(gt=0.0, le=90.0)
+    min_deg: Angle = Field(lt=0.0)
+    max_deg: Angle = Field(gt=0.0)
     source: str
 
 
@@ -153,9 +165,9 @@ class AlphaConfig(_Section):
     without ``<alphalimits>``) and the stall angle (the trim's upper limit, moved by an
     ``alpha_stall`` failure)."""
 
-    min_deg: float = Field(lt=0.0)
-    max_deg: float = Field(gt=0.0)
-    stall_deg: float = Field(gt=0.0)
+    min_deg: Angle = Field(lt=0.0)
+    max_deg: Angle = Field(gt=0.0)
+    stall_deg: Angle = Field(gt=0.0)
     source: str
 
     @model_validator(mode="after")
@@ -163,6 +175,20 @@ class AlphaConfig(_Section):
         if not self.stall_deg <= self.max_deg:
             raise ValueError(f"stall_deg {self.stall_deg} must be <= max_deg {self.max_deg}")
         return self
+
+
+def _distinct(terms: list[str]) -> list[str]:
+    if len(set(terms)) != len(terms):
+        raise ValueError(f"each coefficient function once (a term listed twice is scaled twice), got {terms}")
+    return terms
+
+
+#: The stock coefficient functions a multiplier scales: properties, each once.
+Terms = Annotated[list[Property], Field(min_length=1), AfterValidator(_distinct)]
+#: Bounds of a lift coefficient and a lift slope per radian (an aircraft's are a few units).
+MAX_COEFFICIENT = 20.0
+#: The highest governor set speed accepted (a piston engine's is 2,000-3,000 rpm).
+MAX_RPM = 10_000.0
 
 
 class FailureTermsConfig(_Section):
@@ -173,13 +199,13 @@ class FailureTermsConfig(_Section):
     stall_lift_slope_per_rad`` off the lift slope from it to the stock stall."""
 
     mechanism: Literal["aircraft_xml", "wrapper"]
-    elevator_effectiveness: list[str] | None = None
-    cm_alpha_scale: list[str] | None = None
-    cm_q_scale: list[str] | None = None
-    cdk_scale: list[str] | None = None
-    cl_alpha_scale: list[str] | None = None
-    cl_alpha_zero_CL: float | None = None
-    stall_lift_slope_per_rad: float | None = Field(default=None, gt=0.0)
+    elevator_effectiveness: Terms | None = None
+    cm_alpha_scale: Terms | None = None
+    cm_q_scale: Terms | None = None
+    cdk_scale: Terms | None = None
+    cl_alpha_scale: Terms | None = None
+    cl_alpha_zero_CL: float | None = Field(default=None, ge=-MAX_COEFFICIENT, le=MAX_COEFFICIENT)
+    stall_lift_slope_per_rad: float | None = Field(default=None, gt=0.0, le=MAX_COEFFICIENT)
     post_stall_slope_ratio: float | None = Field(default=None, ge=0.0)
     source: str
 
