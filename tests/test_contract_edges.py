@@ -77,8 +77,8 @@ def test_a_campaign_names_its_file_and_key_in_ascii(tmp_path, capsys, text, word
 
 
 @pytest.mark.parametrize("extra, words", [
-    ('[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.0\ndelta = 1e308\n\n'
-     '[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.1\ndelta = 1e308\n', ("commanded speed reaches inf",)),
+    ('[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.0\ndelta = 1e308\n\n' * 2,
+     ("commanded speed reaches inf",)),
     ('[[fault]]\nkind = "alpha_stall"\ndeg = 1e308\n', ("fault[0].deg", "< 90")),
     ('[[fault]]\nkind = "alpha_stall"\ndeg = 90.0\n', ("fault[0].deg", "< 90")),
     ('[law]\nkind = "adaptive"\n\n[law.dhp]\naction_step_init = 1e308\naction_step_max = 1e308\n',
@@ -147,7 +147,7 @@ def test_a_damaged_run_file_is_flown_again_when_the_campaign_resumes(tmp_path, c
     path = write(tmp_path / "in", "c.toml", CAMPAIGN)
     argv = ["campaign", path, "--workers", "1", "--out", tmp_path / "out"]
     assert cli(argv, capsys)[0] == 0
-    damaged = sorted((tmp_path / "out" / "camp" / "runs").glob("*.json"))[0]
+    damaged = min((tmp_path / "out" / "camp" / "runs").glob("*.json"))
     intact = damaged.read_text()
     damaged.write_text("{not json")
     code, err = cli(argv, capsys)
@@ -172,7 +172,7 @@ def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsy
     (r'^source = "jsbsim"', 'source = "acfc"', ("no JSBSim definition",)),
     (r'^command_property = .*$', 'command_property = ""', ("[elevator] command_property",)),
     (r'^cm_alpha_scale = .*$', 'cm_alpha_scale = ["aero/coefficient/Cmalpha", "aero/coefficient/Cmalpha"]',
-     ("[failures] cm_alpha_scale", "once")),
+     ("[failures]", "cm_alpha_scale", "once")),
     (r'^teu_per_command_deg = .*$', "teu_per_command_deg = 1e300", ("[elevator] teu_per_command_deg", "90")),
 ])
 def test_a_plant_file_jsbsim_cannot_load_is_bad_input(tmp_path, capsys, mine, pattern, replacement, words):

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import MULTIPLIERS
@@ -177,14 +177,8 @@ class AlphaConfig(_Section):
         return self
 
 
-def _distinct(terms: list[str]) -> list[str]:
-    if len(set(terms)) != len(terms):
-        raise ValueError(f"each coefficient function once (a term listed twice is scaled twice), got {terms}")
-    return terms
-
-
-#: The stock coefficient functions a multiplier scales: properties, each once.
-Terms = Annotated[list[Property], Field(min_length=1), AfterValidator(_distinct)]
+#: The stock coefficient functions a multiplier scales: properties, each once (``_complete``).
+Terms = Annotated[list[Property], Field(min_length=1)]
 #: Bounds of a lift coefficient and a lift slope per radian (an aircraft's are a few units).
 MAX_COEFFICIENT = 20.0
 #: The highest governor set speed accepted (a piston engine's is 2,000-3,000 rpm).
@@ -218,6 +212,11 @@ class FailureTermsConfig(_Section):
         missing = [k for k in wrapper_keys if getattr(self, k) is None]
         if self.mechanism == "wrapper" and missing:
             raise ValueError(f"mechanism 'wrapper' needs {missing}")
+        for k in TERM_MULTIPLIERS:
+            terms = getattr(self, k) or []
+            if len(set(terms)) != len(terms):
+                raise ValueError(f"{k}: each coefficient function once (a term listed twice is scaled twice), "
+                                 f"got {terms}")
         return self
 
     def terms(self, multiplier: str) -> list[str]:
