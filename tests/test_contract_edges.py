@@ -117,6 +117,7 @@ def test_an_aircraft_file_that_is_not_utf8_is_named(tmp_path, capsys, mine, name
     ("assumed_model.toml", r"(^wing_area_ft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("plant.aircraft", "envelope")),
     ("design.toml", r"^speeds_per_altitude = .*$", "speeds_per_altitude = 10000", ("speeds_per_altitude", "50")),
     ("assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>-0.5", ("propulsion.lapse_offset",)),
+    ("design.toml", r"^dt_s = .*$", "dt_s = 1e-9", ("lqr.dt_s", "the control loop's, 0.05 s")),
 ])
 def test_aircraft_numbers_that_admit_no_design_or_flight_are_bad_input(tmp_path, capsys, mine, name, pattern,
                                                                        replacement, words):

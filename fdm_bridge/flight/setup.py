@@ -15,9 +15,10 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from controller.assumed.params import ModelParams, load_params
+from controller.assumed.params import ModelParams, aircraft_dir, load_params
 from controller.design.aircraft import aircraft_design
 from controller.design.phase import Design
+from controller.errors import ParameterError
 from controller.laws.registry import ControlLaw, build_law
 from controller.online.cost import CostMeter
 from fdm_bridge.flight.commands import ReferenceGenerator
@@ -27,7 +28,7 @@ from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.flight.stop_rules import StopRules
 from fdm_bridge.flight.yardstick import cost_meter, known_failures
 from fdm_bridge.plants.factory import make_plant
-from fdm_bridge.plants.plant import Plant
+from fdm_bridge.plants.plant import CONTROL_DT_S, Plant
 
 if TYPE_CHECKING:
     from fdm_bridge.plants.flightgear import FlightGearStream
@@ -98,6 +99,10 @@ def set_up_flight(scenario: Scenario, law_name: str, plant_kind: str, design: De
     plant aircraft's design: ``design`` itself unless the laws are designed on another
     aircraft); ``stream``: send the flight to FlightGear (``jsbsim`` only)."""
     init = scenario.initial
+    lqr = design.config.lqr
+    if lqr.time == "discrete" and not math.isclose(lqr.dt_s, CONTROL_DT_S, rel_tol=1e-9):
+        raise ParameterError(f"{aircraft_dir(scenario.design_aircraft) / 'design.toml'}: 'lqr.dt_s': {lqr.dt_s} s; a "
+                             f"discrete design's step must be the control loop's, {CONTROL_DT_S} s")
     params = plant_model(scenario, design)
     plant = make_plant(plant_kind, params, stream, aircraft=scenario.plant.aircraft)
     plant.set_turbulence(scenario.plant.turbulence, scenario.plant.seed)
