@@ -18,12 +18,16 @@ import numpy as np
 import pytest
 
 from controller.assumed.vectors import IELEVATOR, ITHROTTLE, IV, IY_GAMMA, IY_V
+from controller.design.config import load_design_config
+from fdm_bridge.derive.lateral import roll_yaw_derivatives
 from fdm_bridge.errors import PlantConfigError, UnknownAircraftError
 from fdm_bridge.plants import plant_config
 from fdm_bridge.plants.factory import make_plant
 from fdm_bridge.plants.fault_system import P0_PSF
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, JSBSimAircraft, definition_paths, propeller_limits
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
+from fdm_bridge.plants.lateral_sas import (BANK_LOOP_DAMPING_PER_S, SAS_ON, YAW_DAMPING_ADDED_RATIO, bank_gains,
+                                          yaw_damper_gain)
 from fdm_bridge.plants.plant_config import load_plant_config
 from fdm_bridge.plants.stock_wrapper import stock_root
 
@@ -183,12 +187,14 @@ def test_elevator_normalised_by_each_sides_own_limit():
 @jsb
 @each_stock
 def test_wrapper_at_clean_values_flies_bit_identically_to_the_stock_aircraft(aircraft):
-    """The failure system is inert at its clean values: the stock aircraft, given each frame the
-    lever and mixture the wrapper's engine channel computed, flies the same numbers."""
+    """The failure system is inert at its clean values and the lateral SAS switched off: the
+    stock aircraft, given each frame the lever and mixture the wrapper's engine channel
+    computed, flies the same numbers."""
     import jsbsim
 
     wrapper = JSBSimAircraft(aircraft)
     wrapper.load({})
+    wrapper.fdm[SAS_ON] = 0.0
     stock = jsbsim.FGFDMExec(str(stock_root()))
     stock.set_debug_level(0)
     stock.load_model(aircraft)
@@ -206,6 +212,90 @@ def test_wrapper_at_clean_values_flies_bit_identically_to_the_stock_aircraft(air
     for prop in ("velocities/vt-fps", "flight-path/gamma-rad", "velocities/q-rad_sec", "attitude/theta-rad",
                  "attitude/phi-rad", "propulsion/engine/thrust-lbs", "fcs/elevator-pos-rad"):
         assert wrapper.get_property(prop) == stock[prop], prop
+
+
+def _max_bank_deg(aircraft, sas_on, turbulence=None, duration_s=30.0):
+    """Max |bank| (deg) from trim, holding the trim controls with an elevator doublet (-1 deg
+    for 2 s at 5 s, +1 deg for 2 s after), optionally in turbulence ``(level, seed)``."""
+    plant = JSBSimPlant(aircraft)
+    if turbulence is not None:
+        plant.set_turbulence(*turbulence)
+    info = plant.trim(*STOCK[aircraft])
+    plant.set_property(SAS_ON, sas_on)
+    worst = 0.0
+    for k in range(round(duration_s / plant.dt_s)):
+        t = k * plant.dt_s
+        doublet = -1.0 if 5.0 <= t < 7.0 else 1.0 if 7.0 <= t < 9.0 else 0.0
+        plant.step(info.throttle_norm, info.elevator_rad + math.radians(doublet))
+        worst = max(worst, abs(plant.get_property("attitude/phi-deg")))
+    return worst
+
+
+@jsb
+@each_stock
+def test_lateral_sas_holds_the_stock_aircraft_wings_level(aircraft):
+    """A stock aircraft has no lateral augmentation of its own: without the wrapper's SAS a
+    longitudinal manoeuvre in turbulence rolls it off (its spiral mode); with it the wings stay
+    near level, as the Bonanza's (measured over 30 s: in moderate turbulence off 11-29 deg, on
+    1.0-3.5 deg; in still air off 2.4-9.6 deg, on 0.14-0.25 deg)."""
+    for seed in (3, 11):
+        on = _max_bank_deg(aircraft, 1.0, ("moderate", seed))
+        off = _max_bank_deg(aircraft, 0.0, ("moderate", seed))
+        assert on < 6.0 and off > 2.0 * on, (seed, on, off)
+    still_on, still_off = _max_bank_deg(aircraft, 1.0), _max_bank_deg(aircraft, 0.0)
+    assert still_on < 0.5 and still_off > 5.0 * still_on
+
+
+@jsb
+@each_stock
+def test_lateral_sas_places_the_bank_loop_and_yaw_damping_it_was_derived_for(aircraft):
+    """The wrapper's SAS, measured on the flying aircraft (its derivatives with the loops closed),
+    gives the roll damping and the added yaw damping its gains were derived for: the wiring's
+    signs and gains are right (``[lateral]`` from tools/lateral_sas.py)."""
+    V, h = load_design_config(aircraft=aircraft).grid.extra_points[0]
+    bare = roll_yaw_derivatives(aircraft, V, h)
+    closed = roll_yaw_derivatives(aircraft, V, h, sas_on=True)
+    assert closed["L_p"] == pytest.approx(-BANK_LOOP_DAMPING_PER_S, rel=0.02)
+    assert closed["N_r"] == pytest.approx((1.0 + YAW_DAMPING_ADDED_RATIO) * bare["N_r"], rel=0.02)
+    assert closed["L_da"] == pytest.approx(bare["L_da"], rel=0.02)  # the aileron path itself unchanged
+
+
+@jsb
+def test_the_method_reproduces_the_bonanzas_hand_derived_gains():
+    """The Bonanza's SAS gains in bonanza.xml (1.0 rad/rad, 0.2 s, 0.2 s of surface, by hand from
+    its coefficients at 181 ft/s, 3,000 ft) come back from the derivatives measured on it."""
+    d = roll_yaw_derivatives("bonanza", 181.0, 3000.0)
+    K_phi, K_p = bank_gains(d["L_da"], d["L_p"])
+    aileron_norm_per_rad, rudder_norm_per_rad = 1.0 / 0.349, 1.0 / 0.436  # bonanza.xml
+    assert K_phi == pytest.approx(1.0 * aileron_norm_per_rad, rel=0.03)
+    assert K_p == pytest.approx(0.2 * aileron_norm_per_rad, rel=0.03)
+    assert yaw_damper_gain(d["N_dr"], d["N_r"]) == pytest.approx(0.2 * rudder_norm_per_rad, rel=0.03)
+
+
+def test_bank_gains_place_the_poles():
+    K_phi, K_p = bank_gains(7.5, -6.4)
+    poles = np.sort(np.roots([1.0, 6.4 + 7.5 * K_p, 7.5 * K_phi]).real)
+    assert poles == pytest.approx([-8.09, -2.71], abs=0.01)
+    assert yaw_damper_gain(-1.5, -0.5) * -1.5 == pytest.approx(1.5 * -0.5)
+
+
+def test_lateral_on_an_acfc_aircraft_is_a_one_line_error(tmp_path, monkeypatch):
+    text = (plant_config.aircraft_dir("bonanza") / "plant.toml").read_text()
+    _fake_aircraft(tmp_path, monkeypatch, text + LATERAL)
+    with pytest.raises(PlantConfigError, match=r"fake/plant.toml: .*\[lateral\] is for a stock aircraft"):
+        load_plant_config("fake")
+
+
+@jsb
+def test_a_lateral_command_no_stock_component_reads_is_named(tmp_path, monkeypatch):
+    text = (plant_config.aircraft_dir("c182") / "plant.toml").read_text()
+    _fake_aircraft(tmp_path, monkeypatch, text[:text.index("[lateral]")] + LATERAL
+                   + 'aileron_command = "fcs/nothing-reads-this"\n')
+    with pytest.raises(PlantConfigError, match=r"\[lateral\] aileron_command: no component .* 'fcs/nothing-reads-this'"):
+        JSBSimPlant("fake")
+
+
+LATERAL = '\n[lateral]\nbank_gain_per_rad = 2.0\nroll_rate_gain_per_radps = 0.5\nyaw_rate_gain_per_radps = 0.5\nsource = "test"\n'
 
 
 # --- failures ----------------------------------------------------------------------------------

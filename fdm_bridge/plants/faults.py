@@ -12,12 +12,27 @@ have their own. Faults can be applied at any time and act from the next step on.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from controller.assumed.failures import FAILURES, FailureKind
 from controller.assumed.params import ModelParams
 from fdm_bridge.errors import FaultError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.plant_config import ElevatorTravel
+from fdm_bridge.plants.plant_config import PlantConfig
+
+
+@dataclass(frozen=True)
+class ElevatorTravel:
+    """The elevator travel of a plant (rad), what a failure value is checked against
+    (``FailureKind.value_error`` reads ``elevator_min_rad`` / ``elevator_max_rad``)."""
+
+    elevator_min_rad: float
+    elevator_max_rad: float
+
+    @classmethod
+    def of(cls, cfg: PlantConfig) -> ElevatorTravel:
+        """The travel of ``cfg``'s ``[elevator]``."""
+        return cls(math.radians(cfg.elevator.min_deg), math.radians(cfg.elevator.max_deg))
 
 
 def fault_kind(kind: str) -> FailureKind:

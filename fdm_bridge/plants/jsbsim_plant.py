@@ -37,12 +37,11 @@ from controller.assumed.vectors import State
 from controller.online.air_data import air_path_angle_rad
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.faults import jsbsim_writes, validate, value_in_force
+from fdm_bridge.plants.faults import ElevatorTravel, jsbsim_writes, validate, value_in_force
 from fdm_bridge.plants.flightgear import FlightGearStream, RealTimePacer
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft
 from fdm_bridge.plants.jsbsim_trim import trim_aircraft
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
-from fdm_bridge.plants.plant_config import ElevatorTravel
 from fdm_bridge.plants.trim_store import plant_fingerprint
 from fdm_bridge.plants.turbulence import LEVELS, turbulence_setting
 

@@ -27,8 +27,6 @@ exit 2 at the command line).
 from __future__ import annotations
 
 import itertools
-import math
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -40,6 +38,7 @@ from controller.assumed.params import aircraft_dir
 from controller.errors import ParameterError
 from controller.toml_input import read_toml
 from fdm_bridge.errors import PlantConfigError, UnknownAircraftError
+from fdm_bridge.plants.lateral_sas import LateralConfig
 
 PLANT_FILE = "plant.toml"
 #: The failure multipliers a wrapper builds from the stock coefficient functions (the thrust
@@ -236,6 +235,13 @@ class PlantConfig(_Section):
     elevator: ElevatorConfig
     alpha: AlphaConfig
     failures: FailureTermsConfig
+    lateral: LateralConfig | None = None  # a stock aircraft's lateral SAS (the wrapper adds it)
+
+    @model_validator(mode="after")
+    def _lateral_on_a_wrapper(self):
+        if self.lateral is not None and self.jsbsim.source != "jsbsim":
+            raise ValueError("[lateral] is for a stock aircraft (source 'jsbsim'); an acfc definition has its own")
+        return self
 
     @property
     def model(self) -> str:
@@ -283,17 +289,3 @@ def _first_error(exc: ValidationError) -> str:
     if err["type"] == "literal_error":
         return f"{where}: {err['msg']}, got {err.get('input')!r}"
     return f"{where}: {err['msg']}"
-
-
-@dataclass(frozen=True)
-class ElevatorTravel:
-    """The elevator travel of a plant (rad), what a failure value is checked against
-    (``FailureKind.value_error`` reads ``elevator_min_rad`` / ``elevator_max_rad``)."""
-
-    elevator_min_rad: float
-    elevator_max_rad: float
-
-    @classmethod
-    def of(cls, cfg: PlantConfig) -> ElevatorTravel:
-        """The travel of ``cfg``'s ``[elevator]``."""
-        return cls(math.radians(cfg.elevator.min_deg), math.radians(cfg.elevator.max_deg))

@@ -6,8 +6,9 @@ that tree, and the result written as ``NAME/NAME.xml`` under a folder of the acf
 (``controller.design.design_cache.cache_dir``: ``$ACFC_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/acfc``, else ``~/.cache/acfc``) named by a hash of the stock files (the
 aircraft, its engines and thrusters), the aircraft's ``plant.toml``, the generator's code and
-the JSBSim version. The folder is written in a temporary sibling and renamed into place, so
-concurrent flights never see half a wrapper. JSBSim loads the wrapper with the stock
+the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. The
+folder is written in a temporary sibling and renamed into place, so concurrent flights never
+see half a wrapper. JSBSim loads the wrapper with the stock
 ``engine/`` and ``systems/`` folders as its engine and systems paths.
 """
 
@@ -25,10 +26,10 @@ import jsbsim
 
 from controller.design.design_cache import cache_dir
 from fdm_bridge.errors import UnknownAircraftError
-from fdm_bridge.plants import fault_system
+from fdm_bridge.plants import fault_system, lateral_sas
 from fdm_bridge.plants.plant_config import PlantConfig
 
-_GENERATOR = (Path(fault_system.__file__), Path(__file__))
+_GENERATOR = (Path(fault_system.__file__), Path(lateral_sas.__file__), Path(__file__))
 
 
 @dataclass(frozen=True)
@@ -99,6 +100,8 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     if not paths.xml.is_file():
         tree = ET.parse(stock_xml)
         fault_system.add_failure_system(tree.getroot(), cfg)
+        if cfg.lateral is not None:
+            lateral_sas.add_lateral_sas(tree.getroot().find("flight_control"), cfg.lateral, str(cfg.path))
         ET.indent(tree, space="  ")  # readable (whitespace between elements only)
         folder.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))

@@ -1,0 +1,124 @@
+"""The lateral stability augmentation a wrapper adds to a stock JSBSim aircraft (``[lateral]``).
+
+The thesis's controller is longitudinal only (ch. 2: the longitudinal equations uncoupled from
+the lateral ones), so a 6-DOF plant must keep its lateral motion near zero for the
+experiment to be the thesis's. The Bonanza's own definition does it in its FCS (``bonanza.xml``,
+"Lateral SAS"); a stock aircraft flown without one rolls off into its spiral mode: the stock
+c182 banks 13 deg in 30 s of still air and 20-70 deg in moderate turbulence, where the
+longitudinal law, pulling to hold the flight path in a bank, ends in a stall.
+
+The wrapper (``fdm_bridge.plants.stock_wrapper``) adds the same two loops as the Bonanza's, a
+wings leveller and a yaw damper, as stick and pedal inputs::
+
+    aileron = aileron_cmd - (K_phi phi + K_p p)        rudder = rudder_cmd + K_r r
+
+(commands normalised, ``phi`` in rad, ``p`` and ``r`` in rad/s, each clipped to +-1): a channel
+inserted before the stock ones computes both sums, and every stock component that read the
+pilot's command reads the sum instead. The pilot's commands stay the trim's controls (JSBSim's
+full trim moves ``fcs/aileron-cmd-norm`` and ``fcs/rudder-cmd-norm``), so the aircraft trims as
+before; at the trim ``p = r = 0`` and the leveller's share is the trim bank's, which the
+trimmed aileron absorbs. ``fcs/lateral-sas-on = 0`` switches both loops off.
+
+The gains are the aircraft's own (``tools/lateral_sas.py NAME``): with the roll and yaw
+derivatives measured on the aircraft at a cruise trim, ``pdot = L_p p + L_da aileron`` and
+``rdot = N_r r + N_dr rudder``, they place the bank loop's poles where the Bonanza's are at
+its cruise point and add the Bonanza's share of yaw damping (:func:`bank_gains`,
+:func:`yaw_damper_gain`).
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from fdm_bridge.errors import PlantConfigError
+
+SAS_ON = "fcs/lateral-sas-on"
+AILERON_SUM = "fcs/acfc-aileron-sum-norm"
+RUDDER_SUM = "fcs/acfc-rudder-sum-norm"
+#: The Bonanza's closed bank loop at 181 ft/s, 3,000 ft (bonanza.xml): poles -2.7 and -8.1 /s,
+#: ``s^2 + 10.8 s + 21.9``.
+BANK_LOOP_DAMPING_PER_S = 10.8
+BANK_LOOP_STIFFNESS_PER_S2 = 21.9
+#: The Bonanza's yaw damper adds 1.5 x the bare yaw damping (0.013 against 0.0087, bonanza.xml).
+YAW_DAMPING_ADDED_RATIO = 1.5
+#: Bound of a gain (command per rad or per rad/s): the three shipped aircraft's are 0.3-5.
+MAX_GAIN = 100.0
+
+
+class LateralConfig(BaseModel):
+    """``[lateral]`` of a stock aircraft's ``plant.toml``: the gains of the module docstring
+    (commands per rad and per rad/s) and the pilot's command properties they add to."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+    bank_gain_per_rad: float = Field(ge=-MAX_GAIN, le=MAX_GAIN)
+    roll_rate_gain_per_radps: float = Field(ge=-MAX_GAIN, le=MAX_GAIN)
+    yaw_rate_gain_per_radps: float = Field(ge=-MAX_GAIN, le=MAX_GAIN)
+    aileron_command: str = Field(default="fcs/aileron-cmd-norm", pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$")
+    rudder_command: str = Field(default="fcs/rudder-cmd-norm", pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$")
+    source: str
+
+
+def bank_gains(L_da_per_s2: float, L_p_per_s: float) -> tuple[float, float]:
+    """``(K_phi, K_p)`` placing the bank loop ``phi'' = L_p phi' + L_da aileron`` with
+    ``aileron = -(K_phi phi + K_p p)`` at the Bonanza's characteristic polynomial
+    ``s^2 + 10.8 s + 21.9`` (``L_da``: roll acceleration per unit command, rad/s^2;
+    ``L_p``: roll damping, 1/s, negative when damped)."""
+    return BANK_LOOP_STIFFNESS_PER_S2 / L_da_per_s2, (BANK_LOOP_DAMPING_PER_S + L_p_per_s) / L_da_per_s2
+
+
+def yaw_damper_gain(N_dr_per_s2: float, N_r_per_s: float) -> float:
+    """``K_r`` of ``rudder = K_r r`` adding :data:`YAW_DAMPING_ADDED_RATIO` x the bare yaw
+    damping ``N_r`` (1/s) through the rudder's yaw acceleration per unit command ``N_dr``."""
+    return YAW_DAMPING_ADDED_RATIO * N_r_per_s / N_dr_per_s2
+
+
+def _el(tag: str, text: str | None = None, children=(), **attrs) -> ET.Element:
+    element = ET.Element(tag, {k: str(v) for k, v in attrs.items()})
+    if text is not None:
+        element.text = f" {text} "
+    element.extend(children)
+    return element
+
+
+def _term(gain: float, prop: str) -> ET.Element:
+    return _el("product", children=[_el("property", SAS_ON), _el("value", repr(float(gain))), _el("property", prop)])
+
+
+def _sum(name: str, command: str, terms: list[ET.Element]) -> ET.Element:
+    return _el("fcs_function", name=name, children=[
+        _el("function", children=[_el("sum", children=[_el("property", command), *terms])]),
+        _el("clipto", children=[_el("min", "-1.0"), _el("max", "1.0")])])
+
+
+def sas_channel(cfg: LateralConfig) -> ET.Element:
+    """The channel computing the augmented aileron and rudder commands (module docstring)."""
+    aileron = _sum(AILERON_SUM, cfg.aileron_command, [
+        _term(-cfg.bank_gain_per_rad, "attitude/phi-rad"), _term(-cfg.roll_rate_gain_per_radps, "velocities/p-rad_sec")])
+    rudder = _sum(RUDDER_SUM, cfg.rudder_command, [_term(cfg.yaw_rate_gain_per_radps, "velocities/r-rad_sec")])
+    return _el("channel", name="Lateral SAS (acfc)", children=[aileron, rudder])
+
+
+def add_lateral_sas(fcs: ET.Element, cfg: LateralConfig, where: str) -> None:
+    """Insert the SAS channel before the stock channels of ``fcs`` (a ``<flight_control>``),
+    its switch property first, and route every stock input of the pilot's commands through it.
+
+    Raises
+    ------
+    PlantConfigError
+        When no stock component reads a command property named in ``[lateral]`` (``where``:
+        the ``plant.toml`` path, for the message).
+    """
+    for key, command, routed in (("aileron_command", cfg.aileron_command, AILERON_SUM),
+                                 ("rudder_command", cfg.rudder_command, RUDDER_SUM)):
+        inputs = [i for i in fcs.iter("input") if (i.text or "").strip() == command]
+        if not inputs:
+            raise PlantConfigError(f"{where}: [lateral] {key}: no component of the stock <flight_control> reads "
+                                   f"'{command}'; allowed: the property the stock roll or yaw channel takes as input")
+        for element in inputs:
+            element.text = routed
+    channels = next((i for i, c in enumerate(fcs) if c.tag == "channel"), len(fcs))
+    fcs.insert(channels, _el("property", SAS_ON, value=1.0))
+    fcs.insert(channels + 1, sas_channel(cfg))
