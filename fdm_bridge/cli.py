@@ -93,8 +93,7 @@ def _print_table(table, folder: Path) -> None:
     columns = list(_TABLE_COLUMNS)
     if "gap_closed" in frame and frame["gap_closed"].notna().any():
         columns.insert(columns.index("cost_total") + 1, "gap_closed")
-    shown = frame[columns].astype(object).fillna(float("nan"))
-    print(shown.to_string(index=False, na_rep="-", float_format=lambda v: f"{v:.3f}"))
+    print(frame[columns].astype(object).fillna(float("nan")).to_string(index=False, na_rep="-", float_format="{:.3f}".format))
     for _, row in pd.DataFrame(table).iterrows():
         if row["reason"]:
             print(f"{row['law']}: stopped: {row['reason']}")
@@ -267,8 +266,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _quiet_stdout() -> None:
-    """After a broken pipe: send what is left of the output nowhere (so the interpreter's
-    final flush does not fail again)."""
+    """After a broken pipe: send the rest of the output nowhere (the final flush must not fail)."""
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, sys.stdout.fileno())
     os.close(devnull)
@@ -278,6 +276,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``acfc`` console script (exit codes: module docstring)."""
     try:
         args = build_parser().parse_args(argv)
+        if getattr(args, "out", None) == "":  # Path("") is the current folder: never written by accident
+            raise ParameterError("--out: an empty path; allowed: a folder (or file, derive-model) name")
         return args.func(args)
     except ParameterError as exc:
         print(f"acfc: error: {exc}".replace("\n", " "), file=sys.stderr)

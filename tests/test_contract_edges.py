@@ -183,3 +183,16 @@ def test_a_plant_file_jsbsim_cannot_load_is_bad_input(tmp_path, capsys, mine, pa
     scenario = write(tmp_path / "in", "m.toml", SHORT.replace("211.74", "180.0") + f'\n[plant]\naircraft = "{MINE}"\n')
     code, err = _quiet_cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", "plant.toml", *words)
+
+
+@pytest.mark.parametrize("command", ["run", "compare", "campaign", "design", "plant-vs-model", "derive-model"])
+def test_an_empty_out_is_bad_input_and_writes_nothing_in_the_current_folder(tmp_path, capsys, monkeypatch, command):
+    scenario = write(tmp_path / "in", "s.toml", SHORT)
+    campaign = write(tmp_path / "in", "c.toml", CAMPAIGN)
+    here = tmp_path / "here"
+    here.mkdir()
+    monkeypatch.chdir(here)
+    argv = {"run": ["run", scenario], "compare": ["compare", scenario], "campaign": ["campaign", campaign],
+            "derive-model": ["derive-model", "--aircraft", "c172p"]}.get(command, [command])
+    code, err = _quiet_cli([*argv, "--out", ""], capsys)
+    assert_bad_input(code, err, here, "--out", "empty")
