@@ -4,7 +4,7 @@ The thesis's controller is longitudinal only (ch. 2: the longitudinal equations 
 the lateral ones), so a 6-DOF plant must keep its lateral motion near zero for the
 experiment to be the thesis's. The Bonanza's own definition does it in its FCS (``bonanza.xml``,
 "Lateral SAS"); a stock aircraft flown without one rolls off into its spiral mode: the stock
-c182 banks 13 deg in 30 s of still air and 20-70 deg in moderate turbulence, where the
+c182 banks up to 13 deg in 30 s of still air and 20-72 deg in moderate turbulence, where the
 longitudinal law, pulling to hold the flight path in a bank, ends in a stall.
 
 The wrapper (``fdm_bridge.plants.stock_wrapper``) adds the same two loops as the Bonanza's, a
@@ -43,7 +43,7 @@ BANK_LOOP_DAMPING_PER_S = 10.8
 BANK_LOOP_STIFFNESS_PER_S2 = 21.9
 #: The Bonanza's yaw damper adds 1.5 x the bare yaw damping (0.013 against 0.0087, bonanza.xml).
 YAW_DAMPING_ADDED_RATIO = 1.5
-#: Bound of a gain (command per rad or per rad/s): the three shipped aircraft's are 0.3-5.
+#: Bound of a gain (command per rad or per rad/s): the three shipped aircraft's are 0.5-7.
 MAX_GAIN = 100.0
 
 
