@@ -73,6 +73,7 @@ def test_a_byte_order_mark_is_accepted(tmp_path, capsys):
 @pytest.mark.parametrize("old, new, key", [
     ("duration_s = 0.5", "duration_s = 1e308", "'duration_s'"),
     ("duration_s = 0.5", "duration_s = 1e9", "'duration_s'"),
+    ("duration_s = 0.5", "duration_s = 1e-300", "'duration_s'"),  # shorter than one control step
     ('name = "short"', 'name = "' + "a" * 300 + '"', "'name'"),
     ('delta = 1.0\n', 'delta = 1.0\nduration_s = 1e-320\n', "'command[0].duration_s'"),
     ('shape = "step"', 'shape = "sine"', "'command[0].period_s'"),  # no period: required

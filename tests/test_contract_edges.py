@@ -112,9 +112,9 @@ def test_an_aircraft_file_that_is_not_utf8_is_named(tmp_path, capsys, mine, name
     ("design.toml", r"^altitudes_ft = .*$", "altitudes_ft = [0.0, 1e308]", ("grid.altitudes_ft", "tropopause")),
     ("assumed_model.toml", r"(^Cm_alpha_per_rad = \{ value = )[-0-9.e]+", r"\g<1>5.0", ("no pitch damping",)),
     ("assumed_model.toml", r"(^alpha_stall_deg = \{ value = )[-0-9.e]+", r"\g<1>0.1", ("initial.h_ft", "ceiling")),
-    ("assumed_model.toml", r"(^weight_lbf = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("initial.h_ft", "ceiling")),
-    ("assumed_model.toml", r"(^Iyy_slugft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("no design", "LinAlgError")),
-    ("assumed_model.toml", r"(^wing_area_ft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("plant.aircraft", "envelope")),
+    ("assumed_model.toml", r"(^weight_lbf = \{ value = )[-0-9.e]+", r"\g<1>1e6", ("initial.h_ft", "ceiling")),
+    ("assumed_model.toml", r"(^Iyy_slugft2 = \{ value = )[-0-9.e]+", r"\g<1>1e300", ("Iyy_slugft2", "1e+06")),
+    ("assumed_model.toml", r"(^wing_area_ft2 = \{ value = )[-0-9.e]+", r"\g<1>1e6", ("initial.V_fps", "envelope")),
     ("design.toml", r"^speeds_per_altitude = .*$", "speeds_per_altitude = 10000", ("speeds_per_altitude", "50")),
     ("assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>-0.5", ("propulsion.lapse_offset",)),
     ("design.toml", r"^dt_s = .*$", "dt_s = 1e-9", ("lqr.dt_s", "the control loop's, 0.05 s")),
@@ -159,7 +159,8 @@ def test_a_damaged_run_file_is_flown_again_when_the_campaign_resumes(tmp_path, c
 
 def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsys, mine):
     # a lapse offset of 1e300 passed every check and left the envelope's root finder no sign change
-    _edit(mine / "assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>1e300")
+    # (refused by its magnitude now; 1e6 by its own rule)
+    _edit(mine / "assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>1e6")
     out = tmp_path / "design"
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "propulsion.lapse_offset", "< 1")
@@ -196,3 +197,24 @@ def test_an_empty_out_is_bad_input_and_writes_nothing_in_the_current_folder(tmp_
             "derive-model": ["derive-model", "--aircraft", "c172p"]}.get(command, [command])
     code, err = _quiet_cli([*argv, "--out", ""], capsys)
     assert_bad_input(code, err, here, "--out", "empty")
+
+
+@pytest.mark.parametrize("key, limit", [("V_rate_fps2", "322"), ("gamma_rate_dps", "90")])
+def test_a_command_rate_beyond_any_aircraft_is_bad_input(tmp_path, capsys, mine, key, limit):
+    # a rate of 1e300 was accepted: a shaper that shapes nothing
+    _edit(mine / "design.toml", rf"^{key} = .*$", f"{key} = 1e300")
+    out = tmp_path / "design"
+    code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine / "design.toml"), f"command.{key}", limit)
+
+
+@pytest.mark.parametrize("key, value, words", [
+    ("span_ft", "1e300", ("geometry.span_ft", "1e+06")),  # accepted before: no flight reads the span
+    ("rated_rpm", "1e300", ("propulsion.rated_rpm", "1e+06")),
+    ("alpha_stall_deg", "100.0", ("lift.alpha_stall_deg", "< 90")),
+])
+def test_an_assumed_model_number_no_aircraft_has_is_bad_input(tmp_path, capsys, mine, key, value, words):
+    _edit(mine / "assumed_model.toml", rf"(^{key} = \{{ value = )[-0-9.e]+", rf"\g<1>{value}")
+    out = tmp_path / "design"
+    code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), *words)

@@ -53,6 +53,10 @@ _SCHEMA = (
     ("environment", "g_fps2", "g_fps2", float),
 )
 
+#: Bound of every number's magnitude in its file unit (the largest of the shipped aircraft's is
+#: the Bonanza's weight, 3,400 lbf).
+MAX_MAGNITUDE = 1e6
+
 _POSITIVE = (
     "S_ft2", "b_ft", "c_ft", "W_lbf", "Iyy_slugft2", "CL_alpha", "CD0", "CDk", "power_sl_ftlbfps",
     "rated_rpm", "prop_efficiency", "static_thrust_lbf", "prop_diameter_ft", "elevator_max_rad",
@@ -210,6 +214,9 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
         value, source = entry["value"], entry["source"]
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             raise ParameterError(f"{where}.value must be a finite number, got {value!r}")
+        if abs(value) > MAX_MAGNITUDE:
+            raise ParameterError(f"{where}.value must be within +-{MAX_MAGNITUDE:g} (no number of an aircraft of "
+                                 f"this class is larger in the file's units), got {value!r}")
         if not isinstance(source, str) or not source.strip():
             raise ParameterError(f"{where}.source must name where the number comes from")
         values[name] = convert(float(value))
@@ -220,6 +227,8 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
     if not 0.0 <= values["lapse_offset"] < 1.0:
         raise ParameterError(f"{path}: 'propulsion.lapse_offset' must be >= 0 and < 1 (the Gagg-Ferrar lapse's "
                              f"c: the power left where the density ratio is c is none), got {values['lapse_offset']}")
+    if not values["alpha_stall_rad"] < math.pi / 2.0:
+        raise ParameterError(f"{path}: 'lift.alpha_stall_deg' must be < 90, got {math.degrees(values['alpha_stall_rad'])!r}")
     if values["post_stall_slope_ratio"] < 0.0:
         raise ParameterError(f"{path}: 'lift.post_stall_slope_ratio' must be >= 0 (the lift falls past the stall, "
                              f"at this fraction of the lift slope), got {values['post_stall_slope_ratio']}")

@@ -67,11 +67,17 @@ class LqrConfig(_Strict):
     dt_s: float = Field(gt=0.0)
 
 
+#: Bounds of the command shaper's rates: 10 g along the path, a loop in 4 s (no aircraft of
+#: this class flies either; a larger rate is no shaping at all).
+MAX_V_RATE_FPS2 = 322.0
+MAX_GAMMA_RATE_DPS = 90.0
+
+
 class CommandConfig(_Strict):
     """Rate limits of the command shaper (``controller.laws.shaping``)."""
 
-    V_rate_fps2: float = Field(gt=0.0)
-    gamma_rate_dps: float = Field(gt=0.0)
+    V_rate_fps2: float = Field(gt=0.0, le=MAX_V_RATE_FPS2)
+    gamma_rate_dps: float = Field(gt=0.0, le=MAX_GAMMA_RATE_DPS)
 
 
 class DesignConfig(_Strict):

@@ -2,7 +2,7 @@
 
 Each model refuses unknown keys, non-finite and subnormal numbers, and values outside the
 bounds of the rules in ``fdm_bridge.flight.scenario`` that a single field can check (a
-``name`` of at most ``MAX_NAME_LENGTH`` characters, ``duration_s`` at most ``MAX_DURATION_S``,
+``name`` of at most ``MAX_NAME_LENGTH`` characters, ``duration_s`` from one control step to ``MAX_DURATION_S``,
 at most ``MAX_ITEMS`` commands and as many faults, known law, fault, plant and turbulence
 names). The rules across fields are ``fdm_bridge.flight.scenario_checks``.
 """
@@ -190,7 +190,7 @@ class Scenario(_Strict):
 
     name: Annotated[str, Field(pattern=_NAME_PATTERN, max_length=MAX_NAME_LENGTH)]
     description: str = ""
-    duration_s: Annotated[float, Field(gt=0.0, le=MAX_DURATION_S)]
+    duration_s: Annotated[float, Field(ge=CONTROL_DT_S, le=MAX_DURATION_S)]  # at least one control step
     initial: Initial
     plant: PlantSection = PlantSection()
     law: LawSection | None = None
