@@ -90,7 +90,7 @@ BAD = [
     ("alpha_stall without deg", lambda t: t + '\n[[fault]]\nkind = "alpha_stall"\n', "fault[2].deg", "required"),
     ("stuck elevator beyond travel", lambda t: t + '\n[[fault]]\nkind = "elevator_stuck"\ndeg = 40.0\n', "fault[2].deg", "travel"),
     ("bad name", lambda t: t.replace('name = "test-case"', 'name = "Test case"'), "name", "a-z0-9"),
-    ("zero duration", lambda t: t.replace("duration_s = 10.0", "duration_s = 0.0"), "duration_s", "greater than 0"),
+    ("zero duration", lambda t: t.replace("duration_s = 10.0", "duration_s = 0.0"), "duration_s", "greater than or equal to 0.05"),
     ("missing required key", lambda t: t.replace("h_ft = 3000.0\n", ""), "initial.h_ft", "required"),
     ("missing delta", lambda t: t.replace("delta = 2.0\n", ""), "command[0].delta", "required"),
     ("ramp without duration", lambda t: t.replace("duration_s = 4.0\n", ""), "command[1].duration_s", "required"),
