@@ -1,8 +1,8 @@
 """A stuck elevator flown on the throttle alone (controller.assumed.trim.solve_fixed_elevator_trim,
 controller.design.throttle_only, controller.laws.stuck_elevator): the held-elevator equilibrium
 is the free trim where the elevator is the free trim's, the throttle-only gains are the LQR
-python-control computes, and adaptive-id, once the elevator is stuck, flies the flight path
-with the throttle and costs less than holding the elevator alone."""
+python-control computes, and adaptive-id and idhp, once the elevator is stuck, fly the flight path
+with the throttle and cost less than holding the elevator alone."""
 
 from __future__ import annotations
 
@@ -75,13 +75,14 @@ def _stuck_then_climb():
          "fault": [{"kind": "elevator_stuck", "t_s": 1.0}]}, "<test>")
 
 
+@pytest.mark.parametrize("law, prefix", [("adaptive-id", "id"), ("idhp", "idhp")])
 @pytest.mark.parametrize("plant", ["model", pytest.param("jsbsim", marks=pytest.mark.jsbsim)])
-def test_adaptive_id_flies_a_stuck_elevators_flight_path_on_the_throttle(design, plant, monkeypatch):
+def test_a_learning_law_flies_a_stuck_elevators_flight_path_on_the_throttle(design, plant, monkeypatch, law, prefix):
     scenario = _stuck_then_climb()
-    log = fly(set_up_flight(scenario, "adaptive-id", plant, design)).log
-    engaged = log["id_throttle_only"] == 1.0
+    log = fly(set_up_flight(scenario, law, plant, design)).log
+    engaged = log[f"{prefix}_throttle_only"] == 1.0
     assert engaged.any() and not engaged[log["time_s"] < 1.5].any()
-    assert (engaged == (log["id_elevator_stuck"] == 1.0)).all()
+    assert (engaged == (log[f"{prefix}_elevator_stuck"] == 1.0)).all()
     after = log[engaged]
     assert (after["elevator_deg"] - after["elevator_actual_deg"]).abs().max() < 1e-6
     last = log[log["time_s"] > 20.0]
@@ -89,6 +90,6 @@ def test_adaptive_id_flies_a_stuck_elevators_flight_path_on_the_throttle(design,
     assert last["throttle_norm"].mean() > log["throttle_norm"].iloc[0] + 0.1  # by the throttle
 
     monkeypatch.setattr(stuck_elevator.ThrottleOnlyLoop, "engage", classmethod(lambda cls, *args: None))
-    held = fly(set_up_flight(scenario, "adaptive-id", plant, design)).log
-    assert not held["id_throttle_only"].any()
+    held = fly(set_up_flight(scenario, law, plant, design)).log
+    assert not held[f"{prefix}_throttle_only"].any()
     assert log["cost"].iloc[-1] < 0.8 * held["cost"].iloc[-1]

@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV, IY_GAMMA
+from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV, IY_GAMMA
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule
 from controller.laws.pi import PILaw, control_limits, pinn_law
 from controller.laws.setpoint import TrimSetPoint
-from controller.laws.stuck_elevator import ThrottleOnlyLoop
+from controller.laws.stuck_elevator import StuckElevatorMode
 from controller.networks.pinn import initialise_networks
 from controller.online.air_data import GustMeter, airspeed_in_still_air
 from controller.online.dhp import DHP_MATRICES, DHPAdapter, DHPConfig
@@ -24,7 +24,6 @@ from controller.online.identification import (
 )
 from controller.online.model_supervisor import ModelSupervisor, SupervisorConfig
 from controller.online.prediction import AssumedModelPrediction
-from controller.online.stuck_surface import StuckSurface
 
 
 class AdaptiveLaw(PILaw):
@@ -113,9 +112,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
         self._u_reference = None
         self._model_z = np.zeros_like(self.estimator.model_z)
-        self._stuck = StuckSurface(self.dt_s, (self.u_min[IELEVATOR], self.u_max[IELEVATOR]))
-        self._elevator_wanted = None  # the law's elevator before it is held at a stuck surface
-        self._throttle_only: ThrottleOnlyLoop | None = None  # flying while the elevator is stuck
+        self._stuck = StuckElevatorMode(self.dt_s, self.u_min, self.u_max)
 
     def reset(self) -> None:
         super().reset()
@@ -162,8 +159,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
             in_use = self.supervisor.weight * self.estimator.model_z
             if np.max(np.abs(in_use - self._model_z)) > MODEL_UPDATE_THRESHOLD:
                 self._use()
-            if elevator_prev is not None and self._elevator_rad is not None:
-                self._stuck.update(self._elevator_wanted, elevator_prev, self._elevator_rad)
+            self._stuck.observe(elevator_prev, self._elevator_rad)
         u = super().step(t_s, x, h_ft, yc)
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
@@ -173,27 +169,12 @@ class AdaptiveIdLaw(AdaptiveLaw):
         return u
 
     def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
-        """The adaptive critic's control; while the elevator is stuck
-        (``controller.online.stuck_surface``) its command is held where the surface is (a
-        command the surface does not follow moves nothing and only winds away) and the
-        throttle-only loop flies, where it can be engaged (class docstring)."""
-        if self._stuck.stuck:
-            gamma_c = float(yc[IY_GAMMA])
-            if self._throttle_only is None:
-                self._throttle_only = ThrottleOnlyLoop.engage(
-                    self.estimator.params(self.supervisor.weight), self._design.config, self._design.Fm,
-                    self._elevator_rad, x, h_ft, gamma_c, float(self._previous[2][ITHROTTLE]),
-                    (float(self.u_min[ITHROTTLE]), float(self.u_max[ITHROTTLE])), self.dt_s)
-            if self._throttle_only is not None:
-                self._elevator_wanted = self._elevator_rad
-                return np.array([self._throttle_only.throttle(x, h_ft, gamma_c), self._elevator_rad])
-        else:
-            self._throttle_only = None
-        u = super()._control(x, h_ft, yc, xc, uc, a)
-        self._elevator_wanted = float(u[IELEVATOR])
-        if self._stuck.stuck:
-            u[IELEVATOR] = self._elevator_rad
-        return u
+        """The adaptive critic's control, or the throttle-only loop's while the elevator is
+        stuck (``controller.laws.stuck_elevator.StuckElevatorMode``, on the model in use)."""
+        return self._stuck.control(
+            lambda: super(AdaptiveIdLaw, self)._control(x, h_ft, yc, xc, uc, a),
+            lambda: self.estimator.params(self.supervisor.weight), self._design, x, h_ft, float(yc[IY_GAMMA]),
+            self._elevator_rad, float(self._previous[2][ITHROTTLE]) if self._previous is not None else 0.0)
 
     def diagnostics(self) -> dict[str, float]:
         out = super().diagnostics()
@@ -206,7 +187,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
                    id_decision=float(s.decision), id_restarts=float(s.restarts),
                    id_changes=float(e.changes), id_too_active=float(s.too_active),
                    id_elevator_stuck=float(self._stuck.stuck),
-                   id_throttle_only=float(self._throttle_only is not None))
+                   id_throttle_only=float(self._stuck.loop is not None))
         return out
 
 

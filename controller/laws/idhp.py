@@ -8,7 +8,12 @@ start from the PINN's algebraic initialisation and are updated every step by the
 of ``controller.online.dhp`` (thesis eqs 120, 138-142, as IDHP updates its actor and
 critic), with the prediction and its Jacobians taken from an incremental model identified online by RLS
 (``controller.online.idhp``) instead of the assumed model. With both networks' learning
-rates 0 the law is the PINN exactly.
+rates 0 the law is the PINN exactly, but for the stuck-elevator mode below.
+
+A stuck elevator is flown as ``adaptive-id`` flies it (``controller.laws.stuck_elevator``'s
+``StuckElevatorMode``, on the assumed model): detected from the deflection the plant measures
+(:meth:`IDHPLaw.observe_sensors`), the throttle then flies the flight path alone where the held
+elevator has an equilibrium at the command.
 """
 
 from __future__ import annotations
@@ -16,10 +21,13 @@ from __future__ import annotations
 import numpy as np
 
 from controller.assumed.trim import trim
-from controller.assumed.vectors import CONTROL_FIELDS, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX, STATE_FIELDS
+from controller.assumed.vectors import (
+    CONTROL_FIELDS, ITHROTTLE, IY_GAMMA, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX, STATE_FIELDS,
+)
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule
 from controller.laws.pi import PILaw, control_limits
+from controller.laws.stuck_elevator import StuckElevatorMode
 from controller.laws.trim_map import TrimMapSetPoint
 from controller.networks.pinn import initialise_networks
 from controller.online.dhp import DHP_MATRICES, DHPAdapter
@@ -61,13 +69,25 @@ class IDHPLaw(PILaw):
             1.0 if design.config.lqr.time == "discrete" else dt_s, config.dhp_config(),
             u_limits=(self.u_min, self.u_max), learns=(config.learns("action"), config.learns("critic")))
         self._learns = config.learns("action") or config.learns("critic")
+        self._design = design
+        self._start()
+
+    def _start(self) -> None:
         self._history: list[tuple[np.ndarray, np.ndarray]] = []  # (x, u applied) of the last two steps
+        self._stuck = StuckElevatorMode(self.dt_s, self.u_min, self.u_max)
+        self._elevator_rad = self._elevator_before_rad = None
 
     def reset(self) -> None:
         super().reset()
         self.model = IncrementalModel(*self._prior, self.config)
         self.prediction.model = self.model
-        self._history = []
+        self._start()
+
+    def observe_sensors(self, elevator_rad: float, alpha_rad: float, inertial_speed_fps: float | None = None,
+                        air_path_angle_rad: float | None = None) -> None:
+        """What the plant measures before this step's :meth:`step` (the loop calls it); the
+        elevator's deflection is read, for the stuck-elevator mode."""
+        self._elevator_before_rad, self._elevator_rad = self._elevator_rad, float(elevator_rad)
 
     def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
         """Identify (one RLS step on the last increment), then the PI law with one DHP step
@@ -76,11 +96,19 @@ class IDHPLaw(PILaw):
         if len(self._history) == 2:
             (x_pp, u_pp), (x_p, u_p) = self._history
             self.model.update(x_p - x_pp, u_p - u_pp, x - x_p)
+        self._stuck.observe(self._elevator_before_rad, self._elevator_rad)
         u = super().step(t_s, x, h_ft, yc)
         self._history = (self._history + [(x, u.copy())])[-2:]
         return u
 
     def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
+        """The incremental DHP control, or the throttle-only loop's while the elevator is stuck
+        (module docstring)."""
+        throttle_before = float(self._history[-1][1][ITHROTTLE]) if self._history else float(uc[ITHROTTLE])
+        return self._stuck.control(lambda: self._learning_control(x, h_ft, yc, xc, uc, a), lambda: self._design.params,
+                                   self._design, x, h_ft, float(yc[IY_GAMMA]), self._elevator_rad, throttle_before)
+
+    def _learning_control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
         """One DHP step through the incremental model (anchored at the previous sample; at the
         first step, at the trimmed start: the state and the set point's control), then the
         saturated PI law with the updated actor's output. Without learning: the PINN."""
@@ -94,6 +122,8 @@ class IDHPLaw(PILaw):
         """The DHP step's diagnostics, the RLS residual (normalised a-priori error), the trace of
         its covariance and the identified control effectiveness ``G`` (``idhp_G_<state>_<control>``)."""
         out = {k: float(v) for k, v in self.adapter.diagnostics.items()} if self._learns else {}
+        out["idhp_elevator_stuck"] = float(self._stuck.stuck)
+        out["idhp_throttle_only"] = float(self._stuck.loop is not None)
         out["idhp_rls_residual"] = self.model.residual
         out["idhp_cov_trace"] = float(np.trace(self.model.P))
         G = self.model.G

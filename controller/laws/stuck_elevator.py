@@ -23,11 +23,12 @@ import numpy as np
 from controller.assumed.linearize import jacobians
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import solve_fixed_elevator_trim
-from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV
+from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.design.config import DesignConfig
 from controller.design.throttle_only import throttle_only_gains
 from controller.errors import DesignError
 from controller.laws.setpoint import H_QUANTUM_FT
+from controller.online.stuck_surface import StuckSurface
 
 
 class ThrottleOnlyLoop:
@@ -93,3 +94,54 @@ class ThrottleOnlyLoop:
         if not ((raw > self._high and push > 0.0) or (raw < self._low and push < 0.0)):
             self.xi_gamma = xi_next
         return throttle
+
+
+class StuckElevatorMode:
+    """A learning law's stuck-elevator mode: the detection (``controller.online.stuck_surface``)
+    from the deflection the law wanted and the one the plant measures, and the throttle-only
+    loop flown while it lasts, wherever the held elevator has an equilibrium at the command
+    (elsewhere the law keeps the throttle, its elevator command held at the surface: a command
+    the surface does not follow moves nothing and only winds away).
+
+    Parameters
+    ----------
+    dt_s : float
+    u_min, u_max : ndarray
+        The law's control limits ``[throttle, elevator]``.
+    """
+
+    def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray):
+        self.dt_s = dt_s
+        self.surface = StuckSurface(dt_s, (u_min[IELEVATOR], u_max[IELEVATOR]))
+        self._throttle_limits = (float(u_min[ITHROTTLE]), float(u_max[ITHROTTLE]))
+        self.wanted_rad = None  # the law's elevator before it is held at a stuck surface
+        self.loop: ThrottleOnlyLoop | None = None
+
+    @property
+    def stuck(self) -> bool:
+        return self.surface.stuck
+
+    def observe(self, measured_before_rad: float | None, measured_rad: float | None) -> None:
+        """The deflections measured at the last step and now (None: not measured)."""
+        if measured_before_rad is not None and measured_rad is not None:
+            self.surface.update(self.wanted_rad, measured_before_rad, measured_rad)
+
+    def control(self, law_control, params, design, x, h_ft: float, gamma_c_rad: float, elevator_rad: float,
+                throttle_before: float) -> np.ndarray:
+        """The control: the law's own (``law_control()``), or the throttle-only loop's while the
+        elevator is stuck (engaged on ``params()``, the model in use, and ``design``'s
+        configuration and ideal model at the first stuck step)."""
+        if self.stuck:
+            if self.loop is None:
+                self.loop = ThrottleOnlyLoop.engage(params(), design.config, design.Fm, elevator_rad, x, h_ft,
+                                                    gamma_c_rad, throttle_before, self._throttle_limits, self.dt_s)
+            if self.loop is not None:
+                self.wanted_rad = elevator_rad
+                return np.array([self.loop.throttle(x, h_ft, gamma_c_rad), elevator_rad])
+        else:
+            self.loop = None
+        u = law_control()
+        self.wanted_rad = float(u[IELEVATOR])
+        if self.stuck:
+            u[IELEVATOR] = elevator_rad
+        return u
