@@ -172,7 +172,8 @@ def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsy
     (r"^map_altitudes_ft = .*$", "map_altitudes_ft = [0, 3000, 6000, 9000, 15000, 12000]",
      ("map_altitudes_ft", "strictly increasing")),
     (r'^source = "jsbsim"(?s:(.*))^\[lateral\](?s:.*)', r'source = "acfc"\1', ("no JSBSim definition",)),
-    (r'^source = "jsbsim"', 'source = "acfc"', ("[lateral] is for a stock aircraft",)),
+    (r'^source = "jsbsim"', 'source = "acfc"', ("[lateral]: for a stock aircraft",)),
+    (r'^bank_gain_per_rad = .*$', 'bank_gain_per_rad = "5.0"', ("[lateral] bank_gain_per_rad", "valid number")),
     (r'^bank_gain_per_rad = .*$', "bank_gain_per_rad = 1e300", ("[lateral] bank_gain_per_rad", "100")),
     (r'^command_property = .*$', 'command_property = ""', ("[elevator] command_property",)),
     (r'^cm_alpha_scale = .*$', 'cm_alpha_scale = ["aero/coefficient/Cmalpha", "aero/coefficient/Cmalpha"]',
@@ -199,10 +200,12 @@ def test_an_empty_out_is_bad_input_and_writes_nothing_in_the_current_folder(tmp_
     assert_bad_input(code, err, here, "--out", "empty")
 
 
-@pytest.mark.parametrize("key, limit", [("V_rate_fps2", "322"), ("gamma_rate_dps", "90")])
-def test_a_command_rate_beyond_any_aircraft_is_bad_input(tmp_path, capsys, mine, key, limit):
+@pytest.mark.parametrize("key, value, limit", [("V_rate_fps2", "1e300", "322"), ("gamma_rate_dps", "1e300", "90"),
+                                               ("V_rate_fps2", '"2.0"', "valid number"),  # was converted
+                                               ("gamma_rate_dps", "true", "valid number")])  # was 1 deg/s
+def test_a_command_rate_beyond_any_aircraft_or_not_a_number_is_bad_input(tmp_path, capsys, mine, key, value, limit):
     # a rate of 1e300 was accepted: a shaper that shapes nothing
-    _edit(mine / "design.toml", rf"^{key} = .*$", f"{key} = 1e300")
+    _edit(mine / "design.toml", rf"^{key} = .*$", f"{key} = {value}")
     out = tmp_path / "design"
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "design.toml"), f"command.{key}", limit)
@@ -218,3 +221,12 @@ def test_an_assumed_model_number_no_aircraft_has_is_bad_input(tmp_path, capsys, 
     out = tmp_path / "design"
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), *words)
+
+
+@pytest.mark.parametrize("kind", ["thrust", "cdk", "elevator_effectiveness", "cm_alpha", "cm_q"])
+def test_a_failure_multiplier_beyond_ten_is_bad_input(tmp_path, capsys, kind):
+    # 1e307 was accepted and the flight stopped on a floating-point error at t = 0 (two
+    # RuntimeWarnings beside it; in a campaign, a failed task)
+    path = write(tmp_path / "in", "s.toml", SHORT + f'\n[[fault]]\nt_s = 0.0\nkind = "{kind}"\nscale = 1e307\n')
+    code, err = _quiet_cli(["run", path, "--plant", "model", "--law", "pinn", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", "fault[", "scale", "<= 10")

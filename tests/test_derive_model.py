@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+import stat
 
 import numpy as np
 import pytest
@@ -126,3 +128,6 @@ def test_derive_model_on_a_stock_aircraft_found_in_the_jsbsim_package(tmp_path, 
     assert math.degrees(p.elevator_min_rad) == pytest.approx(-28.0, abs=0.01)  # c172p.xml: -28..+23 deg
     assert math.degrees(p.elevator_max_rad) == pytest.approx(23.0, abs=0.01)
     assert "jsbsim package:aircraft/c172p/c172p.xml" in out.read_text()
+    mask = os.umask(0o022)
+    os.umask(mask)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~mask  # a file as any other the user writes (was 0600)

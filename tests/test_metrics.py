@@ -78,3 +78,12 @@ def test_smoothness_is_the_mean_squared_increment():
     assert mean_squared_increment([0.0, 1.0, 0.0, 1.0, 0.0]) == pytest.approx(1.0)
     assert mean_squared_increment([0.0, 3.0, 3.0, 0.0]) == pytest.approx(6.0)  # 9, 0, 9 over 3 steps
     assert np.isnan(mean_squared_increment([0.4]))
+
+
+def test_a_flight_stopped_before_its_first_row_has_the_same_summary_keys():
+    # the early return left out wall_time_s, and a campaign worker's summary.pop() failed on it
+    ref = ReferenceGenerator(181.0, 0.0, [])
+    s = summarize(Flight(pd.DataFrame(), False, "non-finite state at t = 0.00 s", 0.0, False), ref, "x", "lqr",
+                  "model", wall_time_s=0.01)
+    assert s["completed"] is False and s["reason"].startswith("non-finite") and s["wall_time_s"] == 0.01
+    assert set(SUMMARY_KEYS) <= set(s)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import functools
 import math
 import shutil
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -26,7 +27,8 @@ from fdm_bridge.plants.factory import make_plant
 from fdm_bridge.plants.fault_system import P0_PSF
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, JSBSimAircraft, definition_paths, propeller_limits
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
-from fdm_bridge.plants.lateral_sas import (BANK_LOOP_DAMPING_PER_S, SAS_ON, YAW_DAMPING_ADDED_RATIO, bank_gains,
+from fdm_bridge.plants.lateral_sas import (AILERON_SUM, BANK_LOOP_DAMPING_PER_S, RUDDER_SUM, SAS_ON,
+                                          YAW_DAMPING_ADDED_RATIO, LateralConfig, add_lateral_sas, bank_gains,
                                           yaw_damper_gain)
 from fdm_bridge.plants.plant_config import load_plant_config
 from fdm_bridge.plants.stock_wrapper import stock_root
@@ -282,17 +284,43 @@ def test_bank_gains_place_the_poles():
 def test_lateral_on_an_acfc_aircraft_is_a_one_line_error(tmp_path, monkeypatch):
     text = (plant_config.aircraft_dir("bonanza") / "plant.toml").read_text()
     _fake_aircraft(tmp_path, monkeypatch, text + LATERAL)
-    with pytest.raises(PlantConfigError, match=r"fake/plant.toml: .*\[lateral\] is for a stock aircraft"):
+    with pytest.raises(PlantConfigError, match=r"fake/plant.toml: \[lateral\]: for a stock aircraft .*allowed: no"):
         load_plant_config("fake")
 
 
-@jsb
-def test_a_lateral_command_no_stock_component_reads_is_named(tmp_path, monkeypatch):
-    text = (plant_config.aircraft_dir("c182") / "plant.toml").read_text()
-    _fake_aircraft(tmp_path, monkeypatch, text[:text.index("[lateral]")] + LATERAL
-                   + 'aileron_command = "fcs/nothing-reads-this"\n')
-    with pytest.raises(PlantConfigError, match=r"\[lateral\] aileron_command: no component .* 'fcs/nothing-reads-this'"):
-        JSBSimPlant("fake")
+@pytest.mark.parametrize("line, words", [
+    ('bank_gain_per_rad = "2.0"', r"\[lateral\] bank_gain_per_rad: Input should be a valid number"),  # not converted
+    ("bank_gain_per_rad = true", r"\[lateral\] bank_gain_per_rad: Input should be a valid number"),
+    ('aileron_command = "fcs/elevator-cmd-norm"', r"\[lateral\] aileron_command: unknown key"),
+])
+def test_a_lateral_value_of_the_wrong_type_or_an_unknown_key_is_named(tmp_path, monkeypatch, line, words):
+    key = line.split(" = ")[0]
+    lateral = LATERAL.replace("bank_gain_per_rad = 2.0\n", "") if key == "bank_gain_per_rad" else LATERAL
+    _fake_aircraft(tmp_path, monkeypatch, _stock_text("c182") + lateral + line + "\n")
+    with pytest.raises(PlantConfigError, match=words):
+        load_plant_config("fake")
+
+
+def _stock_text(aircraft):
+    text = (plant_config.aircraft_dir(aircraft) / "plant.toml").read_text()
+    return text[:text.index("[lateral]")]
+
+
+def test_the_sas_reads_the_pilots_commands_negated_too_and_names_an_fcs_without_them():
+    fcs = ET.fromstring("<flight_control><property>fcs/x</property><channel name='Roll'>"
+                        "<summer><input>fcs/aileron-cmd-norm</input></summer>"
+                        "<summer><input> -fcs/aileron-cmd-norm </input></summer></channel>"
+                        "<channel name='Yaw'><summer><input>fcs/rudder-cmd-norm</input></summer></channel>"
+                        "</flight_control>")
+    cfg = LateralConfig(bank_gain_per_rad=2.0, roll_rate_gain_per_radps=0.5, yaw_rate_gain_per_radps=0.5, source="t")
+    add_lateral_sas(fcs, cfg, "p.toml")
+    assert [i.text for i in fcs.iter("input")] == [AILERON_SUM, "-" + AILERON_SUM, RUDDER_SUM]
+    assert [c.tag for c in fcs][:3] == ["property", "property", "channel"]  # the switch, then the SAS first
+    assert fcs[2].get("name") == "Lateral SAS (acfc)"
+    no_yaw = ET.fromstring("<flight_control><channel><summer><input>fcs/aileron-cmd-norm</input></summer>"
+                           "</channel></flight_control>")
+    with pytest.raises(PlantConfigError, match=r"p.toml: \[lateral\]: .* reads JSBSim's pilot command 'fcs/rudder-cmd-norm'"):
+        add_lateral_sas(no_yaw, cfg, "p.toml")
 
 
 LATERAL = '\n[lateral]\nbank_gain_per_rad = 2.0\nroll_rate_gain_per_radps = 0.5\nyaw_rate_gain_per_radps = 0.5\nsource = "test"\n'

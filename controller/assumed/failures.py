@@ -26,6 +26,9 @@ if TYPE_CHECKING:
 #: The upper bound of a lift-curve-slope multiplier (a check of the value, not physics: a
 #: slope doubled is no failure anyone models; the identification's bound is the same).
 CL_ALPHA_SCALE_MAX = 2.0
+#: The largest multiplier of the other terms: ten times the unfailed value (the benchmark's
+#: largest is 2.5, a CDk rise; 1e307 flew into a floating-point error at the first step).
+MULTIPLIER_MAX = 10.0
 
 
 @dataclass(frozen=True)
@@ -59,8 +62,8 @@ MULTIPLIERS = tuple(f.name for f in fields(FailureMultipliers))
 
 
 def _multiplier(value: float, params: ModelParams) -> str | None:
-    if value < 0:
-        return f"must be >= 0 (a multiplier of the unfailed value), got {value}"
+    if not 0 <= value <= MULTIPLIER_MAX:
+        return f"must be >= 0 and <= {MULTIPLIER_MAX:g} (a multiplier of the unfailed value), got {value}"
     return None
 
 

@@ -228,7 +228,7 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
         raise ParameterError(f"{path}: 'propulsion.lapse_offset' must be >= 0 and < 1 (the Gagg-Ferrar lapse's "
                              f"c: the power left where the density ratio is c is none), got {values['lapse_offset']}")
     if not values["alpha_stall_rad"] < math.pi / 2.0:
-        raise ParameterError(f"{path}: 'lift.alpha_stall_deg' must be < 90, got {math.degrees(values['alpha_stall_rad'])!r}")
+        raise ParameterError(f"{path}: 'lift.alpha_stall_deg' must be < 90, got {data['lift']['alpha_stall_deg']['value']!r}")
     if values["post_stall_slope_ratio"] < 0.0:
         raise ParameterError(f"{path}: 'lift.post_stall_slope_ratio' must be >= 0 (the lift falls past the stall, "
                              f"at this fraction of the lift slope), got {values['post_stall_slope_ratio']}")

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationError, field_validator
 
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir
@@ -14,7 +14,18 @@ from controller.toml_input import read_toml
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    """Strict types: a number written as a string, or a boolean, is refused, not converted."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
+
+
+def _as_tuple(value):
+    """A TOML array (a list) as the fixed-length tuple the strict field takes."""
+    return tuple(value) if isinstance(value, list) else value
+
+
+Pair = Annotated[tuple[float, float], BeforeValidator(_as_tuple)]
+Quad = Annotated[tuple[float, float, float, float], BeforeValidator(_as_tuple)]
 
 
 #: The most design points along each axis (the thesis's grid is 6 x 6): each point is a trim,
@@ -26,7 +37,7 @@ class GridConfig(_Strict):
     altitudes_ft: list[float] = Field(min_length=2, max_length=MAX_GRID)
     speeds_per_altitude: int = Field(ge=2, le=MAX_GRID)
     upper_margin_fps: float = Field(ge=0.0)
-    extra_points: list[tuple[float, float]] = Field(default=[], max_length=MAX_GRID)
+    extra_points: list[Pair] = Field(default=[], max_length=MAX_GRID)
 
     @field_validator("altitudes_ft")
     @classmethod
@@ -50,9 +61,9 @@ class IdealModelConfig(_Strict):
 
 
 class WeightsConfig(_Strict):
-    Qm_diag: tuple[float, float, float, float]
-    R0_diag: tuple[float, float]
-    Qxi_diag: tuple[float, float]
+    Qm_diag: Quad
+    R0_diag: Pair
+    Qxi_diag: Pair
 
     @field_validator("Qm_diag", "R0_diag", "Qxi_diag")
     @classmethod

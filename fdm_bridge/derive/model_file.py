@@ -66,6 +66,9 @@ def write_model(path: Path, header: list[str], entries: dict[tuple[str, str], tu
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
         load_params(tmp)
+        mask = os.umask(0o022)  # read the umask: mkstemp's 0600 is for the temporary file only
+        os.umask(mask)
+        os.chmod(tmp, 0o666 & ~mask)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

@@ -129,6 +129,8 @@ def summarize(flight: Flight, reference: ReferenceGenerator, scenario: str, law:
         summary = dict.fromkeys(SUMMARY_KEYS)
         summary.update(scenario=scenario, law=law, plant=plant, completed=False, reason=flight.reason,
                        end_time_s=flight.end_time_s, stalled=flight.stalled)
+        if wall_time_s is not None:
+            summary["wall_time_s"] = wall_time_s
         return summary
     V = channel_metrics(log, reference, "V", flight.completed)
     g = channel_metrics(log, reference, "gamma", flight.completed)

@@ -13,8 +13,8 @@ wings leveller and a yaw damper, as stick and pedal inputs::
     aileron = aileron_cmd - (K_phi phi + K_p p)        rudder = rudder_cmd + K_r r
 
 (commands normalised, ``phi`` in rad, ``p`` and ``r`` in rad/s, each clipped to +-1): a channel
-inserted before the stock ones computes both sums, and every stock component that read the
-pilot's command reads the sum instead. The pilot's commands stay the trim's controls (JSBSim's
+inserted before the stock ones computes both sums, and every stock component that read JSBSim's
+pilot command (``fcs/aileron-cmd-norm``, ``fcs/rudder-cmd-norm``) reads the sum instead. The pilot's commands stay the trim's controls (JSBSim's
 full trim moves ``fcs/aileron-cmd-norm`` and ``fcs/rudder-cmd-norm``), so the aircraft trims as
 before; at the trim ``p = r = 0`` and the leveller's share is the trim bank's, which the
 trimmed aileron absorbs. ``fcs/lateral-sas-on = 0`` switches both loops off.
@@ -35,8 +35,10 @@ from pydantic import BaseModel, ConfigDict, Field
 from fdm_bridge.errors import PlantConfigError
 
 SAS_ON = "fcs/lateral-sas-on"
-AILERON_SUM = "fcs/acfc-aileron-sum-norm"
-RUDDER_SUM = "fcs/acfc-rudder-sum-norm"
+#: JSBSim's pilot commands (``FGFCS``: every definition's roll and yaw channels read them),
+#: and the sums the stock components read instead.
+AILERON_CMD, RUDDER_CMD = "fcs/aileron-cmd-norm", "fcs/rudder-cmd-norm"
+AILERON_SUM, RUDDER_SUM = "fcs/acfc-aileron-sum-norm", "fcs/acfc-rudder-sum-norm"
 #: The Bonanza's closed bank loop at 181 ft/s, 3,000 ft (bonanza.xml): poles -2.7 and -8.1 /s,
 #: ``s^2 + 10.8 s + 21.9``.
 BANK_LOOP_DAMPING_PER_S = 10.8
@@ -49,15 +51,13 @@ MAX_GAIN = 100.0
 
 class LateralConfig(BaseModel):
     """``[lateral]`` of a stock aircraft's ``plant.toml``: the gains of the module docstring
-    (commands per rad and per rad/s) and the pilot's command properties they add to."""
+    (commands per rad and per rad/s)."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
     bank_gain_per_rad: float = Field(ge=-MAX_GAIN, le=MAX_GAIN)
     roll_rate_gain_per_radps: float = Field(ge=-MAX_GAIN, le=MAX_GAIN)
     yaw_rate_gain_per_radps: float = Field(ge=-MAX_GAIN, le=MAX_GAIN)
-    aileron_command: str = Field(default="fcs/aileron-cmd-norm", pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$")
-    rudder_command: str = Field(default="fcs/rudder-cmd-norm", pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$")
     source: str
 
 
@@ -95,30 +95,31 @@ def _sum(name: str, command: str, terms: list[ET.Element]) -> ET.Element:
 
 def sas_channel(cfg: LateralConfig) -> ET.Element:
     """The channel computing the augmented aileron and rudder commands (module docstring)."""
-    aileron = _sum(AILERON_SUM, cfg.aileron_command, [
+    aileron = _sum(AILERON_SUM, AILERON_CMD, [
         _term(-cfg.bank_gain_per_rad, "attitude/phi-rad"), _term(-cfg.roll_rate_gain_per_radps, "velocities/p-rad_sec")])
-    rudder = _sum(RUDDER_SUM, cfg.rudder_command, [_term(cfg.yaw_rate_gain_per_radps, "velocities/r-rad_sec")])
+    rudder = _sum(RUDDER_SUM, RUDDER_CMD, [_term(cfg.yaw_rate_gain_per_radps, "velocities/r-rad_sec")])
     return _el("channel", name="Lateral SAS (acfc)", children=[aileron, rudder])
 
 
 def add_lateral_sas(fcs: ET.Element, cfg: LateralConfig, where: str) -> None:
     """Insert the SAS channel before the stock channels of ``fcs`` (a ``<flight_control>``),
-    its switch property first, and route every stock input of the pilot's commands through it.
+    its switch property first, and route every stock input of the pilot's commands (also a
+    negated one, ``-fcs/aileron-cmd-norm``) through it.
 
     Raises
     ------
     PlantConfigError
-        When no stock component reads a command property named in ``[lateral]`` (``where``:
-        the ``plant.toml`` path, for the message).
+        When no stock component reads one of the pilot's commands (``where``: the
+        ``plant.toml`` path, for the message).
     """
-    for key, command, routed in (("aileron_command", cfg.aileron_command, AILERON_SUM),
-                                 ("rudder_command", cfg.rudder_command, RUDDER_SUM)):
-        inputs = [i for i in fcs.iter("input") if (i.text or "").strip() == command]
+    for command, routed in ((AILERON_CMD, AILERON_SUM), (RUDDER_CMD, RUDDER_SUM)):
+        inputs = [i for i in fcs.iter("input") if (i.text or "").strip().lstrip("-") == command]
         if not inputs:
-            raise PlantConfigError(f"{where}: [lateral] {key}: no component of the stock <flight_control> reads "
-                                   f"'{command}'; allowed: the property the stock roll or yaw channel takes as input")
+            raise PlantConfigError(f"{where}: [lateral]: no component of the stock <flight_control> reads JSBSim's "
+                                   f"pilot command '{command}', so the SAS has nothing to add to; allowed: an "
+                                   f"aircraft whose roll and yaw channels take the pilot's commands, or no [lateral]")
         for element in inputs:
-            element.text = routed
+            element.text = ("-" if element.text.strip().startswith("-") else "") + routed
     channels = next((i for i, c in enumerate(fcs) if c.tag == "channel"), len(fcs))
     fcs.insert(channels, _el("property", SAS_ON, value=1.0))
     fcs.insert(channels + 1, sas_channel(cfg))

@@ -47,7 +47,7 @@ TERM_MULTIPLIERS = tuple(m for m in MULTIPLIERS if m != "thrust_scale")
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)  # "1.0", true: refused
 
 
 #: A JSBSim property's name: a path without spaces (``fcs/throttle-cmd-norm``); whether the
@@ -237,12 +237,6 @@ class PlantConfig(_Section):
     failures: FailureTermsConfig
     lateral: LateralConfig | None = None  # a stock aircraft's lateral SAS (the wrapper adds it)
 
-    @model_validator(mode="after")
-    def _lateral_on_a_wrapper(self):
-        if self.lateral is not None and self.jsbsim.source != "jsbsim":
-            raise ValueError("[lateral] is for a stock aircraft (source 'jsbsim'); an acfc definition has its own")
-        return self
-
     @property
     def model(self) -> str:
         """The JSBSim model name (its ``NAME.xml``)."""
@@ -270,11 +264,15 @@ def load_plant_config(name: str) -> PlantConfig:
                                "bridge needs: docs/architecture.md, 'a new aircraft')")
     raw = read_toml(path, PlantConfigError, "plant")
     try:
-        return PlantConfig(name=name, path=path, **raw)
+        cfg = PlantConfig(name=name, path=path, **raw)
     except ValidationError as exc:
         raise PlantConfigError(f"{path}: {_first_error(exc)}") from None
     except TypeError as exc:  # a top-level key repeating name/path
         raise PlantConfigError(f"{path}: {exc}") from None
+    if cfg.lateral is not None and cfg.jsbsim.source != "jsbsim":
+        raise PlantConfigError(f"{path}: [lateral]: for a stock aircraft ([jsbsim] source 'jsbsim'); an acfc "
+                               f"definition has its own SAS in its FCS; allowed: no [lateral] here")
+    return cfg
 
 
 def _first_error(exc: ValidationError) -> str:
