@@ -14,10 +14,10 @@ wings leveller and a yaw damper, as stick and pedal inputs::
 
 (commands normalised, ``phi`` in rad, ``p`` and ``r`` in rad/s, each clipped to +-1): a channel
 inserted before the stock ones computes both sums, and every stock component that read JSBSim's
-pilot command (``fcs/aileron-cmd-norm``, ``fcs/rudder-cmd-norm``) reads the sum instead. The pilot's commands stay the trim's controls (JSBSim's
-full trim moves ``fcs/aileron-cmd-norm`` and ``fcs/rudder-cmd-norm``), so the aircraft trims as
-before; at the trim ``p = r = 0`` and the leveller's share is the trim bank's, which the
-trimmed aileron absorbs. ``fcs/lateral-sas-on = 0`` switches both loops off.
+pilot command (``fcs/aileron-cmd-norm``, ``fcs/rudder-cmd-norm``) reads the sum instead. The
+pilot's commands stay the trim's controls (JSBSim's full trim moves them), so the aircraft
+trims as before; at the trim ``p = r = 0`` and the leveller's share is the trim bank's, which
+the trimmed aileron absorbs. ``fcs/lateral-sas-on = 0`` switches both loops off.
 
 The gains are the aircraft's own (``tools/lateral_sas.py NAME``): with the roll and yaw
 derivatives measured on the aircraft at a cruise trim, ``pdot = L_p p + L_da aileron`` and
