@@ -32,18 +32,11 @@ from controller.assumed.failures import FAILURES, MULTIPLIERS
 from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.plant_config import TERM_MULTIPLIERS, PlantConfig
+from fdm_bridge.plants.xml_elements import element as _el
 
 DEG_TO_RAD = 0.017453292519943295  # the constant of JSBSim's own conversions (FGJSBBase::degtorad)
 QBAR_S = ("aero/qbar-psf", "metrics/Sw-sqft")
 P0_PSF = 2116.22  # ISA sea-level pressure (the Bonanza's automatic mixture, bonanza.xml)
-
-
-def _el(tag: str, text: str | None = None, children=(), **attrs) -> ET.Element:
-    element = ET.Element(tag, {k: str(v) for k, v in attrs.items()})
-    if text is not None:
-        element.text = f" {text} "
-    element.extend(children)
-    return element
 
 
 def _prop(name: str) -> ET.Element:

@@ -33,6 +33,7 @@ import xml.etree.ElementTree as ET
 from pydantic import BaseModel, ConfigDict, Field
 
 from fdm_bridge.errors import PlantConfigError
+from fdm_bridge.plants.xml_elements import element as _el
 
 SAS_ON = "fcs/lateral-sas-on"
 #: JSBSim's pilot commands (``FGFCS``: every definition's roll and yaw channels read them),
@@ -73,14 +74,6 @@ def yaw_damper_gain(N_dr_per_s2: float, N_r_per_s: float) -> float:
     """``K_r`` of ``rudder = K_r r`` adding :data:`YAW_DAMPING_ADDED_RATIO` x the bare yaw
     damping ``N_r`` (1/s) through the rudder's yaw acceleration per unit command ``N_dr``."""
     return YAW_DAMPING_ADDED_RATIO * N_r_per_s / N_dr_per_s2
-
-
-def _el(tag: str, text: str | None = None, children=(), **attrs) -> ET.Element:
-    element = ET.Element(tag, {k: str(v) for k, v in attrs.items()})
-    if text is not None:
-        element.text = f" {text} "
-    element.extend(children)
-    return element
 
 
 def _term(gain: float, prop: str) -> ET.Element:

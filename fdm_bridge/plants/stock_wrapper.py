@@ -26,10 +26,10 @@ import jsbsim
 
 from controller.design.design_cache import cache_dir
 from fdm_bridge.errors import UnknownAircraftError
-from fdm_bridge.plants import fault_system, lateral_sas
+from fdm_bridge.plants import fault_system, lateral_sas, xml_elements
 from fdm_bridge.plants.plant_config import PlantConfig
 
-_GENERATOR = (Path(fault_system.__file__), Path(lateral_sas.__file__), Path(__file__))
+_GENERATOR = tuple(Path(m.__file__) for m in (fault_system, lateral_sas, xml_elements)) + (Path(__file__),)
 
 
 @dataclass(frozen=True)
