@@ -14,13 +14,14 @@ On the Bonanza (whose ``bonanza.xml`` gains were derived by hand from its coeffi
 from __future__ import annotations
 
 import argparse
-import math
 
 import jsbsim
+import numpy as np
 
 from controller.design.config import load_design_config
 from fdm_bridge.derive.lateral import roll_yaw_derivatives
-from fdm_bridge.plants.lateral_sas import bank_gains, yaw_damper_gain
+from fdm_bridge.plants.lateral_sas import (BANK_LOOP_DAMPING_PER_S, BANK_LOOP_STIFFNESS_PER_S2,
+                                          YAW_DAMPING_ADDED_RATIO, bank_gains, yaw_damper_gain)
 
 
 def main() -> None:
@@ -44,17 +45,12 @@ def main() -> None:
     print(f"yaw_rate_gain_per_radps = {K_r:.4g}")
     print(f'source = "tools/lateral_sas.py {args.name}: trimmed at {where}, L_p {d["L_p"]:.3f} /s, L_da '
           f'{d["L_da"]:.3f} /s^2, N_r {d["N_r"]:.3f} /s, N_dr {d["N_dr"]:.3f} /s^2 (dt = 0 central differences); '
-          f'bank loop s^2 + 10.8 s + 21.9 and 1.5 x the bare yaw damping added, the Bonanza\'s (bonanza.xml)"')
-    print(f"# bank loop poles: {_poles(d['L_p'] - d['L_da'] * K_p, -d['L_da'] * K_phi)}; "
+          f'bank loop s^2 + {BANK_LOOP_DAMPING_PER_S:g} s + {BANK_LOOP_STIFFNESS_PER_S2:g} and '
+          f'{YAW_DAMPING_ADDED_RATIO:g} x the bare yaw damping added, the Bonanza\'s (bonanza.xml)"')
+    poles = np.roots([1.0, d["L_da"] * K_p - d["L_p"], d["L_da"] * K_phi])
+    shown = ", ".join(f"{z.real:.2f}" if abs(z.imag) < 1e-9 else f"{z:.2f}" for z in np.sort_complex(poles))
+    print(f"# bank loop poles: {shown} /s; "
           f"yaw damping {d['N_r']:.3f} -> {d['N_r'] + d['N_dr'] * K_r:.3f} /s")
-
-
-def _poles(a1: float, a0: float) -> str:
-    """Roots of ``s^2 - a1 s - a0``, as text."""
-    disc = a1 * a1 + 4.0 * a0
-    if disc >= 0.0:
-        return ", ".join(f"{(a1 + s * math.sqrt(disc)) / 2.0:.2f}" for s in (1.0, -1.0))
-    return f"{a1 / 2.0:.2f} +- {math.sqrt(-disc) / 2.0:.2f}j"
 
 
 if __name__ == "__main__":

@@ -14,23 +14,12 @@ from __future__ import annotations
 
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
+from fdm_bridge.plants.jsbsim_linearize import evaluate_at_rest
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
-from fdm_bridge.plants.lateral_sas import SAS_ON
+from fdm_bridge.plants.lateral_sas import AILERON_CMD, RUDDER_CMD, SAS_ON
 
 RATE_STEP_RADPS = 0.02
 COMMAND_STEP = 0.05
-_ALPHADOT_PASSES = 3
-
-
-def _accelerations(plant: JSBSimPlant, state: dict, command: tuple[str, float] | None = None) -> tuple[float, float]:
-    """``(pdot, rdot)`` (rad/s^2) at the trimmed ``state`` with its changes, at dt = 0."""
-    for name, value in state.items():
-        plant.set_property(name, value)
-    if command is not None:
-        plant.set_property(*command)
-    for _ in range(_ALPHADOT_PASSES):
-        plant.reinitialize()
-    return plant.get_property("accelerations/pdot-rad_sec2"), plant.get_property("accelerations/rdot-rad_sec2")
 
 
 def roll_yaw_derivatives(name: str, V_fps: float, h_ft: float, sas_on: bool = False) -> dict[str, float]:
@@ -42,22 +31,21 @@ def roll_yaw_derivatives(name: str, V_fps: float, h_ft: float, sas_on: bool = Fa
     if plant.has_property(SAS_ON):
         plant.set_property(SAS_ON, float(sas_on))
     g = plant.get_property
-    state = {jp.IC_TERRAIN.name: TERRAIN_FT, jp.IC_ALTITUDE.name: g(jp.ALTITUDE.name),
-             jp.IC_AIRSPEED.name: g(jp.TRUE_AIRSPEED.name), jp.IC_ALPHA.name: g(jp.ANGLE_OF_ATTACK.name),
-             jp.IC_BETA.name: g(jp.SIDESLIP.name), jp.IC_PHI.name: g(jp.ROLL_ANGLE.name),
-             jp.IC_THETA.name: g(jp.PITCH_ANGLE.name), jp.IC_PSI.name: g(jp.HEADING.name),
-             jp.IC_P.name: g(jp.ROLL_RATE.name), jp.IC_Q.name: g(jp.PITCH_RATE.name), jp.IC_R.name: g(jp.YAW_RATE.name)}
-    aileron, rudder = g("fcs/aileron-cmd-norm"), g("fcs/rudder-cmd-norm")
+    trimmed = {jp.IC_TERRAIN.name: TERRAIN_FT, jp.IC_ALTITUDE.name: g(jp.ALTITUDE.name),
+               jp.IC_AIRSPEED.name: g(jp.TRUE_AIRSPEED.name), jp.IC_ALPHA.name: g(jp.ANGLE_OF_ATTACK.name),
+               jp.IC_BETA.name: g(jp.SIDESLIP.name), jp.IC_PHI.name: g(jp.ROLL_ANGLE.name),
+               jp.IC_THETA.name: g(jp.PITCH_ANGLE.name), jp.IC_PSI.name: g(jp.HEADING.name),
+               jp.IC_P.name: g(jp.ROLL_RATE.name), jp.IC_Q.name: g(jp.PITCH_RATE.name), jp.IC_R.name: g(jp.YAW_RATE.name),
+               AILERON_CMD: g(AILERON_CMD), RUDDER_CMD: g(RUDDER_CMD)}
 
-    def central(change) -> tuple[float, float]:
-        (p1, r1), (p0, r0) = change(+1.0), change(-1.0)
-        return (p1 - p0) / 2.0, (r1 - r0) / 2.0
+    def slope(name: str, step: float) -> tuple[float, float]:
+        """Central differences of ``(pdot, rdot)`` in ``name`` about the trim."""
+        rates = []
+        for sign in (1.0, -1.0):
+            evaluate_at_rest(plant, {**trimmed, name: trimmed[name] + sign * step}.items())
+            rates.append((g("accelerations/pdot-rad_sec2"), g("accelerations/rdot-rad_sec2")))
+        (p1, r1), (p0, r0) = rates
+        return (p1 - p0) / (2.0 * step), (r1 - r0) / (2.0 * step)
 
-    L_p = central(lambda s: _accelerations(plant, {**state, jp.IC_P.name: state[jp.IC_P.name] + s * RATE_STEP_RADPS},
-                                           ("fcs/aileron-cmd-norm", aileron)))[0] / RATE_STEP_RADPS
-    N_r = central(lambda s: _accelerations(plant, {**state, jp.IC_R.name: state[jp.IC_R.name] + s * RATE_STEP_RADPS},
-                                           ("fcs/aileron-cmd-norm", aileron)))[1] / RATE_STEP_RADPS
-    L_da = central(lambda s: _accelerations(plant, state, ("fcs/aileron-cmd-norm", aileron + s * COMMAND_STEP)))[0]
-    plant.set_property("fcs/aileron-cmd-norm", aileron)
-    N_dr = central(lambda s: _accelerations(plant, state, ("fcs/rudder-cmd-norm", rudder + s * COMMAND_STEP)))[1]
-    return {"L_p": L_p, "L_da": L_da / COMMAND_STEP, "N_r": N_r, "N_dr": N_dr / COMMAND_STEP}
+    return {"L_p": slope(jp.IC_P.name, RATE_STEP_RADPS)[0], "L_da": slope(AILERON_CMD, COMMAND_STEP)[0],
+            "N_r": slope(jp.IC_R.name, RATE_STEP_RADPS)[1], "N_dr": slope(RUDDER_CMD, COMMAND_STEP)[1]}

@@ -7,11 +7,10 @@ kept, so a derived model that the controller could not load is never written.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 from pathlib import Path
 
 from controller.assumed.params import load_params
+from fdm_bridge.flight.logs import atomic_write
 
 #: The file's sections and keys, in the order of ``aircraft/bonanza/assumed_model.toml``.
 SECTIONS = {
@@ -59,17 +58,9 @@ def write_model(path: Path, header: list[str], entries: dict[tuple[str, str], tu
         coefficient); nothing is written then.
     """
     text = render(header, entries)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".toml.tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
+
+    def write_checked(tmp: Path) -> None:
+        tmp.write_text(text)
         load_params(tmp)
-        mask = os.umask(0o022)  # read the umask: mkstemp's 0600 is for the temporary file only
-        os.umask(mask)
-        os.chmod(tmp, 0o666 & ~mask)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+
+    atomic_write(path, write_checked)

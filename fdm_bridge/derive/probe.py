@@ -22,8 +22,7 @@ from dataclasses import dataclass
 from fdm_bridge.errors import PlantError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
-
-_ALPHADOT_PASSES = 3
+from fdm_bridge.plants.jsbsim_linearize import ALPHADOT_PASSES
 _STUCK, _STUCK_RAD = jp.FAULT_ELEVATOR_STUCK.name, jp.FAULT_ELEVATOR_STUCK_RAD.name
 
 
@@ -67,7 +66,7 @@ class AeroProbe:
         ):
             s(name, value)
         self._set_elevator(elevator_rad)
-        for _ in range(_ALPHADOT_PASSES):
+        for _ in range(ALPHADOT_PASSES):
             self.plant.reinitialize()
         alpha = g(jp.ANGLE_OF_ATTACK.name)
         qbar_S = g("aero/qbar-psf") * g("metrics/Sw-sqft")

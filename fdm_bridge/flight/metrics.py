@@ -129,12 +129,19 @@ def summarize(flight: Flight, reference: ReferenceGenerator, scenario: str, law:
         summary = dict.fromkeys(SUMMARY_KEYS)
         summary.update(scenario=scenario, law=law, plant=plant, completed=False, reason=flight.reason,
                        end_time_s=flight.end_time_s, stalled=flight.stalled)
-        if wall_time_s is not None:
-            summary["wall_time_s"] = wall_time_s
-        return summary
+    else:
+        summary = _flown_summary(flight, reference, scenario, law, plant)
+    if wall_time_s is not None:
+        summary["wall_time_s"] = wall_time_s
+    return {k: _finite_or_none(v) for k, v in summary.items()}
+
+
+def _flown_summary(flight: Flight, reference: ReferenceGenerator, scenario: str, law: str, plant: str) -> dict:
+    """:func:`summarize`'s keys of a flight with at least one logged row."""
+    log = flight.log
     V = channel_metrics(log, reference, "V", flight.completed)
     g = channel_metrics(log, reference, "gamma", flight.completed)
-    summary = {
+    return {
         "scenario": scenario, "law": law, "plant": plant, "completed": flight.completed,
         "reason": flight.reason, "end_time_s": flight.end_time_s, "cost_total": float(log["cost"].iloc[-1]),
         "V_overshoot_pct": V["overshoot_pct"], "gamma_overshoot_pct": g["overshoot_pct"],
@@ -147,6 +154,3 @@ def summarize(flight: Flight, reference: ReferenceGenerator, scenario: str, law:
         "throttle_smoothness": mean_squared_increment(log["throttle_norm"]),
         "elevator_smoothness_deg2": mean_squared_increment(log["elevator_deg"]),
     }
-    if wall_time_s is not None:
-        summary["wall_time_s"] = wall_time_s
-    return {k: _finite_or_none(v) for k, v in summary.items()}

@@ -56,7 +56,19 @@ WIND_SPEED_STEP_FPS = 2.0
 # SETTLE_CHECK_S chunks until the thrust moves less than SETTLED_LBF over one, up to SETTLE_MAX_S
 SETTLE_S, SETTLE_MAX_S = 6.0, 20.0
 SETTLE_CHECK_S, SETTLED_LBF = 0.5, 0.05
-_ALPHADOT_PASSES = 3
+#: Evaluations at dt = 0 before the alpha-dot terms settle (JSBSim takes alpha-dot from the
+#: previous evaluation's ``wdot``).
+ALPHADOT_PASSES = 3
+
+
+def evaluate_at_rest(plant: JSBSimPlant, settings) -> None:
+    """Write ``settings`` (``(property name, value)`` pairs: the state through ``ic/*``, any
+    control) and re-initialise JSBSim :data:`ALPHADOT_PASSES` times, which evaluates every force,
+    moment and acceleration at that state without advancing time."""
+    for name, value in settings:
+        plant.set_property(name, value)
+    for _ in range(ALPHADOT_PASSES):
+        plant.reinitialize()
 
 
 class _Airframe:
@@ -75,18 +87,15 @@ class _Airframe:
     def rates(self, dx=None, delevator_rad: float = 0.0):
         """``[dV/dt, dgamma/dt, dq/dt, dtheta/dt]`` and the thrust (lbf) at trim + ``dx``."""
         dx = np.zeros(N_STATE) if dx is None else dx
-        p, s = self.plant, self.plant.set_property
+        p = self.plant
         V = self.V_fps + dx[IV]
         alpha = self.alpha_rad - dx[IGAMMA] + dx[ITHETA]
-        for prop, value in (
+        evaluate_at_rest(p, ((prop.name, value) for prop, value in (
             (jp.IC_TERRAIN, TERRAIN_FT), (jp.IC_ALTITUDE, self.h_ft), (jp.IC_AIRSPEED, V), (jp.IC_ALPHA, alpha),
             (jp.IC_BETA, self.beta_rad), (jp.IC_PHI, self.phi_rad), (jp.IC_THETA, self.theta_rad + dx[ITHETA]),
             (jp.IC_PSI, self.psi_rad), (jp.IC_P, self.p_radps), (jp.IC_Q, self.q_radps + dx[IQ]), (jp.IC_R, self.r_radps),
             (jp.FAULT_ELEVATOR_STUCK_RAD, self.elevator_rad + delevator_rad), (jp.FAULT_ELEVATOR_STUCK, 1.0),
-        ):
-            s(prop.name, value)
-        for _ in range(_ALPHADOT_PASSES):
-            p.reinitialize()
+        )))
         g = p.get_property
         u, v, w = g(jp.BODY_U.name), g(jp.BODY_V.name), g(jp.BODY_W.name)
         ud, vd, wd = g(jp.U_DOT.name), g(jp.V_DOT.name), g(jp.W_DOT.name)
