@@ -1,12 +1,16 @@
 """The adaptive critic with a model learned online (issue 8), against the oracle."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 from flying import fly_law
 
+from controller.assumed.model import derivatives
+from controller.laws.adaptive import OFFSET_UNITS
 from controller.online.identification import ID_PARAMETERS
+from controller.online.identification_kernel import ID_OFFSETS
 from controller.online.residual_noise import ResidualNoise
 from fdm_bridge.flight.loop import run_scenario
 from fdm_bridge.flight.scenario import load_scenario, parse_scenario
@@ -108,6 +112,37 @@ def test_a_midflight_thrust_loss_is_identified_within_10_percent_in_1_s(flown, d
     t, thrust = _thrust_estimate(flown, design, plant)
     after = thrust[t >= LOSS_T_S + 1.0]
     assert np.all(np.abs(after - LOSS_SCALE) <= 0.1 * LOSS_SCALE), (after.min(), after.max())
+
+
+def _learned_params(nominal, row):
+    """The learned model of one log row: its ``id_`` multipliers and offsets on ``nominal``."""
+    multipliers = {name: float(row[f"id_{name}"]) for name in ID_PARAMETERS}
+    offsets = tuple(float(row[f"id_{name}{unit}"]) for name, unit in zip(ID_OFFSETS, OFFSET_UNITS))
+    return replace(nominal.with_faults(**multipliers), rate_offsets=offsets)
+
+
+@pytest.mark.parametrize("plant", PLANTS)
+def test_the_effect_of_a_midflight_thrust_loss_on_the_speed_rate_is_learnt_within_10_percent_in_1_s(flown, design, plant):
+    # What the data identify where the thrust number is not (the finding above): the force.
+    # From 1 s after the loss to the end, the learned model (the log's estimates) predicts the
+    # speed rate the aircraft flies with at each logged state and applied control, measured
+    # by central differences of the logged speed, to within 10 % of what the loss changed
+    # (the measured rate less the nominal model's, its median over the same steps).
+    _thrust_estimate(flown, design, plant)
+    log = flown[plant]
+    nominal = design.params
+    measured = np.gradient(log["V_fps"].to_numpy(), log["time_s"].to_numpy())
+    rows = [(row, measured[i]) for i, row in log.iterrows() if LOSS_T_S + 1.0 <= row["time_s"] < log["time_s"].iloc[-1]]
+    error, change = [], []
+    for row, rate in rows:
+        x = np.radians([0.0, row["gamma_deg"], row["q_dps"], row["theta_deg"]]) + [row["V_fps"], 0.0, 0.0, 0.0]
+        u = np.array([row["throttle_norm"], np.radians(row["elevator_actual_deg"])])
+        learned = derivatives(x, u, _learned_params(nominal, row), row["h_ft"])[0]
+        error.append(learned - rate)
+        change.append(rate - derivatives(x, u, nominal, row["h_ft"])[0])
+    loss_effect = abs(np.median(change))
+    assert loss_effect > 1.0  # ft/s^2: a loss of 40 % of the thrust on the stop
+    assert np.max(np.abs(error)) <= 0.1 * loss_effect, (np.max(np.abs(error)), loss_effect)
 
 
 def test_the_residual_noise_level_is_the_mean_square_then_the_clipped_spread_about_the_recent_mean():
