@@ -79,6 +79,9 @@ def test_a_campaign_names_its_file_and_key_in_ascii(tmp_path, capsys, text, word
 @pytest.mark.parametrize("extra, words", [
     ('[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.0\ndelta = 1e308\n\n' * 2,
      ("commanded speed reaches inf",)),
+    (('[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.1\ndelta = 1e308\n\n'
+      '[[command]]\nchannel = "V_fps"\nshape = "step"\nt_s = 0.2\ndelta = -1e308\n'),  # the sum loses the trim speed
+     ("command[1].delta", "reaches 1e+308 ft/s at t = 0.1 s")),
     ('[[fault]]\nkind = "alpha_stall"\ndeg = 1e308\n', ("fault[0].deg", "< 90")),
     ('[[fault]]\nkind = "alpha_stall"\ndeg = 90.0\n', ("fault[0].deg", "< 90")),
     ('[law]\nkind = "adaptive"\n\n[law.dhp]\naction_step_init = 1e308\naction_step_max = 1e308\n',
@@ -126,6 +129,14 @@ def test_aircraft_numbers_that_admit_no_design_or_flight_are_bad_input(tmp_path,
     _edit(mine / name, pattern, replacement)
     code, err, out = _fly_mine(tmp_path, capsys)
     assert_bad_input(code, err, out, *words)
+
+
+def test_a_design_with_no_level_flight_says_so(tmp_path, capsys, mine):
+    # a weight no engine lifts: no maximum level speed at the grid's first altitude (was "max nan ft/s")
+    _edit(mine / "assumed_model.toml", r"(^weight_lbf = \{ value = )[-0-9.e]+", r"\g<1>1e6")
+    code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", "no design band at h = 0.0 ft", "no level flight")
+    assert "nan" not in err
 
 
 def test_derive_model_names_a_malformed_design_file(tmp_path, capsys, mine):

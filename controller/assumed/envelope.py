@@ -10,6 +10,7 @@ from the model's own trim, so it includes the alpha dependence of lift and thrus
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,9 +132,13 @@ def design_grid(p: ModelParams, altitudes_ft, n_speeds: int, upper_margin_fps: f
     points = []
     for h in altitudes_ft:
         v_lo = float(min_thrust_speed_fps(h, p))
-        v_hi = max_level_speed_fps(float(h), p) - upper_margin_fps
+        v_max = max_level_speed_fps(float(h), p)
+        if not math.isfinite(v_max):
+            raise DesignError(f"no design band at h = {h} ft: the assumed model has no level flight there")
+        v_hi = v_max - upper_margin_fps
         if not v_hi > v_lo:
-            raise DesignError(f"no design band at h = {h} ft (min-thrust {v_lo:.1f} ft/s, max {v_hi:.1f} ft/s)")
+            raise DesignError(f"no design band at h = {h} ft (min-thrust {v_lo:.1f} ft/s, maximum level speed "
+                              f"{v_max:.1f} ft/s less the upper margin {upper_margin_fps:g} ft/s: {v_hi:.1f} ft/s)")
         points.extend((v, float(h)) for v in np.linspace(v_lo, v_hi, n_speeds))
     points.extend((float(v), float(h)) for v, h in extra_points)
     return np.array(points)

@@ -98,11 +98,13 @@ def _envelope_errors(s: Scenario, params: ModelParams):
     times = s.step_times_s()
     ref = s.reference()
     V_cmd = ref.channel("V_fps", times)
-    for i, c in enumerate(s.command):
-        if c.channel == "V_fps" and (V_cmd.min() < v_stall or V_cmd.max() > v_max):
-            yield f"command[{i}].delta", (f"commanded speed reaches {V_cmd.min() if V_cmd.min() < v_stall else V_cmd.max():.1f}"
-                                          f" ft/s; {allowed}")
-            break
+    outside = np.flatnonzero((V_cmd < v_stall) | (V_cmd > v_max))
+    if outside.size:  # named by the speed command in force when the commanded speed first leaves the envelope
+        k = outside[0]
+        started = [i for i, c in enumerate(s.command) if c.channel == "V_fps" and c.t_s <= times[k]]
+        key = started[-1] if started else next(i for i, c in enumerate(s.command) if c.channel == "V_fps")
+        yield f"command[{key}].delta", (f"commanded speed reaches {V_cmd[k]:.6g} ft/s at t = {times[k]:g} s; "
+                                        f"{allowed}")
     gamma_cmd = ref.channel("gamma_deg", times)
     if np.max(np.abs(gamma_cmd)) > GAMMA_LIMIT_DEG:
         key = "initial.gamma_deg" if abs(s.initial.gamma_deg) > GAMMA_LIMIT_DEG else next(
