@@ -190,12 +190,15 @@ def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsy
     (r'^cm_alpha_scale = .*$', 'cm_alpha_scale = ["aero/coefficient/Cmalpha", "aero/coefficient/Cmalpha"]',
      ("[failures]", "cm_alpha_scale", "once")),
     (r'^teu_per_command_deg = .*$', "teu_per_command_deg = 1e300", ("[elevator] teu_per_command_deg", "90")),
+    (r'^command_property = .*$', f'command_property = "fcs/{"e" * 5000}"',  # not echoed back whole
+     ("[elevator] command_property", "at most 200 characters")),
 ])
 def test_a_plant_file_jsbsim_cannot_load_is_bad_input(tmp_path, capsys, mine, pattern, replacement, words):
     _edit(mine / "plant.toml", pattern, replacement)
     scenario = write(tmp_path / "in", "m.toml", SHORT.replace("211.74", "180.0") + f'\n[plant]\naircraft = "{MINE}"\n')
     code, err = _quiet_cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", "plant.toml", *words)
+    assert len(err) < 1000
 
 
 @pytest.mark.parametrize("command", ["run", "compare", "campaign", "design", "plant-vs-model", "derive-model"])

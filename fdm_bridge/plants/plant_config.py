@@ -52,7 +52,10 @@ class _Section(BaseModel):
 
 #: A JSBSim property's name: a path without spaces (``fcs/throttle-cmd-norm``); whether the
 #: definition has it is checked when the aircraft is loaded.
-Property = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$")]
+#: The longest property path accepted (JSBSim's longest stock paths are under 80 characters;
+#: a longer one is a mistake, and an error message need not echo 5,000 of them).
+PROPERTY_MAX_CHARS = 200
+Property = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$", max_length=PROPERTY_MAX_CHARS)]
 #: An angle of the elevator or of attack, deg.
 Angle = Annotated[float, Field(ge=-90.0, le=90.0)]
 
