@@ -199,7 +199,7 @@ def test_wrapper_at_clean_values_flies_bit_identically_to_the_stock_aircraft(air
     wrapper.fdm[SAS_ON] = 0.0
     stock = jsbsim.FGFDMExec(str(stock_root()))
     stock.set_debug_level(0)
-    stock.load_model(aircraft)
+    stock.load_model(load_plant_config(aircraft).model)  # the JSBSim name (a folder name may differ)
     for fdm in (wrapper.fdm, stock):
         fdm["ic/terrain-elevation-ft"], fdm["ic/h-sl-ft"], fdm["ic/vt-fps"] = TERRAIN_FT, 5000.0, 170.0
         fdm.run_ic()
@@ -307,20 +307,36 @@ def _stock_text(aircraft):
 
 
 def test_the_sas_reads_the_pilots_commands_negated_too_and_names_an_fcs_without_them():
-    fcs = ET.fromstring("<flight_control><property>fcs/x</property><channel name='Roll'>"
-                        "<summer><input>fcs/aileron-cmd-norm</input></summer>"
-                        "<summer><input> -fcs/aileron-cmd-norm </input></summer></channel>"
-                        "<channel name='Yaw'><summer><input>fcs/rudder-cmd-norm</input></summer></channel>"
-                        "</flight_control>")
+    root = ET.fromstring("<fdm_config><flight_control><property>fcs/x</property><channel name='Roll'>"
+                         "<summer><input>fcs/aileron-cmd-norm</input></summer>"
+                         "<summer><input> -fcs/aileron-cmd-norm </input></summer></channel>"
+                         "<channel name='Yaw'><summer><input>fcs/rudder-cmd-norm</input></summer></channel>"
+                         "</flight_control></fdm_config>")
     cfg = LateralConfig(bank_gain_per_rad=2.0, roll_rate_gain_per_radps=0.5, yaw_rate_gain_per_radps=0.5, source="t")
-    add_lateral_sas(fcs, cfg, "p.toml")
+    add_lateral_sas(root, cfg, "p.toml")
+    fcs = root.find("flight_control")
     assert [i.text for i in fcs.iter("input")] == [AILERON_SUM, "-" + AILERON_SUM, RUDDER_SUM]
     assert [c.tag for c in fcs][:3] == ["property", "property", "channel"]  # the switch, then the SAS first
     assert fcs[2].get("name") == "Lateral SAS (acfc)"
-    no_yaw = ET.fromstring("<flight_control><channel><summer><input>fcs/aileron-cmd-norm</input></summer>"
-                           "</channel></flight_control>")
+    no_yaw = ET.fromstring("<fdm_config><flight_control><channel><summer><input>fcs/aileron-cmd-norm</input>"
+                           "</summer></channel></flight_control></fdm_config>")
     with pytest.raises(PlantConfigError, match=r"p.toml: \[lateral\]: .* reads JSBSim's pilot command 'fcs/rudder-cmd-norm'"):
         add_lateral_sas(no_yaw, cfg, "p.toml")
+
+
+def test_the_sas_routes_the_commands_a_system_reads_and_runs_before_its_channels():
+    """The J3Cub's roll and yaw channels are in a ``<system>`` (run before ``<flight_control>``,
+    which is empty): the SAS goes first in the system and routes the commands it reads."""
+    root = ET.fromstring("<fdm_config><system name='Controls'><channel name='Roll'><summer>"
+                         "<input>fcs/aileron-cmd-norm</input></summer></channel><channel name='Yaw'><summer>"
+                         "<input>fcs/rudder-cmd-norm</input></summer></channel></system>"
+                         "<flight_control name='FCS'/></fdm_config>")
+    cfg = LateralConfig(bank_gain_per_rad=2.0, roll_rate_gain_per_radps=0.5, yaw_rate_gain_per_radps=0.5, source="t")
+    add_lateral_sas(root, cfg, "p.toml")
+    system = root.find("system")
+    assert [i.text for i in system.iter("input")] == [AILERON_SUM, RUDDER_SUM]
+    assert [c.tag for c in system][:2] == ["property", "channel"] and system[1].get("name") == "Lateral SAS (acfc)"
+    assert len(root.find("flight_control")) == 0
 
 
 LATERAL = '\n[lateral]\nbank_gain_per_rad = 2.0\nroll_rate_gain_per_radps = 0.5\nyaw_rate_gain_per_radps = 0.5\nsource = "test"\n'

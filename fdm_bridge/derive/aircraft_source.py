@@ -25,6 +25,7 @@ from controller.errors import ParameterError
 from fdm_bridge.derive.stock import StockJSBSim, stock_definition, stock_root
 from fdm_bridge.errors import PlantError
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.definition_files import find_file, thruster_file
 from fdm_bridge.plants.plant import TrimInfo
 
 ELEVATOR_HOLD_S = 1.5  # long enough for a 60 deg/s actuator to cross the whole travel
@@ -59,19 +60,13 @@ def _short(path: Path) -> str:
 
 
 def _engine_files(definition: Path) -> tuple[Path, Path]:
-    """``(engine, propeller)`` files of the first engine: ``Engines/`` beside the definition
-    first (this project's layout), then the jsbsim package's ``engine/``."""
+    """``(engine, propeller)`` files of the first engine: the aircraft's own ``Engines/`` first
+    (this project's layout, and the stock J3Cub's), then the jsbsim package's ``engine/``."""
     engine = ET.parse(definition).getroot().find("propulsion/engine")
-    if engine is None or engine.find("thruster") is None:
-        raise PlantError(f"{definition}: no propulsion/engine/thruster element")
-
-    def find(stem: str) -> Path:
-        for folder in (definition.parent / "Engines", stock_root() / "engine"):
-            if (folder / f"{stem}.xml").is_file():
-                return folder / f"{stem}.xml"
-        raise PlantError(f"{definition}: engine file {stem}.xml not found")
-
-    return find(engine.get("file")), find(engine.find("thruster").get("file"))
+    if engine is None or not engine.get("file"):
+        raise PlantError(f"{definition}: no propulsion/engine element")
+    return (find_file(definition, engine.get("file"), "engine", stock_root() / "engine"),
+            thruster_file(definition, stock_root() / "engine"))
 
 
 def _adapted(name: str) -> tuple[Path, str] | None:

@@ -26,6 +26,7 @@ import jsbsim
 
 from fdm_bridge.errors import AircraftNotFoundError, PlantError, PlantTrimError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.definition_files import thruster_file
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, TERRAIN_FT, quiet_stdout
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
 
@@ -35,17 +36,9 @@ RPM_TOLERANCE = 0.5  # rpm, as fdm_bridge.plants.jsbsim_trim
 _MAX_PITCH_ITERATIONS = 10
 
 
-def thruster_file(definition: Path) -> Path:
-    """The propeller file of the aircraft's (first) engine, in the jsbsim package's ``engine/``."""
-    thruster = ET.parse(definition).getroot().find("propulsion/engine/thruster")
-    if thruster is None:
-        raise PlantError(f"{definition}: no propulsion/engine/thruster element")
-    return stock_root() / "engine" / f"{thruster.get('file')}.xml"
-
-
 def governor_range(definition: Path) -> tuple[float, float, float] | None:
     """``(minpitch, maxpitch, maxrpm)`` of a variable-pitch propeller, ``None`` for a fixed one."""
-    prop = ET.parse(thruster_file(definition)).getroot()
+    prop = ET.parse(thruster_file(definition, stock_root() / "engine")).getroot()
     if prop.findtext("maxpitch") is None or prop.findtext("maxrpm") is None:
         return None
     return float(prop.findtext("minpitch")), float(prop.findtext("maxpitch")), float(prop.findtext("maxrpm"))

@@ -26,10 +26,10 @@ from fdm_bridge.errors import (
     AircraftDefinitionError,
     AircraftNotFoundError,
     PlantConfigError,
-    PlantError,
     UnknownPropertyError,
 )
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.definition_files import thruster_file
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import DefinitionPaths, wrapped_definition
 
@@ -66,11 +66,7 @@ class PropellerLimits:
 
 def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
     """The first engine's propeller limits, read from the aircraft's JSBSim files."""
-    aircraft = ET.parse(paths.xml).getroot()
-    thruster = aircraft.find("propulsion/engine/thruster")
-    if thruster is None:
-        raise PlantError(f"{paths.xml}: no propulsion/engine/thruster element")
-    prop = ET.parse(paths.engine_dir / f"{thruster.get('file')}.xml").getroot()
+    prop = ET.parse(thruster_file(paths.xml, paths.engine_dir)).getroot()
     values = [float(prop.findtext(k)) if prop.find(k) is not None else float("nan")
               for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")]
     return PropellerLimits(*values)

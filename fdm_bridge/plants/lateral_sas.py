@@ -13,7 +13,8 @@ wings leveller and a yaw damper, as stick and pedal inputs::
     aileron = aileron_cmd - (K_phi phi + K_p p)        rudder = rudder_cmd + K_r r
 
 (commands normalised, ``phi`` in rad, ``p`` and ``r`` in rad/s, each clipped to +-1): a channel
-inserted before the stock ones computes both sums, and every stock component that read JSBSim's
+inserted before the stock ones (those of a ``<system>`` too: the J3Cub's roll and yaw channels
+are in its ``Systems/Conventional Controls.xml``) computes both sums, and every stock component that read JSBSim's
 pilot command (``fcs/aileron-cmd-norm``, ``fcs/rudder-cmd-norm``) reads the sum instead. The
 pilot's commands stay the trim's controls (JSBSim's full trim moves them), so the aircraft
 trims as before; at the trim ``p = r = 0`` and the leveller's share is the trim bank's, which
@@ -94,10 +95,16 @@ def sas_channel(cfg: LateralConfig) -> ET.Element:
     return _el("channel", name="Lateral SAS (acfc)", children=[aileron, rudder])
 
 
-def add_lateral_sas(fcs: ET.Element, cfg: LateralConfig, where: str) -> None:
-    """Insert the SAS channel before the stock channels of ``fcs`` (a ``<flight_control>``),
-    its switch property first, and route every stock input of the pilot's commands (also a
-    negated one, ``-fcs/aileron-cmd-norm``) through it.
+#: The elements holding channels, in the order JSBSim runs them (``FGFDMExec::LoadModel`` loads
+#: every ``<system>``, then ``<autopilot>``, then ``<flight_control>``).
+FCS_ELEMENTS = ("system", "autopilot", "flight_control")
+
+
+def add_lateral_sas(root: ET.Element, cfg: LateralConfig, where: str) -> None:
+    """Insert the SAS channel before the first stock channel JSBSim runs (in ``root``'s first
+    of :data:`FCS_ELEMENTS`, systems written inline), its switch property first, and route
+    every stock input of the pilot's commands (also a negated one, ``-fcs/aileron-cmd-norm``)
+    through it.
 
     Raises
     ------
@@ -105,14 +112,17 @@ def add_lateral_sas(fcs: ET.Element, cfg: LateralConfig, where: str) -> None:
         When no stock component reads one of the pilot's commands (``where``: the
         ``plant.toml`` path, for the message).
     """
+    holders = [el for tag in FCS_ELEMENTS for el in root.findall(tag)]
     for command, routed in ((AILERON_CMD, AILERON_SUM), (RUDDER_CMD, RUDDER_SUM)):
-        inputs = [i for i in fcs.iter("input") if (i.text or "").strip().lstrip("-") == command]
+        inputs = [i for h in holders for i in h.iter("input") if (i.text or "").strip().lstrip("-") == command]
         if not inputs:
-            raise PlantConfigError(f"{where}: [lateral]: no component of the stock <flight_control> reads JSBSim's "
-                                   f"pilot command '{command}', so the SAS has nothing to add to; allowed: an "
-                                   f"aircraft whose roll and yaw channels take the pilot's commands, or no [lateral]")
+            raise PlantConfigError(f"{where}: [lateral]: no component of the stock flight controls (<system>, "
+                                   f"<autopilot>, <flight_control>) reads JSBSim's pilot command '{command}', so "
+                                   f"the SAS has nothing to add to; allowed: an aircraft whose roll and yaw "
+                                   f"channels take the pilot's commands, or no [lateral]")
         for element in inputs:
             element.text = ("-" if element.text.strip().startswith("-") else "") + routed
-    channels = next((i for i, c in enumerate(fcs) if c.tag == "channel"), len(fcs))
-    fcs.insert(channels, _el("property", SAS_ON, value=1.0))
-    fcs.insert(channels + 1, sas_channel(cfg))
+    first = next(h for h in holders if h.find("channel") is not None)
+    channels = next(i for i, c in enumerate(first) if c.tag == "channel")
+    first.insert(channels, _el("property", SAS_ON, value=1.0))
+    first.insert(channels + 1, sas_channel(cfg))

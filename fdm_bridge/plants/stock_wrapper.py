@@ -9,7 +9,12 @@ aircraft, its engines and thrusters), the aircraft's ``plant.toml``, the generat
 the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. The
 folder is written in a temporary sibling and renamed into place, so concurrent flights never
 see half a wrapper. JSBSim loads the wrapper with the stock
-``engine/`` and ``systems/`` folders as its engine and systems paths.
+``engine/`` and ``systems/`` folders as its engine and systems paths; an aircraft shipping its
+own engines (``aircraft/NAME/Engines/``, the J3Cub) has that folder copied beside the wrapper,
+where JSBSim looks first, and every ``<system file=...>`` is written into the wrapper inline
+(the file's ``<system>`` element in the reference's place: the same channels in the same order,
+and the lateral SAS can route the pilot's commands of a system's channels, which the J3Cub's
+``Systems/Conventional Controls.xml`` holds, its ``<flight_control>`` being empty).
 """
 
 from __future__ import annotations
@@ -26,10 +31,12 @@ import jsbsim
 
 from controller.design.design_cache import cache_dir
 from fdm_bridge.errors import UnknownAircraftError
-from fdm_bridge.plants import fault_system, lateral_sas, xml_elements
+from fdm_bridge.plants import definition_files, fault_system, lateral_sas, xml_elements
 from fdm_bridge.plants.plant_config import PlantConfig
 
-_GENERATOR = tuple(Path(m.__file__) for m in (fault_system, lateral_sas, xml_elements)) + (Path(__file__),)
+_GENERATOR = tuple(Path(m.__file__) for m in (definition_files, fault_system, lateral_sas, xml_elements)) + (Path(__file__),)
+#: The stock aircraft's own engine folder (JSBSim searches it before the engine path).
+OWN_ENGINES = definition_files.OWN_FOLDERS["engine"]
 
 
 @dataclass(frozen=True)
@@ -70,16 +77,39 @@ def stock_definition(cfg: PlantConfig) -> Path:
     return xml
 
 
-def _engine_files(root: ET.Element) -> list[Path]:
-    names = [e.get("file") for e in root.findall("propulsion/engine")]
-    names += [t.get("file") for t in root.findall("propulsion/engine/thruster")]
-    return [stock_root() / "engine" / f"{n}.xml" for n in names if n]
+def system_files(root: ET.Element, stock_xml: Path) -> list[tuple[ET.Element, Path]]:
+    """Each ``<system file=...>`` reference of ``root`` (the parsed ``stock_xml``) and the file
+    it names (its own ``Systems/`` first, then the jsbsim package's ``systems/``)."""
+    return [(el, definition_files.find_file(stock_xml, el.get("file"), "system", stock_root() / "systems"))
+            for el in root.findall("system") if el.get("file")]
+
+
+def inline_systems(root: ET.Element, stock_xml: Path) -> None:
+    """Replace each ``<system file=...>`` of ``root`` (the parsed ``stock_xml``) by the
+    ``<system>`` element of its file, in place (module docstring)."""
+    for ref, path in system_files(root, stock_xml):
+        index = list(root).index(ref)
+        root.remove(ref)
+        root.insert(index, ET.parse(path).getroot())
+
+
+def _own_engine_files(stock_xml: Path) -> list[Path]:
+    folder = stock_xml.parent / OWN_ENGINES
+    return sorted(folder.glob("*.xml")) if folder.is_dir() else []
 
 
 def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
-    """SHA-256 of everything the wrapper is made of (module docstring)."""
+    """SHA-256 of everything the wrapper is made of (module docstring).
+
+    Raises
+    ------
+    PlantError
+        When an engine, thruster or system file the stock definition names is not found.
+    """
     digest = hashlib.sha256(f"jsbsim {jsbsim.__version__}".encode())
-    files = [stock_xml, *_engine_files(ET.parse(stock_xml).getroot()), cfg.path, *_GENERATOR]
+    systems = [path for _, path in system_files(ET.parse(stock_xml).getroot(), stock_xml)]
+    files = [stock_xml, *definition_files.engine_files(stock_xml, stock_root() / "engine"),
+             *_own_engine_files(stock_xml), *systems, cfg.path, *_GENERATOR]
     for path in files:
         digest.update(path.name.encode())
         digest.update(path.read_bytes() if path.is_file() else b"(missing)")
@@ -93,20 +123,25 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     ------
     PlantConfigError
         When the stock aircraft does not exist, or ``plant.toml`` names a term it lacks.
+    PlantError
+        When an engine, thruster or system file the stock definition names is not found.
     """
     stock_xml = stock_definition(cfg)
     folder = cache_dir() / "jsbsim-wrappers" / f"{cfg.model}-{wrapper_key(cfg, stock_xml)[:24]}"
     paths = DefinitionPaths(folder, stock_root() / "engine", stock_root() / "systems", cfg.model)
     if not paths.xml.is_file():
         tree = ET.parse(stock_xml)
+        inline_systems(tree.getroot(), stock_xml)
         fault_system.add_failure_system(tree.getroot(), cfg)
         if cfg.lateral is not None:
-            lateral_sas.add_lateral_sas(tree.getroot().find("flight_control"), cfg.lateral, str(cfg.path))
+            lateral_sas.add_lateral_sas(tree.getroot(), cfg.lateral, str(cfg.path))
         ET.indent(tree, space="  ")  # readable (whitespace between elements only)
         folder.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
         try:
             (tmp / cfg.model).mkdir()
+            if _own_engine_files(stock_xml):
+                shutil.copytree(stock_xml.parent / OWN_ENGINES, tmp / cfg.model / OWN_ENGINES)
             tree.write(tmp / cfg.model / f"{cfg.model}.xml", encoding="utf-8", xml_declaration=True)
             os.replace(tmp, folder)
         except OSError:

@@ -1,0 +1,64 @@
+"""The files a JSBSim aircraft definition names, found where JSBSim finds them.
+
+An ``<engine file=...>``, ``<thruster file=...>`` or ``<system file=...>`` names a file by its
+stem or by its name (``"Continental A-65-8"``, ``"Conventional Controls.xml"``: JSBSim adds
+``.xml`` when the name has no such extension, and a name may hold spaces), searched first in
+the aircraft's own folder (``Engines/``, ``Systems/`` beside ``NAME.xml``, as the stock J3Cub
+ships its engine, propeller and flight controls) and then in the engine or systems folder
+JSBSim is given (the jsbsim package's ``engine/``, ``systems/``), as JSBSim's
+``FGPropulsion::FindFullPathName`` and ``FGFCS::FindFullPathName`` do.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from fdm_bridge.errors import PlantError
+
+#: The aircraft's own folders JSBSim searches first, by the kind of file.
+OWN_FOLDERS = {"engine": "Engines", "system": "Systems"}
+
+
+def file_name(name: str) -> str:
+    """``name`` as JSBSim opens it: ``.xml`` appended unless it already ends so."""
+    name = name.strip()
+    return name if name.endswith(".xml") else f"{name}.xml"
+
+
+def find_file(definition: Path, name: str, kind: str, fallback: Path) -> Path:
+    """The file ``name`` of ``kind`` (``"engine"``: engines and thrusters; ``"system"``) that
+    ``definition`` refers to: in its own folder first, then in ``fallback``.
+
+    Raises
+    ------
+    PlantError
+        When neither folder holds it (naming both).
+    """
+    folders = (definition.parent / OWN_FOLDERS[kind], fallback)
+    for folder in folders:
+        if (folder / file_name(name)).is_file():
+            return folder / file_name(name)
+    raise PlantError(f"{definition}: {kind} file '{file_name(name)}' found neither in {folders[0]} nor in {folders[1]}")
+
+
+def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
+    """Every engine and thruster file of ``definition`` (engines first, in their order)."""
+    root = ET.parse(definition).getroot()
+    names = [e.get("file") for e in root.findall("propulsion/engine")]
+    names += [t.get("file") for t in root.findall("propulsion/engine/thruster")]
+    return [find_file(definition, n, "engine", engine_dir) for n in names if n]
+
+
+def thruster_file(definition: Path, engine_dir: Path) -> Path:
+    """The propeller file of the first engine of ``definition``.
+
+    Raises
+    ------
+    PlantError
+        When it has no ``propulsion/engine/thruster`` element, or the file is not found.
+    """
+    thruster = ET.parse(definition).getroot().find("propulsion/engine/thruster")
+    if thruster is None or not thruster.get("file"):
+        raise PlantError(f"{definition}: no propulsion/engine/thruster element")
+    return find_file(definition, thruster.get("file"), "engine", engine_dir)
