@@ -24,7 +24,8 @@ rpm, and so the full-throttle power, follows the airspeed): the spread at other 
 printed.
 
 Run ``python tools/stock_throttle_table.py c182`` (about 20 s) and paste the output into
-``aircraft/c182/plant.toml``.
+``aircraft/c182/plant.toml``; for another aircraft give its reference speed, inside its envelope
+(``--V-fps``: its cruise).
 """
 
 from __future__ import annotations
@@ -40,7 +41,8 @@ from fdm_bridge.plants.plant_config import load_plant_config
 from fdm_bridge.plants.stock_wrapper import stock_root
 
 ALTITUDES_FT = (0.0, 3000.0, 6000.0, 9000.0, 12000.0, 15000.0)
-#: Reference speed of each aircraft's map (ft/s): its cruise, the tests' trim condition.
+#: Reference speed of the shipped aircraft's maps (ft/s): its cruise, the tests' trim condition
+#: (any other aircraft: ``--V-fps``).
 SPEED_FPS = {"c182": 180.0, "c172p": 170.0, "pa28": 180.0}
 CHECK_OFFSETS_FPS = (-30.0, 30.0)
 HIGH_COMMAND = 0.35
@@ -51,6 +53,7 @@ SETTLE_S = 3.0
 
 def shaft_power_hp(cfg, V_fps: float, h_ft: float) -> np.ndarray:
     """Steady shaft power (hp) at each lever of ``LEVERS`` at (V, h), held in a head wind."""
+    jsbsim.FGJSBBase().debug_lvl = 0  # JSBSim's global level: no startup banner in the printed table
     fdm = jsbsim.FGFDMExec(str(stock_root()))
     fdm.set_debug_level(0)
     fdm.load_model(cfg.model)
@@ -93,9 +96,15 @@ def lever_for_fraction(power_hp: np.ndarray) -> np.ndarray:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("aircraft", choices=sorted(SPEED_FPS))
-    name = parser.parse_args().aircraft
-    cfg, V = load_plant_config(name), SPEED_FPS[name]
+    parser.add_argument("aircraft")
+    parser.add_argument("--V-fps", type=float, help="reference speed, ft/s (default: the shipped map's)")
+    args = parser.parse_args()
+    name, V = args.aircraft, args.V_fps if args.V_fps is not None else SPEED_FPS.get(args.aircraft)
+    if V is None:
+        parser.error(f"aircraft '{name}': give its reference speed (--V-fps, ft/s: its cruise); defaults exist "
+                     f"for {', '.join(sorted(SPEED_FPS))}")
+    cfg = load_plant_config(name)
+    print(f"# tools/stock_throttle_table.py {name} --V-fps {V:g} (jsbsim {jsbsim.__version__})")
     columns = []
     print(f"# {'h_ft':>6} {'P_full_hp':>10}  max |fraction(V +- 30 ft/s) - command|: all commands, >= {HIGH_COMMAND}")
     for h in ALTITUDES_FT:
