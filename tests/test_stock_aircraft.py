@@ -78,7 +78,7 @@ def _static(plant, alpha_deg, prop):
 
 # --- the adapters ----------------------------------------------------------------------------
 def test_every_shipped_plant_toml_validates_and_stock_ones_name_shipped_jsbsim_aircraft():
-    for name in ("bonanza", *STOCK):
+    for name in ("bonanza", *STOCK, "j3cub"):
         cfg = load_plant_config(name)
         assert cfg.alpha.min_deg < 0 < cfg.alpha.stall_deg <= cfg.alpha.max_deg
         if cfg.jsbsim.source == "jsbsim":
@@ -187,11 +187,12 @@ def test_elevator_normalised_by_each_sides_own_limit():
 
 
 @jsb
-@each_stock
+@pytest.mark.parametrize("aircraft", [*sorted(STOCK), "j3cub"])
 def test_wrapper_at_clean_values_flies_bit_identically_to_the_stock_aircraft(aircraft):
     """The failure system is inert at its clean values and the lateral SAS switched off: the
     stock aircraft, given each frame the lever and mixture the wrapper's engine channel
-    computed, flies the same numbers."""
+    computed, flies the same numbers (the J3Cub too: its own Engines/ copied beside the
+    wrapper, its Systems/ flight controls written inline, the SAS routed through them)."""
     import jsbsim
 
     wrapper = JSBSimAircraft(aircraft)
@@ -199,7 +200,7 @@ def test_wrapper_at_clean_values_flies_bit_identically_to_the_stock_aircraft(air
     wrapper.fdm[SAS_ON] = 0.0
     stock = jsbsim.FGFDMExec(str(stock_root()))
     stock.set_debug_level(0)
-    stock.load_model(load_plant_config(aircraft).model)  # the JSBSim name (a folder name may differ)
+    stock.load_model(load_plant_config(aircraft).model)  # the JSBSim name (J3Cub for the folder j3cub)
     for fdm in (wrapper.fdm, stock):
         fdm["ic/terrain-elevation-ft"], fdm["ic/h-sl-ft"], fdm["ic/vt-fps"] = TERRAIN_FT, 5000.0, 170.0
         fdm.run_ic()
