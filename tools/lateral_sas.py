@@ -3,7 +3,8 @@
     python tools/lateral_sas.py NAME [--V-fps V] [--h-ft H]
 
 The roll and yaw derivatives of ``aircraft/NAME`` are measured at a cruise trim (default: the
-first of its ``design.toml`` ``extra_points``) by ``fdm_bridge.derive.lateral``. The gains follow from
+first of its ``design.toml`` ``extra_points``; with both options no ``design.toml`` is read, so a
+new aircraft's gains can be derived before its design) by ``fdm_bridge.derive.lateral``. The gains follow from
 ``fdm_bridge.plants.lateral_sas.bank_gains`` and ``yaw_damper_gain`` (the Bonanza's bank-loop
 poles and share of yaw damping) and are printed as the ``[lateral]`` section, with its source.
 
@@ -30,7 +31,8 @@ def main() -> None:
     parser.add_argument("--V-fps", type=float)
     parser.add_argument("--h-ft", type=float)
     args = parser.parse_args()
-    extra = load_design_config(aircraft=args.name).grid.extra_points
+    if args.V_fps is None or args.h_ft is None:  # the design.toml is needed only for the default
+        extra = load_design_config(aircraft=args.name).grid.extra_points
     V_fps = args.V_fps if args.V_fps is not None else extra[0][0]
     h_ft = args.h_ft if args.h_ft is not None else extra[0][1]
     d = roll_yaw_derivatives(args.name, V_fps, h_ft)

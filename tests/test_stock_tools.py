@@ -1,0 +1,37 @@
+"""The tools that onboard a new stock aircraft (``tools/stock_throttle_table.py``,
+``tools/lateral_sas.py``) take any aircraft folder, not only the shipped three."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from controller.assumed.params import aircraft_dir
+
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
+
+
+def _tool(name, *args, env=None):
+    return subprocess.run([sys.executable, str(TOOLS / name), *args], capture_output=True, text=True, env=env)
+
+
+def test_the_throttle_tool_asks_a_new_aircraft_for_its_reference_speed():
+    done = _tool("stock_throttle_table.py", "j3cub")
+    assert done.returncode == 2
+    assert "aircraft 'j3cub': give its reference speed (--V-fps" in done.stderr.splitlines()[-1]
+
+
+@pytest.mark.jsbsim
+def test_the_sas_tool_needs_no_design_toml_when_told_the_condition(tmp_path):
+    folder = tmp_path / "cub"
+    folder.mkdir()
+    shutil.copy(aircraft_dir("j3cub") / "plant.toml", folder)
+    env = {**os.environ, "ACFC_AIRCRAFT_PATH": str(tmp_path)}
+    done = _tool("lateral_sas.py", "cub", "--V-fps", "115", "--h-ft", "3000", env=env)
+    assert done.returncode == 0, done.stderr
+    assert "[lateral]" in done.stdout and "bank_gain_per_rad = " in done.stdout
