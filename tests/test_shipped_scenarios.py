@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from controller.design.aircraft import aircraft_design
 from controller.laws.registry import LAW_NAMES
 from fdm_bridge.flight.commands import SHAPES
 from fdm_bridge.flight.loop import run_scenario
@@ -70,8 +71,12 @@ def test_the_representative_set_covers_every_shape_and_failure_kind():
     assert set(MAY_STALL) <= {s.name for s in chosen}
 
 
-def _fly_and_check(path, law, plant, design):
+def _fly_and_check(path, law, plant):
+    """Fly a shipped scenario as ``acfc run`` does: the laws of its own design aircraft's design
+    (a stock aircraft's scenario with the Bonanza's design would take the Bonanza's model as
+    the plant aircraft's: ``fdm_bridge.flight.setup.plant_model``)."""
     scenario = load_scenario(path)
+    design = aircraft_design(scenario.design_aircraft)
     with np.errstate(all="raise"):
         flight = run_scenario(scenario, law, plant, design)
     summary = summarize(flight, scenario.reference(), scenario.name, law, plant)
@@ -89,11 +94,11 @@ def _fly_and_check(path, law, plant, design):
 @pytest.mark.parametrize("plant", PLANTS)
 @pytest.mark.parametrize("law", LAW_NAMES)
 @pytest.mark.parametrize("path", REPRESENTATIVE, ids=[_key(p) for p in REPRESENTATIVE])
-def test_a_representative_scenario_flies_with_every_law(design, path, law, plant):
-    _fly_and_check(path, law, plant, design)
+def test_a_representative_scenario_flies_with_every_law(path, law, plant):
+    _fly_and_check(path, law, plant)
 
 
 @pytest.mark.parametrize("plant", PLANTS)
 @pytest.mark.parametrize(("path", "law"), ONE_LAW, ids=[f"{_key(p)}-{law}" for p, law in ONE_LAW])
-def test_every_other_shipped_scenario_flies(design, path, law, plant):
-    _fly_and_check(path, law, plant, design)
+def test_every_other_shipped_scenario_flies(path, law, plant):
+    _fly_and_check(path, law, plant)
