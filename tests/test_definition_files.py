@@ -8,9 +8,14 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from fdm_bridge.errors import PlantError
+from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import stock_wrapper
-from fdm_bridge.plants.definition_files import engine_files, file_name, find_file, thruster_file
+from fdm_bridge.plants.definition_files import (
+    engine_files,
+    file_name,
+    find_file,
+    thruster_file,
+)
 from fdm_bridge.plants.plant_config import load_plant_config
 
 AIRCRAFT = """<fdm_config name="Cub"><propulsion><engine file="Continental A-65-8">
@@ -52,7 +57,7 @@ def test_the_aircrafts_own_folders_come_first(definition, tmp_path):
 def test_the_package_folder_is_the_fallback_and_a_missing_file_names_both(definition, tmp_path):
     (definition.parent / "Engines" / "CM7445 MCCauley.xml").unlink()
     assert thruster_file(definition, tmp_path / "engine") == tmp_path / "engine" / "CM7445 MCCauley.xml"
-    with pytest.raises(PlantError, match=r"engine file 'Nope.xml' found neither in .*Cub/Engines nor in .*engine"):
+    with pytest.raises(PlantConfigError, match=r"engine file .Nope.xml. found neither in .*Cub/Engines nor in .*engine"):  # exit 2
         find_file(definition, "Nope", "engine", tmp_path / "engine")
 
 

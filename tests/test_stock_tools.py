@@ -17,7 +17,7 @@ TOOLS = Path(__file__).resolve().parents[1] / "tools"
 
 
 def _tool(name, *args, env=None):
-    return subprocess.run([sys.executable, str(TOOLS / name), *args], capture_output=True, text=True, env=env)
+    return subprocess.run([sys.executable, str(TOOLS / name), *args], capture_output=True, text=True, env=env, check=False)
 
 
 def test_the_throttle_tool_asks_a_new_aircraft_for_its_reference_speed():

@@ -14,7 +14,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from fdm_bridge.errors import PlantError
+from fdm_bridge.errors import AircraftDefinitionError
 
 #: The aircraft's own folders JSBSim searches first, by the kind of file.
 OWN_FOLDERS = {"engine": "Engines", "system": "Systems"}
@@ -32,14 +32,15 @@ def find_file(definition: Path, name: str, kind: str, fallback: Path) -> Path:
 
     Raises
     ------
-    PlantError
-        When neither folder holds it (naming both).
+    AircraftDefinitionError
+        When neither folder holds it (naming both; a bad definition: exit 2).
     """
     folders = (definition.parent / OWN_FOLDERS[kind], fallback)
     for folder in folders:
         if (folder / file_name(name)).is_file():
             return folder / file_name(name)
-    raise PlantError(f"{definition}: {kind} file '{file_name(name)}' found neither in {folders[0]} nor in {folders[1]}")
+    raise AircraftDefinitionError(f"{definition}: {kind} file '{file_name(name)}' found neither in {folders[0]} "
+                                  f"nor in {folders[1]}")
 
 
 def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
@@ -55,10 +56,10 @@ def thruster_file(definition: Path, engine_dir: Path) -> Path:
 
     Raises
     ------
-    PlantError
+    AircraftDefinitionError
         When it has no ``propulsion/engine/thruster`` element, or the file is not found.
     """
     thruster = ET.parse(definition).getroot().find("propulsion/engine/thruster")
     if thruster is None or not thruster.get("file"):
-        raise PlantError(f"{definition}: no propulsion/engine/thruster element")
+        raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element")
     return find_file(definition, thruster.get("file"), "engine", engine_dir)

@@ -103,7 +103,7 @@ def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
 
     Raises
     ------
-    PlantError
+    AircraftDefinitionError
         When an engine, thruster or system file the stock definition names is not found.
     """
     digest = hashlib.sha256(f"jsbsim {jsbsim.__version__}".encode())
@@ -123,7 +123,7 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     ------
     PlantConfigError
         When the stock aircraft does not exist, or ``plant.toml`` names a term it lacks.
-    PlantError
+    AircraftDefinitionError
         When an engine, thruster or system file the stock definition names is not found.
     """
     stock_xml = stock_definition(cfg)
