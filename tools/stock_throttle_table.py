@@ -15,7 +15,8 @@ airspeed and lever give), started, held in place (``forces/hold-down``) in a hea
 to the reference speed, so that the engine and propeller see the flight condition, and the
 lever is swept from 1 down to 0 (the engine first cranked by its starter for 3 s: a slow
 head wind does not windmill a stopped engine up); after 3 s at each setting the shaft power
-``propulsion/engine/power-hp`` is read. Command ``c`` maps to the lever of ``c`` x the
+``propulsion/engine/power-hp`` is read (summed over the engines of a multi-engine aircraft, every
+engine's lever, mixture and advance lever set alike: ``fdm_bridge.plants.engines``). Command ``c`` maps to the lever of ``c`` x the
 full-throttle power; command 0 to the lever of zero shaft power, or (where the power stays
 above zero) the lowest lever above which the power grows with the lever: below it the
 windmilling propeller and the idle mixture make it flat or non-monotone (the fixed-pitch
@@ -30,6 +31,7 @@ Run ``python tools/stock_throttle_table.py c182`` (about 20 s) and paste the out
 from __future__ import annotations
 
 import argparse
+import xml.etree.ElementTree as ET
 
 import jsbsim
 import numpy as np
@@ -37,11 +39,12 @@ import numpy as np
 from fdm_bridge.plants.fault_system import P0_PSF
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
 from fdm_bridge.plants.plant_config import load_plant_config
-from fdm_bridge.plants.stock_wrapper import stock_root
+from fdm_bridge.plants.engines import each_engine, engine_count
+from fdm_bridge.plants.stock_wrapper import stock_definition, stock_root
 
 ALTITUDES_FT = (0.0, 3000.0, 6000.0, 9000.0, 12000.0, 15000.0)
 #: Reference speed of each aircraft's map (ft/s): its cruise, the tests' trim condition.
-SPEED_FPS = {"c182": 180.0, "c172p": 170.0, "pa28": 180.0}
+SPEED_FPS = {"c182": 180.0, "c172p": 170.0, "pa28": 180.0, "c310": 250.0}
 CHECK_OFFSETS_FPS = (-30.0, 30.0)
 HIGH_COMMAND = 0.35
 LEVERS = np.round(np.linspace(0.0, 1.0, 51), 4)
@@ -51,6 +54,12 @@ SETTLE_S = 3.0
 
 def shaft_power_hp(cfg, V_fps: float, h_ft: float) -> np.ndarray:
     """Steady shaft power (hp) at each lever of ``LEVERS`` at (V, h), held in a head wind."""
+    engines = engine_count(ET.parse(stock_definition(cfg)).getroot())
+
+    def set_each(name: str, value: float) -> None:
+        for prop in each_engine(name, engines):
+            fdm[prop] = value
+
     fdm = jsbsim.FGFDMExec(str(stock_root()))
     fdm.set_debug_level(0)
     fdm.load_model(cfg.model)
@@ -59,17 +68,17 @@ def shaft_power_hp(cfg, V_fps: float, h_ft: float) -> np.ndarray:
     fdm["propulsion/fuel_freeze"] = 1.0
     fdm["propulsion/set-running"] = -1.0
     if cfg.mixture.mode == "auto":  # the wrapper's schedule, at this (held) altitude's pressure
-        fdm["fcs/mixture-cmd-norm"] = min(1.0, fdm["atmosphere/P-psf"] / P0_PSF)
+        set_each("fcs/mixture-cmd-norm", min(1.0, fdm["atmosphere/P-psf"] / P0_PSF))
     elif cfg.mixture.mode == "held":  # after the start, which resets it
-        fdm[cfg.mixture.property] = cfg.mixture.value
+        set_each(cfg.mixture.property, cfg.mixture.value)
     if cfg.propeller.mode == "advance":
-        fdm[cfg.propeller.property] = cfg.propeller.value
+        set_each(cfg.propeller.property, cfg.propeller.value)
     fdm["forces/hold-down"] = 1.0
     fdm["atmosphere/wind-north-fps"] = -V_fps  # heading north: a head wind of V
     frames = int(round(SETTLE_S / fdm.get_delta_t()))
     power = []
     for lever in LEVERS[::-1]:
-        fdm["fcs/throttle-cmd-norm"] = float(lever)
+        set_each("fcs/throttle-cmd-norm", float(lever))
         if lever == 1.0:  # crank: a slow head wind does not windmill the stopped engine up to speed
             fdm["propulsion/starter_cmd"] = 1.0
             for _ in range(frames):
@@ -77,7 +86,7 @@ def shaft_power_hp(cfg, V_fps: float, h_ft: float) -> np.ndarray:
             fdm["propulsion/starter_cmd"] = 0.0
         for _ in range(frames):
             fdm.run()
-        power.append(fdm["propulsion/engine/power-hp"])
+        power.append(sum(fdm[p] for p in each_engine("propulsion/engine/power-hp", engines)))
     return np.array(power[::-1])
 
 

@@ -5,7 +5,9 @@ The model: shaft power ``P = throttle P_SL (sigma - c) / (1 - c)`` and thrust
 governed constant-speed propeller). JSBSim's engine and propeller are measured in a wind
 tunnel: the trimmed aircraft is held in place (``forces/hold-down``) in a head wind of the
 airspeed wanted and stepped through the plant's own ``step`` (so the throttle means what the
-plant's throttle means) until the thrust settles. Then:
+plant's throttle means) until the thrust settles; thrust and shaft power are the sums over the
+engines (``fdm_bridge.plants.engines.total``: the model has one power plant), the rpm engine
+0's (every engine is driven alike). Then:
 
 * ``P_SL`` and ``c``: the full-throttle shaft power at each altitude of the grid (at the
   middle wind speed) is linear in the density ratio, ``P = a sigma + b``: ``P_SL = a + b``,
@@ -33,6 +35,7 @@ from scipy.optimize import least_squares
 from controller.assumed.atmosphere import density_ratio
 from fdm_bridge.derive.fitting import Fit, fit_linear
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.engines import total
 
 HP_FTLBFPS = 550.0  # ft lbf/s per mechanical horsepower (definition)
 SETTLE_S, SETTLE_MAX_S, SETTLE_CHECK_S, SETTLED_LBF = 6.0, 30.0, 0.5, 0.05
@@ -88,16 +91,15 @@ def tunnel(plant, V_fps: float, h_ft: float, throttle: float, elevator_rad: floa
             plant.step(throttle, elevator_rad)
 
     run(SETTLE_S)
-    elapsed, last = SETTLE_S, plant.get_property(jp.PROP_THRUST.name)
+    elapsed, last = SETTLE_S, total(plant, jp.PROP_THRUST.name)
     settled = False
     while elapsed < SETTLE_MAX_S and not settled:
         run(SETTLE_CHECK_S)
         elapsed += SETTLE_CHECK_S
-        now = plant.get_property(jp.PROP_THRUST.name)
+        now = total(plant, jp.PROP_THRUST.name)
         settled, last = abs(now - last) <= SETTLED_LBF, now
-    g = plant.get_property
-    return TunnelPoint(V_fps, h_ft, throttle, g(jp.PROP_THRUST.name), g(jp.ENGINE_POWER.name), g(jp.ENGINE_RPM.name),
-                       settled)
+    return TunnelPoint(V_fps, h_ft, throttle, total(plant, jp.PROP_THRUST.name), total(plant, jp.ENGINE_POWER.name),
+                       plant.get_property(jp.ENGINE_RPM.name), settled)
 
 
 def model_thrust_lbf(V_fps, h_ft, eta: float, power_sl_hp: float, lapse_offset: float, static_thrust_lbf: float):

@@ -31,6 +31,7 @@ import xml.etree.ElementTree as ET
 from controller.assumed.failures import FAILURES, MULTIPLIERS
 from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import TERM_MULTIPLIERS, PlantConfig
 from fdm_bridge.plants.xml_elements import element as _el
 
@@ -146,13 +147,17 @@ def thrust_forces(root: ET.Element) -> list[ET.Element]:
     return forces
 
 
-def engine_channel(cfg: PlantConfig) -> ET.Element | None:
+def engine_channel(cfg: PlantConfig, engines: int) -> ET.Element | None:
     """The engine management ``plant.toml`` asks of the wrapper, after the stock channels
-    (JSBSim copies the commands to the positions before any channel runs, so these outputs
-    stand): the throttle map (``[throttle]`` with ``map_*``) and the automatic mixture
-    (``[mixture] mode = "auto"``, the Bonanza's: ``min(1, p / p0)``). None when neither."""
+    (JSBSim copies each engine's command to its position before any channel runs, so these
+    outputs stand), each written to every one of the ``engines`` (``fdm_bridge.plants.engines``):
+    the throttle map (``[throttle]`` with ``map_*``) from the one commanded throttle, or with
+    several engines and no map that throttle passed to every lever (the controller writes
+    engine 0's command only); and the automatic mixture (``[mixture] mode = "auto"``, the
+    Bonanza's: ``min(1, p / p0)``). None when none of them."""
     components = []
     thr = cfg.throttle
+    levers = [_el("output", p) for p in each_engine(jp.THROTTLE_LEVER.name, engines)]
     if thr.has_map():
         header = "".join(f" {h:g}" for h in thr.map_altitudes_ft)
         rows = "".join(f"\n {c:g} " + " ".join(f"{v:.6g}" for v in row) for c, row in zip(thr.map_commands, thr.map_levers))
@@ -161,13 +166,16 @@ def engine_channel(cfg: PlantConfig) -> ET.Element | None:
                                        _el("tableData", f"\n{header}{rows}\n")])
         components.append(_el("fcs_function", name="fcs/throttle-map-norm", children=[
             _el("function", children=[table]),
-            _el("clipto", children=[_el("min", "0.0"), _el("max", "1.0")]),
-            _el("output", jp.THROTTLE_LEVER.name)]))
+            _el("clipto", children=[_el("min", "0.0"), _el("max", "1.0")]), *levers]))
+    elif engines > 1:
+        components.append(_el("fcs_function", name="fcs/throttle-all-norm", children=[
+            _el("function", children=[_prop(thr.property)]),
+            _el("clipto", children=[_el("min", "0.0"), _el("max", "1.0")]), *levers]))
     if cfg.mixture.mode == "auto":
         ratio = _el("quotient", children=[_prop("atmosphere/P-psf"), _value(P0_PSF)])
         components.append(_el("fcs_function", name="fcs/auto-mixture-norm", children=[
             _el("function", children=[_el("min", children=[_value(1.0), ratio])]),
-            _el("output", jp.MIXTURE_POS.name)]))
+            *(_el("output", p) for p in each_engine(jp.MIXTURE_POS.name, engines))]))
     return _el("channel", name="Engine (acfc)", children=components) if components else None
 
 
@@ -177,10 +185,15 @@ def add_failure_system(root: ET.Element, cfg: PlantConfig) -> None:
     fcs = root.find("flight_control")
     if fcs is None:
         raise PlantConfigError(f"{cfg.path}: the stock '{cfg.model}' has no <flight_control> for the elevator fault")
+    scheduled = [o.text.strip() for o in fcs.iter("output") if (o.text or "").strip().startswith(jp.MIXTURE_POS.name)]
+    if cfg.mixture.mode == "auto" and scheduled:
+        raise PlantConfigError(f"{cfg.path}: [mixture] mode 'auto': the stock '{cfg.model}' schedules the mixture in "
+                               f"its own <flight_control> (output {scheduled[0]}), which the wrapper's would override; "
+                               f"allowed: 'fcs' (its own schedule) or 'held'")
     for i, prop in enumerate(fault_properties(cfg)):
         fcs.insert(i, prop)
     fcs.append(stuck_elevator_channel())
-    engine = engine_channel(cfg)
+    engine = engine_channel(cfg, engine_count(root))
     if engine is not None:
         fcs.append(engine)
     add_term_faults(root, cfg)

@@ -8,7 +8,10 @@ trim leaves the old one unusable) and reads and writes its properties, refusing 
 aircraft does not define (JSBSim would silently create them) and those the bridge's catalogue
 marks read-only. Beside it, the aircraft's propeller file (:func:`propeller_limits`: blade-angle
 and governed-rpm range), :func:`quiet_stdout` for JSBSim's C++ output, JSBSim's frame step and
-the terrain elevation the plant flies over.
+the terrain elevation the plant flies over. An aircraft of several engines has every engine
+driven alike (``fdm_bridge.plants.engines``: ``engines`` counts them); one with retractable
+gear (a ``<contact>`` with ``<retractable>`` 1) flies with it up (``retractable_gear``: the
+trim retracts it, as for the cruise and climb every scenario flies).
 """
 
 from __future__ import annotations
@@ -30,6 +33,7 @@ from fdm_bridge.errors import (
     UnknownPropertyError,
 )
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import DefinitionPaths, wrapped_definition
 
@@ -76,6 +80,12 @@ def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
     return PropellerLimits(*values)
 
 
+def retractable_gear(paths: DefinitionPaths) -> bool:
+    """Whether any ``<ground_reactions> <contact>`` of the definition is retractable."""
+    contacts = ET.parse(paths.xml).getroot().iter("contact")
+    return any(float(c.findtext("retractable", "0")) != 0.0 for c in contacts)
+
+
 def definition_paths(cfg: PlantConfig) -> DefinitionPaths:
     """Where JSBSim finds the aircraft of ``cfg`` (a stock one: its wrapper, generated on first use).
 
@@ -117,6 +127,8 @@ class JSBSimAircraft:
         self.paths = definition_paths(self.config)
         self.name = name
         self.propeller = propeller_limits(self.paths)
+        self.engines = engine_count(ET.parse(self.paths.xml).getroot())
+        self.retractable_gear = retractable_gear(self.paths)
         self.fdm = None
         self.stream: FlightGearStream | None = None
         self._nodes: dict[str, object] = {}
@@ -161,9 +173,12 @@ class JSBSimAircraft:
             Naming the aircraft, the key of ``plant.toml`` (or the fault property) and the definition.
         """
         cfg = self.config
+        per_engine = [("[mixture] property", cfg.mixture.property)]
+        per_engine.append(("[propeller] property", cfg.propeller.property if cfg.propeller.mode == "advance" else None))
         needed = [("[throttle] property", cfg.throttle.property),
                   ("[elevator] command_property", cfg.elevator.command_property),
-                  ("[mixture] property", cfg.mixture.property), ("[propeller] property", cfg.propeller.property)]
+                  ("[propeller] property", cfg.propeller.property)]
+        needed += [(key, p) for key, prop in per_engine if prop is not None for p in self._each_engine(key, prop)]
         needed += [(f"[failures] mechanism '{cfg.failures.mechanism}': fault property", p.name)
                    for p in (*jp.FAULT_MULTIPLIERS.values(), jp.FAULT_ALPHA_STALL, jp.FAULT_ELEVATOR_STUCK,
                              jp.FAULT_ELEVATOR_STUCK_RAD)]
@@ -171,6 +186,15 @@ class JSBSimAircraft:
             if prop is not None and not self.has_property(prop):
                 raise PlantConfigError(f"aircraft '{self.name}' ({cfg.path}): {key} '{prop}' is not defined by "
                                        f"{self.paths.xml}")
+
+    def _each_engine(self, key: str, prop: str) -> list[str]:
+        """``prop`` of every engine (``engines.each_engine``); PlantConfigError naming ``key``
+        for an indexed name."""
+        try:
+            return each_engine(prop, self.engines)
+        except ValueError as exc:
+            raise PlantConfigError(f"aircraft '{self.name}' ({self.config.path}): {key}: {exc} (the bridge "
+                                   f"writes it to each of the {self.engines} engines)") from None
 
     def node(self, name: str):
         """The loaded FDM's property node ``name``; raises UnknownPropertyError if it does not exist."""

@@ -39,6 +39,7 @@ import numpy as np
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE
 from fdm_bridge.errors import PlantError
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.engines import total
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 
@@ -111,8 +112,8 @@ class _Airframe:
         return xdot, self.thrust_lbf()
 
     def thrust_lbf(self) -> float:
-        """Net propeller thrust, with the thrust fault's external force included."""
-        return self.plant.get_property(jp.PROP_THRUST.name) * self.plant.get_property(jp.FAULT_THRUST_SCALE.name)
+        """Net propeller thrust of all engines, with the thrust fault's external force included."""
+        return total(self.plant, jp.PROP_THRUST.name) * self.plant.get_property(jp.FAULT_THRUST_SCALE.name)
 
     def thrust_direction(self) -> np.ndarray:
         """``d(xdot)/dT`` (per lbf) for a thrust change along the body x axis through the CG."""

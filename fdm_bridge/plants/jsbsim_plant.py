@@ -39,6 +39,7 @@ from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.faults import ElevatorTravel, jsbsim_writes, validate, value_in_force
 from fdm_bridge.plants.flightgear import FlightGearStream, RealTimePacer
+from fdm_bridge.plants.engines import set_each
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft
 from fdm_bridge.plants.jsbsim_trim import trim_aircraft
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
@@ -134,7 +135,7 @@ class JSBSimPlant:
         self._set(jp.PITCH_TRIM_CMD, 0.0)
         self.set_property(self._config.elevator.command_property, self._elevator_norm(elevator_rad))
         if self._config.propeller.mode != "fixed_pitch":
-            self._set(jp.CONSTANT_SPEED, 1.0)
+            set_each(self._aircraft, jp.CONSTANT_SPEED.name, 1.0)
         if self._turbulence is not None:
             level, seed = LEVELS[self._turbulence[0]], self._turbulence[1]
             self._set(jp.RANDOM_SEED, seed)

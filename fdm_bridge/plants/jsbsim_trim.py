@@ -5,7 +5,10 @@ running), a governed one with its blade angle found by an outer iteration.
 Every start writes, after ``run_ic``: fuel frozen, JSBSim's trim alpha limits (both: without
 ``<alphalimits>`` JSBSim's alpha-min is 0 and a negative-alpha trim fails), the engine started,
 then a mixture ``plant.toml`` holds (``propulsion/set-running`` resets it, so a mixture written
-before it would not be the one flown) and the advance lever of an ``advance`` propeller.
+before it would not be the one flown) and the advance lever of an ``advance`` propeller; the
+engine settings on every engine (``fdm_bridge.plants.engines``: JSBSim's trim moves every
+engine's throttle alike, ``FGTrim``'s throttle control writing each ``fcs/throttle-cmd-norm[i]``),
+and retractable gear commanded up before ``run_ic`` (JSBSim's trim moves the gear to its command).
 
 Trim is JSBSim's full trim (a longitudinal-only trim leaves the propeller torque unbalanced
 and a single-engine aircraft drifts off in roll and yaw). JSBSim's governor cannot be run
@@ -37,6 +40,7 @@ import jsbsim
 
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.engines import set_each
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, JSBSimAircraft, quiet_stdout
 
 RPM_TOLERANCE = 0.5  # rpm: trimmed engine speed vs governor set speed
@@ -98,18 +102,22 @@ def _start(aircraft: JSBSimAircraft, where: str, V_fps: float, h_ft: float, gamm
     aircraft.set(jp.IC_ALTITUDE, h_ft)
     aircraft.set(jp.IC_AIRSPEED, V_fps)
     aircraft.set(jp.IC_GAMMA, gamma_rad)
+    if aircraft.retractable_gear:
+        aircraft.set(jp.GEAR_CMD, 0.0)
     if not aircraft.fdm.run_ic():
         raise PlantError(f"{where}: JSBSim run_ic failed")
     aircraft.set(jp.FUEL_FREEZE, 1.0)
     aircraft.set(jp.ALPHA_MIN, math.radians(cfg.alpha.min_deg))
     aircraft.set(jp.ALPHA_MAX, alpha_max_rad)
     if blade_deg is not None:
-        aircraft.set(jp.CONSTANT_SPEED, 0.0)
-        aircraft.set(jp.BLADE_ANGLE, blade_deg)
+        set_each(aircraft, jp.CONSTANT_SPEED.name, 0.0)
+        set_each(aircraft, jp.BLADE_ANGLE.name, blade_deg)
     aircraft.set(jp.SET_RUNNING, -1.0)
     if cfg.mixture.mode == "held":
-        aircraft.set_property(cfg.mixture.property, cfg.mixture.value)
-    if cfg.propeller.mode != "fixed_pitch" and cfg.propeller.value is not None:
+        set_each(aircraft, cfg.mixture.property, cfg.mixture.value)
+    if cfg.propeller.mode == "advance":
+        set_each(aircraft, cfg.propeller.property, cfg.propeller.value)
+    elif cfg.propeller.mode == "governor_rpm" and cfg.propeller.value is not None:
         aircraft.set_property(cfg.propeller.property, cfg.propeller.value)
 
 
@@ -135,7 +143,7 @@ def _trim_blade_angle(aircraft: JSBSimAircraft, where: str, pitch_limits_deg: tu
     r0 = _full_trim(aircraft, where)
     b1 = min(b0 + 2.0, hi)
     for _ in range(_MAX_PITCH_ITERATIONS):
-        aircraft.set(jp.BLADE_ANGLE, b1)
+        set_each(aircraft, jp.BLADE_ANGLE.name, b1)
         r1 = _full_trim(aircraft, where)
         if abs(r1 - target) < RPM_TOLERANCE:
             return

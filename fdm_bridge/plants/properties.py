@@ -50,6 +50,7 @@ ELEVATOR_CMD = JSBSimProperty(
 PITCH_TRIM_CMD = JSBSimProperty("fcs/pitch-trim-cmd-norm", "1", "pitch trim, added to the elevator command (set by JSBSim's trim)", True)
 ELEVATOR_POS = JSBSimProperty("fcs/elevator-pos-rad", "rad", "elevator deflection after the rate-limited actuator, positive TED")
 MIXTURE_POS = JSBSimProperty("fcs/mixture-pos-norm", "1", "mixture, scheduled by the FCS (or a wrapper's) auto-mixture")
+GEAR_CMD = JSBSimProperty("gear/gear-cmd-norm", "1", "landing gear command, 1 down (JSBSim's default), 0 up: retractable gear is flown up", True)
 
 # --- engine and propeller -------------------------------------------------------------------
 SET_RUNNING = JSBSimProperty("propulsion/set-running", "1", "-1 starts all engines (magnetos on, running)", True)

@@ -6,7 +6,9 @@ that tree, and the result written as ``NAME/NAME.xml`` under a folder of the acf
 (``controller.design.design_cache.cache_dir``: ``$ACFC_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/acfc``, else ``~/.cache/acfc``) named by a hash of the stock files (the
 aircraft, its engines and thrusters), the aircraft's ``plant.toml``, the generator's code and
-the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. The
+the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. Files of
+the stock aircraft's own folder that its definition loads by name (the c310's ``<autopilot
+file="c310ap">``: JSBSim looks for them beside the definition) are copied beside the wrapper. The
 folder is written in a temporary sibling and renamed into place, so concurrent flights never
 see half a wrapper. JSBSim loads the wrapper with the stock
 ``engine/`` and ``systems/`` folders as its engine and systems paths.
@@ -26,10 +28,11 @@ import jsbsim
 
 from controller.design.design_cache import cache_dir
 from fdm_bridge.errors import UnknownAircraftError
-from fdm_bridge.plants import fault_system, lateral_sas, xml_elements
+from fdm_bridge.plants import engines, fault_system, lateral_sas, xml_elements
 from fdm_bridge.plants.plant_config import PlantConfig
 
-_GENERATOR = tuple(Path(m.__file__) for m in (fault_system, lateral_sas, xml_elements)) + (Path(__file__),)
+_GENERATOR = tuple(Path(m.__file__) for m in (engines, fault_system, lateral_sas, xml_elements)) + (
+    Path(__file__),)
 
 
 @dataclass(frozen=True)
@@ -76,10 +79,18 @@ def _engine_files(root: ET.Element) -> list[Path]:
     return [stock_root() / "engine" / f"{n}.xml" for n in names if n]
 
 
+def _own_files(root: ET.Element, stock_xml: Path) -> list[Path]:
+    """The files of the stock aircraft's folder that a top-level element of its definition loads
+    (``file="NAME"``: ``NAME.xml`` beside the definition)."""
+    names = sorted({e.get("file") for e in root if e.get("file")})
+    return [stock_xml.parent / f"{n}.xml" for n in names if (stock_xml.parent / f"{n}.xml").is_file()]
+
+
 def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
     """SHA-256 of everything the wrapper is made of (module docstring)."""
     digest = hashlib.sha256(f"jsbsim {jsbsim.__version__}".encode())
-    files = [stock_xml, *_engine_files(ET.parse(stock_xml).getroot()), cfg.path, *_GENERATOR]
+    root = ET.parse(stock_xml).getroot()
+    files = [stock_xml, *_engine_files(root), *_own_files(root, stock_xml), cfg.path, *_GENERATOR]
     for path in files:
         digest.update(path.name.encode())
         digest.update(path.read_bytes() if path.is_file() else b"(missing)")
@@ -107,6 +118,8 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
         tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
         try:
             (tmp / cfg.model).mkdir()
+            for own in _own_files(tree.getroot(), stock_xml):
+                shutil.copyfile(own, tmp / cfg.model / own.name)
             tree.write(tmp / cfg.model / f"{cfg.model}.xml", encoding="utf-8", xml_declaration=True)
             os.replace(tmp, folder)
         except OSError:
