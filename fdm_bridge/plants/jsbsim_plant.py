@@ -37,7 +37,13 @@ from controller.assumed.vectors import State
 from controller.online.air_data import air_path_angle_rad
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.faults import ElevatorTravel, jsbsim_writes, validate, value_in_force
+from fdm_bridge.plants.engines import set_each
+from fdm_bridge.plants.faults import (
+    ElevatorTravel,
+    jsbsim_writes,
+    validate,
+    value_in_force,
+)
 from fdm_bridge.plants.flightgear import FlightGearStream, RealTimePacer
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft
 from fdm_bridge.plants.jsbsim_trim import trim_aircraft
@@ -134,7 +140,7 @@ class JSBSimPlant:
         self._set(jp.PITCH_TRIM_CMD, 0.0)
         self.set_property(self._config.elevator.command_property, self._elevator_norm(elevator_rad))
         if self._config.propeller.mode != "fixed_pitch":
-            self._set(jp.CONSTANT_SPEED, 1.0)
+            set_each(self._aircraft, jp.CONSTANT_SPEED.name, 1.0)
         if self._turbulence is not None:
             level, seed = LEVELS[self._turbulence[0]], self._turbulence[1]
             self._set(jp.RANDOM_SEED, seed)

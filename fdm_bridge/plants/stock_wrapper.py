@@ -6,7 +6,9 @@ that tree, and the result written as ``NAME/NAME.xml`` under a folder of the acf
 (``controller.design.design_cache.cache_dir``: ``$ACFC_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/acfc``, else ``~/.cache/acfc``) named by a hash of the stock files (the
 aircraft, its engines and thrusters), the aircraft's ``plant.toml``, the generator's code and
-the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. The
+the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. Files of
+the stock aircraft's own folder that its definition loads by name (the c310's ``<autopilot
+file="c310ap">``: JSBSim looks for them beside the definition) are copied beside the wrapper. The
 folder is written in a temporary sibling and renamed into place, so concurrent flights never
 see half a wrapper. JSBSim loads the wrapper with the stock
 ``engine/`` and ``systems/`` folders as its engine and systems paths; an aircraft shipping its
@@ -31,10 +33,17 @@ import jsbsim
 
 from controller.design.design_cache import cache_dir
 from fdm_bridge.errors import UnknownAircraftError
-from fdm_bridge.plants import definition_files, fault_system, lateral_sas, xml_elements
+from fdm_bridge.plants import (
+    definition_files,
+    engines,
+    fault_system,
+    lateral_sas,
+    xml_elements,
+)
 from fdm_bridge.plants.plant_config import PlantConfig
 
-_GENERATOR = tuple(Path(m.__file__) for m in (definition_files, fault_system, lateral_sas, xml_elements)) + (Path(__file__),)
+_GENERATOR = tuple(Path(m.__file__) for m in (definition_files, engines, fault_system, lateral_sas, xml_elements)) + (
+    Path(__file__),)
 #: The stock aircraft's own engine folder (JSBSim searches it before the engine path).
 OWN_ENGINES = definition_files.OWN_FOLDERS["engine"]
 
@@ -98,6 +107,13 @@ def _own_engine_files(stock_xml: Path) -> list[Path]:
     return sorted(folder.glob("*.xml")) if folder.is_dir() else []
 
 
+def _own_files(root: ET.Element, stock_xml: Path) -> list[Path]:
+    """The files of the stock aircraft's folder that a top-level element of its definition loads
+    (``file="NAME"``: ``NAME.xml`` beside the definition)."""
+    names = sorted({e.get("file") for e in root if e.get("file")})
+    return [stock_xml.parent / f"{n}.xml" for n in names if (stock_xml.parent / f"{n}.xml").is_file()]
+
+
 def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
     """SHA-256 of everything the wrapper is made of (module docstring).
 
@@ -107,9 +123,10 @@ def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
         When an engine, thruster or system file the stock definition names is not found.
     """
     digest = hashlib.sha256(f"jsbsim {jsbsim.__version__}".encode())
-    systems = [path for _, path in system_files(ET.parse(stock_xml).getroot(), stock_xml)]
+    root = ET.parse(stock_xml).getroot()
+    systems = [path for _, path in system_files(root, stock_xml)]
     files = [stock_xml, *definition_files.engine_files(stock_xml, stock_root() / "engine"),
-             *_own_engine_files(stock_xml), *systems, cfg.path, *_GENERATOR]
+             *_own_engine_files(stock_xml), *systems, *_own_files(root, stock_xml), cfg.path, *_GENERATOR]
     for path in files:
         digest.update(path.name.encode())
         digest.update(path.read_bytes() if path.is_file() else b"(missing)")
@@ -142,6 +159,8 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
             (tmp / cfg.model).mkdir()
             if _own_engine_files(stock_xml):
                 shutil.copytree(stock_xml.parent / OWN_ENGINES, tmp / cfg.model / OWN_ENGINES)
+            for own in _own_files(tree.getroot(), stock_xml):
+                shutil.copyfile(own, tmp / cfg.model / own.name)
             tree.write(tmp / cfg.model / f"{cfg.model}.xml", encoding="utf-8", xml_declaration=True)
             os.replace(tmp, folder)
         except OSError:
