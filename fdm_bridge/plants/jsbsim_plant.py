@@ -38,12 +38,7 @@ from controller.online.air_data import air_path_angle_rad
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.engines import set_each
-from fdm_bridge.plants.faults import (
-    ElevatorTravel,
-    jsbsim_writes,
-    validate,
-    value_in_force,
-)
+from fdm_bridge.plants.faults import ElevatorTravel, jsbsim_writes, validate, value_in_force
 from fdm_bridge.plants.flightgear import FlightGearStream, RealTimePacer
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft
 from fdm_bridge.plants.jsbsim_trim import trim_aircraft
