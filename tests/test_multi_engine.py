@@ -12,6 +12,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
+from fdm_bridge.derive.stock import StockJSBSim
 from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import fault_system
 from fdm_bridge.plants.engines import each_engine, engine_property, total
@@ -82,3 +83,20 @@ def test_an_indexed_advance_property_on_a_twin_names_the_key(tmp_path, monkeypat
     monkeypatch.setattr(plant_config, "aircraft_dir", lambda name: folder)
     with pytest.raises(PlantConfigError, match=r"\[propeller\] property: 'fcs/advance-cmd-norm\[0\]' names one engine"):
         JSBSimPlant("twin")
+
+
+@pytest.mark.jsbsim
+def test_derive_models_minimal_plant_drives_both_engines_with_the_gear_up():
+    # the plant derive-model flies an aircraft with no acfc folder yet (fdm_bridge.derive.stock):
+    # the trim's blade angle, the governor and the throttle on both engines, the c310's own
+    # mixture schedule left to lean a full-rich command, the gear up
+    plant = StockJSBSim("c310")
+    plant.trim(*CRUISE)
+    g = plant.get_property
+    assert g("fcs/throttle-cmd-norm[0]") == g("fcs/throttle-cmd-norm[1]")
+    assert g("propulsion/engine[0]/blade-angle") == g("propulsion/engine[1]/blade-angle")
+    assert g("fcs/mixture-cmd-norm[0]") == g("fcs/mixture-cmd-norm[1]") == 1.0
+    assert g("gear/gear-pos-norm") == 0.0
+    plant.step(0.8, g("fcs/elevator-pos-rad"))
+    assert g("fcs/throttle-cmd-norm[0]") == g("fcs/throttle-cmd-norm[1]") == 0.8
+    assert abs(g("propulsion/engine[0]/thrust-lbs") - g("propulsion/engine[1]/thrust-lbs")) < 1.0

@@ -10,7 +10,9 @@ grid), fuel burn frozen, engines started, then the mixture and the propeller lev
 lever ``fcs/throttle-cmd-norm`` (not a fraction of power), the elevator command is normalised
 by the travel on its own side (JSBSim's ``aerosurface_scale`` is zero-centred).
 
-Mixture: ``p / p0`` (clipped to 1), the equivalence ratio of sea-level full rich held at
+Every engine of a multi-engine aircraft is set alike (``fdm_bridge.plants.engines``), and
+retractable gear is flown up. Mixture: ``p / p0`` (clipped to 1; 1, full rich, where the
+definition's FCS schedules the mixture itself), the equivalence ratio of sea-level full rich held at
 every altitude (JSBSim's piston model: equivalence ratio ``1.3 mixture p0 / p``), the same
 schedule as ``aircraft/bonanza/bonanza.xml``'s auto-mixture, which says why. Propeller
 lever (``fcs/advance-cmd-norm``, where the aircraft has one): 1, the governor's highest rpm.
@@ -27,6 +29,7 @@ import jsbsim
 from fdm_bridge.errors import AircraftNotFoundError, PlantError, PlantTrimError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.definition_files import thruster_file
+from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, TERRAIN_FT, quiet_stdout
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
 
@@ -69,6 +72,15 @@ class StockJSBSim:
         self._load()
         self.elevator_travel_rad = (self._elevator_at(-1.0), self._elevator_at(1.0))
         self.governor = governor_range(self.definition) if self.has_property(ADVANCE_CMD) else None
+        root = ET.parse(self.definition).getroot()
+        self.engines = engine_count(root)
+        self._gear = any(float(c.findtext("retractable", "0")) != 0.0 for c in root.iter("contact"))
+        self._own_mixture = any((o.text or "").strip().startswith(jp.MIXTURE_POS.name) for o in root.iter("output"))
+
+    def _set_each(self, name: str, value: float) -> None:
+        """``name`` of every engine (``fdm_bridge.plants.engines``: the unindexed name for one)."""
+        for prop in each_engine(name, self.engines):
+            self.set_property(prop, value)
 
     def _load(self) -> None:
         jsbsim.FGJSBBase().debug_lvl = 0
@@ -134,7 +146,7 @@ class StockJSBSim:
                 except PlantTrimError:
                     if attempt == 2:
                         raise
-            self.set_property(jp.CONSTANT_SPEED.name, 1.0)
+            self._set_each(jp.CONSTANT_SPEED.name, 1.0)
         g = self.get_property
         return TrimInfo(g(jp.TRUE_AIRSPEED.name), g(jp.ALTITUDE.name), g(jp.FLIGHT_PATH_ANGLE.name),
                         g(jp.ANGLE_OF_ATTACK.name), g(jp.PITCH_ANGLE.name), g("fcs/throttle-cmd-norm"),
@@ -146,14 +158,18 @@ class StockJSBSim:
         for prop, value in ((jp.IC_TERRAIN, TERRAIN_FT), (jp.IC_ALTITUDE, h_ft), (jp.IC_AIRSPEED, V_fps),
                             (jp.IC_GAMMA, gamma_rad)):
             s(prop.name, value)
+        if self._gear:  # retractable gear flown up, as the plant flies it (jsbsim_trim)
+            s(jp.GEAR_CMD.name, 0.0)
         self.reinitialize()
         s(jp.FUEL_FREEZE.name, 1.0)
         if blade_deg is not None:
-            s(jp.CONSTANT_SPEED.name, 0.0)
-            s(jp.BLADE_ANGLE.name, blade_deg)
-            s(ADVANCE_CMD, 1.0)
+            self._set_each(jp.CONSTANT_SPEED.name, 0.0)
+            self._set_each(jp.BLADE_ANGLE.name, blade_deg)
+            self._set_each(ADVANCE_CMD, 1.0)
         s(jp.SET_RUNNING.name, -1.0)
-        s("fcs/mixture-cmd-norm", min(1.0, self.get_property("atmosphere/P-psf") / SEA_LEVEL_PRESSURE_PSF))
+        # an FCS that schedules its own mixture (the c310's) leans the command itself
+        mixture = 1.0 if self._own_mixture else min(1.0, self.get_property("atmosphere/P-psf") / SEA_LEVEL_PRESSURE_PSF)
+        self._set_each("fcs/mixture-cmd-norm", mixture)
 
     def _full_trim(self, where: str) -> float:
         try:
@@ -167,7 +183,7 @@ class StockJSBSim:
         r0 = self._full_trim(where)
         b1 = min(b0 + 2.0, hi)
         for _ in range(_MAX_PITCH_ITERATIONS):
-            self.set_property(jp.BLADE_ANGLE.name, b1)
+            self._set_each(jp.BLADE_ANGLE.name, b1)
             r1 = self._full_trim(where)
             if abs(r1 - target) < RPM_TOLERANCE or (b1 <= lo and r1 < target) or (b1 >= hi and r1 > target):
                 return
@@ -181,7 +197,7 @@ class StockJSBSim:
         lo, hi = self.elevator_travel_rad
         norm = elevator_rad / (-lo if elevator_rad < 0 else hi)
         self.set_property(jp.PITCH_TRIM_CMD.name, 0.0)
-        self.set_property("fcs/throttle-cmd-norm", min(max(throttle_norm, 0.0), 1.0))
+        self._set_each("fcs/throttle-cmd-norm", min(max(throttle_norm, 0.0), 1.0))
         self.set_property(jp.ELEVATOR_CMD.name, min(max(norm, -1.0), 1.0))
         for _ in range(self._frames):
             if not self.fdm.run():
