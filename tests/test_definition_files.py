@@ -8,7 +8,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from fdm_bridge.errors import PlantConfigError
+from fdm_bridge.errors import AircraftDefinitionError, PlantConfigError
 from fdm_bridge.plants import stock_wrapper
 from fdm_bridge.plants.definition_files import (
     engine_files,
@@ -78,3 +78,14 @@ def test_the_j3cubs_wrapper_has_its_engines_and_its_controls_inline():
     root = ET.parse(paths.xml).getroot()
     assert [s.get("name") for s in root.findall("system")] == ["Conventional Controls"]
     assert not any(s.get("file") for s in root.findall("system"))
+
+
+def test_engines_with_different_propellers_are_refused(definition, tmp_path):
+    # every engine is driven alike (fdm_bridge.plants.engines), so one propeller's limits stand for all
+    twin = AIRCRAFT.replace("</engine></propulsion>", '</engine><engine file="Continental A-65-8">'
+                            '<thruster file="other prop"/></engine></propulsion>')
+    definition.write_text(twin)
+    with pytest.raises(AircraftDefinitionError, match="propellers differ"):
+        thruster_file(definition, tmp_path / "engine")
+    definition.write_text(twin.replace("other prop", "CM7445 MCCauley.xml"))  # the same file, named with .xml
+    assert thruster_file(definition, tmp_path / "engine").name == "CM7445 MCCauley.xml"

@@ -52,14 +52,20 @@ def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
 
 
 def thruster_file(definition: Path, engine_dir: Path) -> Path:
-    """The propeller file of the first engine of ``definition``.
+    """The propeller file of the engines of ``definition`` (every engine is driven alike:
+    ``fdm_bridge.plants.engines``, so they must share it).
 
     Raises
     ------
     AircraftDefinitionError
-        When it has no ``propulsion/engine/thruster`` element, or the file is not found.
+        When it has no ``propulsion/engine/thruster`` element, the engines' propellers differ,
+        or the file is not found.
     """
-    thruster = ET.parse(definition).getroot().find("propulsion/engine/thruster")
-    if thruster is None or not thruster.get("file"):
-        raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element")
-    return find_file(definition, thruster.get("file"), "engine", engine_dir)
+    files = [t.get("file", "").strip() for t in ET.parse(definition).getroot().findall("propulsion/engine/thruster")]
+    if not files or not all(files):
+        raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element with a file")
+    names = set(map(file_name, files))
+    if len(names) > 1:
+        raise AircraftDefinitionError(f"{definition}: the engines' propellers differ ({', '.join(sorted(names))}); "
+                                      f"allowed: one propeller on every engine (acfc drives them alike)")
+    return find_file(definition, names.pop(), "engine", engine_dir)
