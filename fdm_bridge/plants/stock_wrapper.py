@@ -110,8 +110,8 @@ def _own_engine_files(stock_xml: Path) -> list[Path]:
 def _own_files(root: ET.Element, stock_xml: Path) -> list[Path]:
     """The files of the stock aircraft's folder that a top-level element of its definition loads
     (``file="NAME"``: ``NAME.xml`` beside the definition)."""
-    names = sorted({e.get("file") for e in root if e.get("file")})
-    return [stock_xml.parent / f"{n}.xml" for n in names if (stock_xml.parent / f"{n}.xml").is_file()]
+    names = sorted({definition_files.file_name(e.get("file")) for e in root if e.get("file")})
+    return [stock_xml.parent / n for n in names if (stock_xml.parent / n).is_file()]
 
 
 def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
