@@ -307,14 +307,17 @@ def _stock_text(aircraft):
     return text[:text.index("[lateral]")]
 
 
+#: Gains of the SAS-routing tests (any: they check where the SAS goes, not how it flies).
+SAS_GAINS = LateralConfig(bank_gain_per_rad=2.0, roll_rate_gain_per_radps=0.5, yaw_rate_gain_per_radps=0.5, source="t")
+
+
 def test_the_sas_reads_the_pilots_commands_negated_too_and_names_an_fcs_without_them():
     root = ET.fromstring("<fdm_config><flight_control><property>fcs/x</property><channel name='Roll'>"
                          "<summer><input>fcs/aileron-cmd-norm</input></summer>"
                          "<summer><input> -fcs/aileron-cmd-norm </input></summer></channel>"
                          "<channel name='Yaw'><summer><input>fcs/rudder-cmd-norm</input></summer></channel>"
                          "</flight_control></fdm_config>")
-    cfg = LateralConfig(bank_gain_per_rad=2.0, roll_rate_gain_per_radps=0.5, yaw_rate_gain_per_radps=0.5, source="t")
-    add_lateral_sas(root, cfg, "p.toml")
+    add_lateral_sas(root, SAS_GAINS, "p.toml")
     fcs = root.find("flight_control")
     assert [i.text for i in fcs.iter("input")] == [AILERON_SUM, "-" + AILERON_SUM, RUDDER_SUM]
     assert [c.tag for c in fcs][:3] == ["property", "property", "channel"]  # the switch, then the SAS first
@@ -322,7 +325,7 @@ def test_the_sas_reads_the_pilots_commands_negated_too_and_names_an_fcs_without_
     no_yaw = ET.fromstring("<fdm_config><flight_control><channel><summer><input>fcs/aileron-cmd-norm</input>"
                            "</summer></channel></flight_control></fdm_config>")
     with pytest.raises(PlantConfigError, match=r"p.toml: \[lateral\]: .* reads JSBSim's pilot command 'fcs/rudder-cmd-norm'"):
-        add_lateral_sas(no_yaw, cfg, "p.toml")
+        add_lateral_sas(no_yaw, SAS_GAINS, "p.toml")
 
 
 def test_the_sas_routes_the_commands_a_system_reads_and_runs_before_its_channels():
@@ -332,8 +335,7 @@ def test_the_sas_routes_the_commands_a_system_reads_and_runs_before_its_channels
                          "<input>fcs/aileron-cmd-norm</input></summer></channel><channel name='Yaw'><summer>"
                          "<input>fcs/rudder-cmd-norm</input></summer></channel></system>"
                          "<flight_control name='FCS'/></fdm_config>")
-    cfg = LateralConfig(bank_gain_per_rad=2.0, roll_rate_gain_per_radps=0.5, yaw_rate_gain_per_radps=0.5, source="t")
-    add_lateral_sas(root, cfg, "p.toml")
+    add_lateral_sas(root, SAS_GAINS, "p.toml")
     system = root.find("system")
     assert [i.text for i in system.iter("input")] == [AILERON_SUM, RUDDER_SUM]
     assert [c.tag for c in system][:2] == ["property", "channel"] and system[1].get("name") == "Lateral SAS (acfc)"
