@@ -21,8 +21,10 @@ import pytest
 from controller.assumed.params import load_params
 from controller.errors import ParameterError
 from fdm_bridge.cli import main
+from fdm_bridge.derive.derive import DEFAULT_SPEEDS_FPS, default_speeds
 from fdm_bridge.derive.fitting import fit_linear
 from fdm_bridge.derive.model_file import SECTIONS, render, write_model
+from fdm_bridge.errors import PlantTrimError
 
 #: Terms the Bonanza's XML implements exactly: equal to the file's 8 significant digits.
 EXACT_REL = 1e-7
@@ -131,3 +133,25 @@ def test_derive_model_on_a_stock_aircraft_found_in_the_jsbsim_package(tmp_path, 
     mask = os.umask(0o022)
     os.umask(mask)
     assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~mask  # a file as any other the user writes (was 0600)
+
+
+class _TrimsBetween:
+    """A plant that trims level exactly between two speeds (ft/s), counting its trims."""
+
+    def __init__(self, low_fps, high_fps):
+        self.low, self.high, self.trims = low_fps, high_fps, 0
+
+    def trim(self, V_fps, h_ft, gamma_rad=0.0):
+        self.trims += 1
+        if not self.low <= V_fps <= self.high:
+            raise PlantTrimError(f"no trim at {V_fps} ft/s")
+
+
+@pytest.mark.parametrize("low, high, expected", [
+    (90.0, 300.0, DEFAULT_SPEEDS_FPS),  # a Bonanza-sized envelope: the defaults as they are
+    (55.0, 125.0, tuple(np.linspace(60.0, 120.0, len(DEFAULT_SPEEDS_FPS)).round(1))),  # a Cub: 100, 120 only
+    (35.0, 85.0, tuple(np.linspace(40.0, 80.0, len(DEFAULT_SPEEDS_FPS)).round(1))),  # slower than every default
+    (5.0, 15.0, DEFAULT_SPEEDS_FPS),  # nothing to find above the slowest speed tried: derive_model says so
+])
+def test_default_speeds_follow_a_slow_aircrafts_envelope(low, high, expected):
+    assert default_speeds(_TrimsBetween(low, high), 0.0) == expected

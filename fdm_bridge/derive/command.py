@@ -20,12 +20,13 @@ def add_derive_parser(sub, func) -> None:
     p.add_argument("--out", help="file to write (default ./NAME_assumed_model.toml)")
     p.add_argument("--altitudes",
                    help="trim altitudes, ft (default: the aircraft's design.toml grid, else 0,4000,8000)")
-    p.add_argument("--speeds", help="trim speeds, ft/s (default 100,120,...,280)")
+    p.add_argument("--speeds", help="trim speeds, ft/s (default 100,120,...,280, or for an aircraft that trims at "
+                                    "fewer than 4 of them the range it trims at)")
     p.add_argument("--gammas", help="trim flight-path angles, deg (default -3,0,3)")
     p.set_defaults(func=func)
 
 
-def number_list(option: str, text: str | None, default: tuple[float, ...]) -> tuple[float, ...]:
+def number_list(option: str, text: str | None, default: tuple[float, ...] | None) -> tuple[float, ...] | None:
     """A comma-separated list of finite numbers (``None``: ``default``); ParameterError otherwise."""
     if text is None:
         return default
@@ -48,15 +49,15 @@ def derive_command(aircraft: str, out: str | None, altitudes: str | None, speeds
         For a bad option, an aircraft without a JSBSim definition, or a grid where it does
         not trim (one line, exit 2).
     """
-    from fdm_bridge.derive.derive import DEFAULT_GAMMAS_DEG, DEFAULT_SPEEDS_FPS, Grid, default_altitudes, derive_model
+    from fdm_bridge.derive.derive import DEFAULT_GAMMAS_DEG, Grid, default_altitudes, derive_model
     from fdm_bridge.errors import AircraftNotFoundError, PlantTrimError
 
     grid = Grid(
         altitudes_ft=number_list("--altitudes", altitudes, default_altitudes(aircraft)),
-        speeds_fps=number_list("--speeds", speeds, DEFAULT_SPEEDS_FPS),
+        speeds_fps=number_list("--speeds", speeds, None),  # None: derive.default_speeds
         gammas_deg=number_list("--gammas", gammas, DEFAULT_GAMMAS_DEG),
     )
-    if min(grid.speeds_fps) <= 0 or max(map(abs, grid.gammas_deg)) >= 30 or min(grid.altitudes_ft) < 0:
+    if min(grid.speeds_fps or (1.0,)) <= 0 or max(map(abs, grid.gammas_deg)) >= 30 or min(grid.altitudes_ft) < 0:
         raise ParameterError("--speeds must be > 0 ft/s, --altitudes >= 0 ft and --gammas within +-30 deg")
     path = Path(out or f"{aircraft}_assumed_model.toml")
     try:

@@ -16,8 +16,10 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
+
+import numpy as np
 
 from controller.assumed.params import aircraft_dir, load_params
 from controller.design.config import load_design_config
@@ -38,6 +40,9 @@ from fdm_bridge.errors import PlantTrimError
 
 G_FPS2 = 32.174  # standard gravity 9.80665 m/s^2 (ICAO Doc 7488)
 DEFAULT_SPEEDS_FPS = tuple(float(v) for v in range(100, 281, 20))
+#: Fewest of the default speeds an aircraft must trim level at, at the grid's lowest altitude,
+#: for them to be kept (:func:`default_speeds`); the search step and slowest speed tried beyond them.
+MIN_DEFAULT_SPEEDS, SPEED_STEP_FPS, SLOWEST_FPS = 4, 10.0, 20.0
 DEFAULT_GAMMAS_DEG = (-3.0, 0.0, 3.0)
 DEFAULT_ALTITUDES_FT = (0.0, 4000.0, 8000.0)
 
@@ -56,11 +61,46 @@ def default_altitudes(aircraft: str) -> tuple[float, ...]:
 
 @dataclass(frozen=True)
 class Grid:
-    """Trim conditions: every speed at every altitude and flight-path angle."""
+    """Trim conditions: every speed at every altitude and flight-path angle (``speeds_fps``
+    None: :func:`default_speeds`)."""
 
     altitudes_ft: tuple[float, ...] = DEFAULT_ALTITUDES_FT
-    speeds_fps: tuple[float, ...] = DEFAULT_SPEEDS_FPS
+    speeds_fps: tuple[float, ...] | None = DEFAULT_SPEEDS_FPS
     gammas_deg: tuple[float, ...] = DEFAULT_GAMMAS_DEG
+
+
+def _trims_level(plant, V_fps: float, h_ft: float) -> bool:
+    try:
+        plant.trim(V_fps, h_ft, 0.0)
+    except (PlantTrimError, TrimError):
+        return False
+    return True
+
+
+def default_speeds(plant, h_ft: float) -> tuple[float, ...]:
+    """The grid's speeds when none are given: :data:`DEFAULT_SPEEDS_FPS`, sized for the larger
+    singles (the Bonanza, the Cessnas, the pa28, the c310 trim level at 6-10 of them), unless
+    the aircraft trims level at fewer than :data:`MIN_DEFAULT_SPEEDS` of them at ``h_ft`` (the
+    J3Cub: 100 and 120 ft/s). Then as many speeds spread evenly over the range it trims level
+    at there, found in :data:`SPEED_STEP_FPS` steps below the slowest default that trims (or,
+    where none does, from the slowest default down to :data:`SLOWEST_FPS`) and above the fastest."""
+    flown = [V for V in DEFAULT_SPEEDS_FPS if _trims_level(plant, V, h_ft)]
+    if len(flown) >= MIN_DEFAULT_SPEEDS:
+        return DEFAULT_SPEEDS_FPS
+    low = min(flown, default=None)
+    V = min(DEFAULT_SPEEDS_FPS) if low is None else low
+    while V - SPEED_STEP_FPS >= SLOWEST_FPS:  # down to the first that does not trim below one that does
+        V -= SPEED_STEP_FPS
+        if _trims_level(plant, V, h_ft):
+            low = V
+        elif low is not None:
+            break
+    if low is None:
+        return DEFAULT_SPEEDS_FPS  # nothing trims: derive_model says so
+    high = max(flown, default=low)
+    while _trims_level(plant, high + SPEED_STEP_FPS, h_ft):
+        high += SPEED_STEP_FPS
+    return tuple(round(float(V), 1) for V in np.linspace(low, high, len(DEFAULT_SPEEDS_FPS)))
 
 
 @dataclass(frozen=True)
@@ -110,6 +150,8 @@ def derive_model(aircraft: str, grid: Grid, out: Path | None = None) -> Derived:
     start = time.perf_counter()
     src = open_aircraft(aircraft)
     plant = src.plant
+    if grid.speeds_fps is None:
+        grid = replace(grid, speeds_fps=default_speeds(plant, min(grid.altitudes_ft)))
     trims, failed = envelope_trims(plant, grid)
     level = [t for t in trims if abs(t.gamma_rad) < 1e-3]
     if len(trims) < 2 or not level:
