@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from controller.assumed.params import aircraft_dir
@@ -35,3 +36,21 @@ def test_the_sas_tool_needs_no_design_toml_when_told_the_condition(tmp_path):
     done = _tool("lateral_sas.py", "cub", "--V-fps", "115", "--h-ft", "3000", env=env)
     assert done.returncode == 0, done.stderr
     assert "[lateral]" in done.stdout and "bank_gain_per_rad = " in done.stdout
+
+
+def test_a_flat_rated_engines_commands_map_below_the_lever_where_its_power_stops_growing():
+    # the DHC6's turboprops (measured, 250 ft/s, sea level): power linear to 941 hp at lever 0.90,
+    # flat to the stop within 0.1 % (940 hp at 1); the full-throttle power is the plateau's
+    sys.path.insert(0, str(TOOLS))
+    try:
+        import stock_throttle_table as tool
+    finally:
+        sys.path.remove(str(TOOLS))
+    levers = tool.LEVERS
+    power = np.where(levers <= 0.9, 5.0 + 936.0 * levers / 0.9, 941.0 + 0.3 * np.sin(40.0 * levers))
+    power[-1] = 940.0
+    mapped = tool.lever_for_fraction(power)
+    assert mapped[-1] == pytest.approx(0.9, abs=0.02) and mapped[0] == 0.0
+    assert np.all(np.diff(mapped) > 0)  # every command its own lever
+    # a piston's curve, growing to the stop, maps the full command to it
+    assert tool.lever_for_fraction(5.0 + 200.0 * levers**1.5)[-1] == 1.0

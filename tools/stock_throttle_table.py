@@ -52,6 +52,8 @@ HIGH_COMMAND = 0.35
 LEVERS = np.round(np.linspace(0.0, 1.0, 51), 4)
 COMMANDS = np.round(np.linspace(0.0, 1.0, 21), 4)
 SETTLE_S = 3.0
+#: Power within this fraction of the largest counts as the full-throttle power (flat rating).
+FLAT_RATED = 1e-3
 
 
 def shaft_power_hp(cfg, V_fps: float, h_ft: float) -> np.ndarray:
@@ -94,13 +96,19 @@ def shaft_power_hp(cfg, V_fps: float, h_ft: float) -> np.ndarray:
 
 
 def lever_for_fraction(power_hp: np.ndarray) -> np.ndarray:
-    """Lever at which the power is each fraction of ``COMMANDS`` of the full-throttle power."""
-    frac = power_hp / power_hp[-1]
+    """Lever at which the power is each fraction of ``COMMANDS`` of the full-throttle power.
+
+    The full-throttle power is the largest: an engine flat-rated above some lever (the DHC6's
+    turboprops: 941 hp from lever 0.90 on, within 0.1 %, 940 at 1) reaches it before the stop,
+    and the commands map below the first lever within :data:`FLAT_RATED` of it (the levers
+    above add nothing, and their power's last digits are not a shape to follow)."""
+    top = int(np.nonzero(power_hp >= (1.0 - FLAT_RATED) * power_hp.max())[0][0])
+    frac, levers = power_hp[:top + 1] / power_hp[top], LEVERS[:top + 1]
     falls = np.nonzero(np.diff(frac) <= 0.0)[0]  # below the last of these the power is not monotone
     start = int(falls[-1]) + 1 if falls.size else 0
     if np.any(frac[start:] < 0.0):
         start = int(np.nonzero(frac < 0.0)[0][-1])  # the last lever below zero power
-    return np.interp(COMMANDS, frac[start:], LEVERS[start:])
+    return np.interp(COMMANDS, frac[start:], levers[start:])
 
 
 def main() -> None:
@@ -122,9 +130,9 @@ def main() -> None:
         spread = np.zeros(2)
         for dv in CHECK_OFFSETS_FPS:
             other = shaft_power_hp(cfg, V + dv, h)
-            error = np.abs(np.interp(columns[-1], LEVERS, other / other[-1]) - COMMANDS)
+            error = np.abs(np.minimum(np.interp(columns[-1], LEVERS, other / other.max()), 1.0) - COMMANDS)
             spread = np.maximum(spread, [error.max(), error[COMMANDS >= HIGH_COMMAND].max()])
-        print(f"# {h:6.0f} {power[-1]:10.1f}  {spread[0]:.3f} {spread[1]:.3f}")
+        print(f"# {h:6.0f} {power.max():10.1f}  {spread[0]:.3f} {spread[1]:.3f}")
     print(f"map_altitudes_ft = [{', '.join(f'{h:.0f}' for h in ALTITUDES_FT)}]")
     print(f"map_commands = [{', '.join(f'{c:g}' for c in COMMANDS)}]")
     print("map_levers = [  # a row per command, a column per altitude")
