@@ -54,3 +54,11 @@ def test_a_flat_rated_engines_commands_map_below_the_lever_where_its_power_stops
     assert np.all(np.diff(mapped) > 0)  # every command its own lever
     # a piston's curve, growing to the stop, maps the full command to it
     assert tool.lever_for_fraction(5.0 + 200.0 * levers**1.5)[-1] == 1.0
+
+
+@pytest.mark.jsbsim
+def test_the_sas_tool_says_in_one_line_where_the_aircraft_does_not_trim():
+    done = _tool("lateral_sas.py", "j3cub", "--V-fps", "400", "--h-ft", "3000")
+    assert done.returncode == 2
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
+    assert done.stderr.startswith("lateral_sas.py: error: JSBSim trim at V = 400.00 ft/s")

@@ -32,11 +32,14 @@ Run ``python tools/stock_throttle_table.py c182`` (about 20 s) and paste the out
 from __future__ import annotations
 
 import argparse
+import sys
 import xml.etree.ElementTree as ET
 
 import jsbsim
 import numpy as np
 
+from controller.errors import ParameterError, TrimError
+from fdm_bridge.errors import PlantError
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.fault_system import P0_PSF
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
@@ -142,4 +145,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except (ParameterError, PlantError, TrimError) as exc:  # an aircraft or condition it cannot measure: one line
+        print(f"stock_throttle_table.py: error: {exc}", file=sys.stderr)
+        sys.exit(2)
