@@ -57,9 +57,10 @@ def test_the_written_file_is_the_schema_the_controller_loads(tmp_path):
     assert loaded.CL_alpha == 1.0 and loaded.alpha_stall_rad == pytest.approx(math.radians(1.0))
     assert {f.name for f in dataclasses.fields(loaded)} == {f.name for f in dataclasses.fields(bonanza)}
     entries[("drag", "CD0")] = (-0.01, "test")  # a derived number the schema refuses is never written
-    with pytest.raises(ParameterError, match="CD0"):
+    with pytest.raises(ParameterError, match="CD0") as refused:
         write_model(tmp_path / "bad.toml", [], entries)
     assert not (tmp_path / "bad.toml").exists()
+    assert str(refused.value).startswith(f"{tmp_path / 'bad.toml'}: ")  # the file asked for, not a temporary one
     with pytest.raises(KeyError):
         render([], {k: v for k, v in entries.items() if k != ("drag", "CDk")})
 
@@ -155,3 +156,19 @@ class _TrimsBetween:
 ])
 def test_default_speeds_follow_a_slow_aircrafts_envelope(low, high, expected):
     assert default_speeds(_TrimsBetween(low, high), 0.0) == expected
+
+
+def test_a_power_plant_flat_rated_to_altitude_is_refused_by_the_propulsion_fit():
+    # the DHC6's turboprops (measured): 816 hp at sea level, 912 hp at 10,000 ft at full throttle;
+    # the model's lapse P_SL (sigma - c) / (1 - c) falls with the density whatever its c in [0, 1)
+    from controller.assumed.atmosphere import density_ratio
+    from fdm_bridge.derive.propulsion_fit import TunnelPoint, fit_propulsion
+
+    def points(power_at):
+        return [TunnelPoint(V, h, 1.0, 2000.0 - 4.0 * V, power_at(h), 2200.0, True)
+                for h in (0.0, 5000.0, 10000.0) for V in (0.0, 150.0, 200.0)]
+
+    with pytest.raises(ParameterError, match=r"816 hp at 0 ft and 912 hp at 10000 ft .*cannot express it"):
+        fit_propulsion(points(lambda h: 816.0 + 0.0096 * h), (0.0, 150.0, 200.0))
+    piston = fit_propulsion(points(lambda h: 300.0 * (float(density_ratio(h)) - 0.12) / 0.88), (0.0, 150.0, 200.0))
+    assert piston.lapse_offset == pytest.approx(0.12) and piston.power_sl_hp == pytest.approx(300.0)

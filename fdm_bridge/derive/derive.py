@@ -168,8 +168,11 @@ def derive_model(aircraft: str, grid: Grid, out: Path | None = None) -> Derived:
     trim_speed = {}
     for t in level:
         trim_speed.setdefault(round(t.h_ft), t.V_fps)
-    prop = fit_propulsion(measure(plant, tunnel_alts, speeds,
-                                  lambda h: plant.trim(trim_speed.get(round(h), speeds[1]), h, 0.0)), speeds)
+    try:
+        prop = fit_propulsion(measure(plant, tunnel_alts, speeds,
+                                      lambda h: plant.trim(trim_speed.get(round(h), speeds[1]), h, 0.0)), speeds)
+    except ParameterError as exc:  # a power plant the model's propulsion cannot express
+        raise ParameterError(f"aircraft '{aircraft}': {exc}") from None
     mass = mass_and_geometry(plant)
     entries = _entries(src, aero, prop, mass, (lo_rad, hi_rad, rate_radps, rate_limited), speeds, h0)
     elapsed = time.perf_counter() - start

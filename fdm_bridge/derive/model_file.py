@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 from controller.assumed.params import load_params
+from controller.errors import ParameterError
 from fdm_bridge.flight.logs import atomic_write
 
 #: The file's sections and keys, in the order of ``aircraft/bonanza/assumed_model.toml``.
@@ -61,6 +62,9 @@ def write_model(path: Path, header: list[str], entries: dict[tuple[str, str], tu
 
     def write_checked(tmp: Path) -> None:
         tmp.write_text(text)
-        load_params(tmp)
+        try:
+            load_params(tmp)
+        except ParameterError as exc:  # named by the file asked for, not the temporary one
+            raise ParameterError(f"{str(exc).replace(str(tmp), str(path))} (derived; nothing written)") from None
 
     atomic_write(path, write_checked)

@@ -33,6 +33,7 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from controller.assumed.atmosphere import density_ratio
+from controller.errors import ParameterError
 from fdm_bridge.derive.fitting import Fit, fit_linear
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.engines import total
@@ -142,6 +143,13 @@ def fit_propulsion(points: list[TunnelPoint], speeds_fps) -> PropulsionFit:
                        ("0", "sigma"))
     power_sl = lapse["0"] + lapse["sigma"]
     offset = -lapse["0"] / lapse["sigma"]
+    if not 0.0 <= offset < 1.0:  # the power does not fall with the density as the model's lapse can
+        low, high = min(at_mid, key=lambda p: p.h_ft), max(at_mid, key=lambda p: p.h_ft)
+        raise ParameterError(
+            f"full-throttle shaft power {low.power_hp:.0f} hp at {low.h_ft:.0f} ft and {high.power_hp:.0f} hp at "
+            f"{high.h_ft:.0f} ft ({mid:.0f} ft/s): the assumed model's power lapse, P_SL (sigma - c) / (1 - c) with "
+            f"0 <= c < 1, cannot express it (c = {offset:.3g}; an engine flat-rated to altitude, a turboprop's); "
+            f"allowed: an engine whose power falls with the air density")
     measured_static = next(p.thrust_lbf for p in full if p.V_fps == 0.0 and p.h_ft == h0)
     V, h, T = (np.array([getattr(p, k) for p in full]) for k in ("V_fps", "h_ft", "thrust_lbf"))
 
