@@ -14,6 +14,7 @@ from fdm_bridge.plants.definition_files import (
     engine_files,
     file_name,
     find_file,
+    has_retractable_gear,
     thruster_file,
 )
 from fdm_bridge.plants.plant_config import load_plant_config
@@ -89,3 +90,11 @@ def test_engines_with_different_propellers_are_refused(definition, tmp_path):
         thruster_file(definition, tmp_path / "engine")
     definition.write_text(twin.replace("other prop", "CM7445 MCCauley.xml"))  # the same file, named with .xml
     assert thruster_file(definition, tmp_path / "engine").name == "CM7445 MCCauley.xml"
+
+
+def test_retractable_gear_is_a_nonzero_number_as_jsbsim_reads_it():
+    gear = "<fdm_config><ground_reactions>{}</ground_reactions></fdm_config>"
+    contact = "<contact type='BOGEY'><retractable>{}</retractable></contact>"
+    assert has_retractable_gear(ET.fromstring(gear.format(contact.format("0") + contact.format(" 1 "))))
+    assert not has_retractable_gear(ET.fromstring(gear.format(contact.format("0") + "<contact type='BOGEY'/>")))
+    assert not has_retractable_gear(ET.fromstring(gear.format(contact.format("yes"))))  # not a number: fixed

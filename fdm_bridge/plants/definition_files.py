@@ -69,3 +69,14 @@ def thruster_file(definition: Path, engine_dir: Path) -> Path:
         raise AircraftDefinitionError(f"{definition}: the engines' propellers differ ({', '.join(sorted(names))}); "
                                       f"allowed: one propeller on every engine (acfc drives them alike)")
     return find_file(definition, names.pop(), "engine", engine_dir)
+
+
+def has_retractable_gear(root: ET.Element) -> bool:
+    """Whether a ``<contact>`` of the parsed definition ``root`` is retractable (its
+    ``<retractable>`` a non-zero number, as JSBSim's ``FGLGear`` reads it; anything else: fixed)."""
+    def retractable(contact: ET.Element) -> bool:
+        try:
+            return float(contact.findtext("retractable", "0")) != 0.0
+        except ValueError:
+            return False
+    return any(map(retractable, root.iter("contact")))

@@ -10,8 +10,8 @@ marks read-only. Beside it, the aircraft's propeller file (:func:`propeller_limi
 and governed-rpm range), :func:`quiet_stdout` for JSBSim's C++ output, JSBSim's frame step and
 the terrain elevation the plant flies over. An aircraft of several engines has every engine
 driven alike (``fdm_bridge.plants.engines``: ``engines`` counts them); one with retractable
-gear (a ``<contact>`` with ``<retractable>`` 1) flies with it up (``retractable_gear``: the
-trim retracts it, as for the cruise and climb every scenario flies).
+gear (``definition_files.has_retractable_gear``) flies with it up: the trim retracts it, as
+for the cruise and climb every scenario flies.
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from fdm_bridge.errors import (
     UnknownPropertyError,
 )
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import thruster_file
+from fdm_bridge.plants.definition_files import has_retractable_gear, thruster_file
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import DefinitionPaths, wrapped_definition
@@ -76,12 +76,6 @@ def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
     return PropellerLimits(*values)
 
 
-def retractable_gear(paths: DefinitionPaths) -> bool:
-    """Whether any ``<ground_reactions> <contact>`` of the definition is retractable."""
-    contacts = ET.parse(paths.xml).getroot().iter("contact")
-    return any(float(c.findtext("retractable", "0")) != 0.0 for c in contacts)
-
-
 def definition_paths(cfg: PlantConfig) -> DefinitionPaths:
     """Where JSBSim finds the aircraft of ``cfg`` (a stock one: its wrapper, generated on first use).
 
@@ -123,8 +117,9 @@ class JSBSimAircraft:
         self.paths = definition_paths(self.config)
         self.name = name
         self.propeller = propeller_limits(self.paths)
-        self.engines = engine_count(ET.parse(self.paths.xml).getroot())
-        self.retractable_gear = retractable_gear(self.paths)
+        definition = ET.parse(self.paths.xml).getroot()
+        self.engines = engine_count(definition)
+        self.retractable_gear = has_retractable_gear(definition)
         self.fdm = None
         self.stream: FlightGearStream | None = None
         self._nodes: dict[str, object] = {}
