@@ -15,15 +15,13 @@ On the Bonanza (whose ``bonanza.xml`` gains were derived by hand from its coeffi
 from __future__ import annotations
 
 import argparse
-import sys
 
 import jsbsim
 import numpy as np
 
+import bad_input
 from controller.design.config import load_design_config
-from controller.errors import ParameterError, TrimError
 from fdm_bridge.derive.lateral import roll_yaw_derivatives
-from fdm_bridge.errors import PlantError
 from fdm_bridge.plants.lateral_sas import (BANK_LOOP_DAMPING_PER_S, BANK_LOOP_STIFFNESS_PER_S2,
                                           YAW_DAMPING_ADDED_RATIO, bank_gains, yaw_damper_gain)
 
@@ -59,8 +57,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except (ParameterError, PlantError, TrimError) as exc:  # an aircraft or condition it cannot measure: one line
-        print(f"lateral_sas.py: error: {exc}", file=sys.stderr)
-        sys.exit(2)
+    bad_input.run(main, __file__)

@@ -32,14 +32,12 @@ Run ``python tools/stock_throttle_table.py c182`` (about 20 s) and paste the out
 from __future__ import annotations
 
 import argparse
-import sys
 import xml.etree.ElementTree as ET
 
 import jsbsim
 import numpy as np
 
-from controller.errors import ParameterError, TrimError
-from fdm_bridge.errors import PlantError
+import bad_input
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.fault_system import P0_PSF
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
@@ -59,10 +57,10 @@ SETTLE_S = 3.0
 FLAT_RATED = 1e-3
 
 
-def shaft_power_hp(cfg, V_fps: float, h_ft: float) -> np.ndarray:
-    """Steady shaft power (hp) at each lever of ``LEVERS`` at (V, h), held in a head wind."""
+def shaft_power_hp(cfg, engines: int, V_fps: float, h_ft: float) -> np.ndarray:
+    """Steady shaft power (hp, the sum over its ``engines``) at each lever of ``LEVERS`` at
+    (V, h), held in a head wind."""
     jsbsim.FGJSBBase().debug_lvl = 0  # JSBSim's global level: no startup banner in the printed table
-    engines = engine_count(ET.parse(stock_definition(cfg)).getroot())
 
     def set_each(name: str, value: float) -> None:
         for prop in each_engine(name, engines):
@@ -124,15 +122,16 @@ def main() -> None:
         parser.error(f"aircraft '{name}': give its reference speed (--V-fps, ft/s: its cruise); defaults exist "
                      f"for {', '.join(sorted(SPEED_FPS))}")
     cfg = load_plant_config(name)
+    engines = engine_count(ET.parse(stock_definition(cfg)).getroot())
     print(f"# tools/stock_throttle_table.py {name} --V-fps {V:g} (jsbsim {jsbsim.__version__})")
     columns = []
     print(f"# {'h_ft':>6} {'P_full_hp':>10}  max |fraction(V +- 30 ft/s) - command|: all commands, >= {HIGH_COMMAND}")
     for h in ALTITUDES_FT:
-        power = shaft_power_hp(cfg, V, h)
+        power = shaft_power_hp(cfg, engines, V, h)
         columns.append(lever_for_fraction(power))
         spread = np.zeros(2)
         for dv in CHECK_OFFSETS_FPS:
-            other = shaft_power_hp(cfg, V + dv, h)
+            other = shaft_power_hp(cfg, engines, V + dv, h)
             error = np.abs(np.minimum(np.interp(columns[-1], LEVERS, other / other.max()), 1.0) - COMMANDS)
             spread = np.maximum(spread, [error.max(), error[COMMANDS >= HIGH_COMMAND].max()])
         print(f"# {h:6.0f} {power.max():10.1f}  {spread[0]:.3f} {spread[1]:.3f}")
@@ -145,8 +144,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except (ParameterError, PlantError, TrimError) as exc:  # an aircraft or condition it cannot measure: one line
-        print(f"stock_throttle_table.py: error: {exc}", file=sys.stderr)
-        sys.exit(2)
+    bad_input.run(main, __file__)

@@ -28,7 +28,7 @@ import jsbsim
 
 from fdm_bridge.errors import AircraftNotFoundError, PlantError, PlantTrimError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import has_retractable_gear, thruster_file
+from fdm_bridge.plants.definition_files import has_retractable_gear, mixture_schedules, thruster_file
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, TERRAIN_FT, quiet_stdout
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
@@ -75,7 +75,7 @@ class StockJSBSim:
         root = ET.parse(self.definition).getroot()
         self.engines = engine_count(root)
         self._gear = has_retractable_gear(root)
-        self._own_mixture = any((o.text or "").strip().startswith(jp.MIXTURE_POS.name) for o in root.iter("output"))
+        self._own_mixture = bool(mixture_schedules(root))
 
     def _set_each(self, name: str, value: float) -> None:
         """``name`` of every engine (``fdm_bridge.plants.engines``: the unindexed name for one)."""

@@ -15,6 +15,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from fdm_bridge.errors import AircraftDefinitionError
+from fdm_bridge.plants import properties as jp
 
 #: The aircraft's own folders JSBSim searches first, by the kind of file.
 OWN_FOLDERS = {"engine": "Engines", "system": "Systems"}
@@ -80,3 +81,10 @@ def has_retractable_gear(root: ET.Element) -> bool:
         except ValueError:
             return False
     return any(map(retractable, root.iter("contact")))
+
+
+def mixture_schedules(root: ET.Element) -> list[str]:
+    """The outputs of the parsed definition ``root`` (its systems written inline) that write an
+    engine's mixture position: where there are any, the definition schedules the mixture itself
+    (the c310's "Automatic Mixture Control")."""
+    return [o.text.strip() for o in root.iter("output") if (o.text or "").strip().startswith(jp.MIXTURE_POS.name)]

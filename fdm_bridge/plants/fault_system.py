@@ -31,6 +31,7 @@ import xml.etree.ElementTree as ET
 from controller.assumed.failures import FAILURES, MULTIPLIERS
 from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.plants.definition_files import mixture_schedules
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import TERM_MULTIPLIERS, PlantConfig
 from fdm_bridge.plants.xml_elements import element as _el
@@ -185,10 +186,10 @@ def add_failure_system(root: ET.Element, cfg: PlantConfig) -> None:
     fcs = root.find("flight_control")
     if fcs is None:
         raise PlantConfigError(f"{cfg.path}: the stock '{cfg.model}' has no <flight_control> for the elevator fault")
-    scheduled = [o.text.strip() for o in fcs.iter("output") if (o.text or "").strip().startswith(jp.MIXTURE_POS.name)]
+    scheduled = mixture_schedules(root)
     if cfg.mixture.mode == "auto" and scheduled:
         raise PlantConfigError(f"{cfg.path}: [mixture] mode 'auto': the stock '{cfg.model}' schedules the mixture in "
-                               f"its own <flight_control> (output {scheduled[0]}), which the wrapper's would override; "
+                               f"its own flight controls (output {scheduled[0]}), which the wrapper's would override; "
                                f"allowed: 'fcs' (its own schedule) or 'held'")
     for i, prop in enumerate(fault_properties(cfg)):
         fcs.insert(i, prop)
