@@ -6,11 +6,13 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import sqlite3
 
 import numpy as np
 import pytest
 
 from controller.assumed.vectors import N_CONTROL, N_STATE
+from fdm_bridge.plants import trim_store
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 from fdm_bridge.plants.reference import plant_equilibrium
 from fdm_bridge.plants.trim_store import TrimStore, plant_fingerprint
@@ -91,26 +93,45 @@ def _equilibrium(k: int):
     return np.full(N_STATE, float(k)), np.full(N_CONTROL, -float(k))
 
 
-def _write_many(path, first: int, count: int) -> None:
-    store = TrimStore(path)
-    for k in range(first, first + count):
-        store.put("plant", 100.0 + k, 0.0, 1000.0, _equilibrium(k))
+def _write_many(paths, first: int, count: int, start) -> None:
+    for path in paths:  # each a new database, opened by every writer at once
+        start.wait()
+        store = TrimStore(path)
+        for k in range(first, first + count):
+            store.put("plant", 100.0 + k, 0.0, 1000.0, _equilibrium(k))
 
 
 def test_concurrent_writers_keep_every_trim(tmp_path):
-    path = tmp_path / "trims.sqlite3"
+    paths = [tmp_path / f"trims-{n}.sqlite3" for n in range(5)]
     context = multiprocessing.get_context("spawn")
-    writers = [context.Process(target=_write_many, args=(path, 50 * i, 50)) for i in range(3)]
+    start = context.Barrier(4)
+    writers = [context.Process(target=_write_many, args=(paths, 50 * i, 50, start)) for i in range(4)]
     for w in writers:
         w.start()
     for w in writers:
-        w.join(timeout=60)
+        w.join(timeout=120)
         assert w.exitcode == 0
+    for path in paths:
+        store = TrimStore(path)
+        for k in range(200):
+            found, value = store.get("plant", 100.0 + k, 0.0, 1000.0)
+            assert found and _same(value, _equilibrium(k)), (path.name, k)
+        assert store.get("plant", 99.0, 0.0, 1000.0) == (False, None)
+
+
+def test_a_store_locked_at_opening_is_a_miss_and_keeps_trims_once_the_lock_is_gone(tmp_path, monkeypatch):
+    monkeypatch.setattr(trim_store, "BUSY_TIMEOUT_S", 0.2)
+    path = tmp_path / "trims.sqlite3"
+    holder = sqlite3.connect(path, isolation_level=None)
+    holder.execute("BEGIN EXCLUSIVE")  # another process in the middle of a write
     store = TrimStore(path)
-    for k in range(150):
-        found, value = store.get("plant", 100.0 + k, 0.0, 1000.0)
-        assert found and _same(value, _equilibrium(k))
-    assert store.get("plant", 99.0, 0.0, 1000.0) == (False, None)
+    store.put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
+    assert store.get("plant", 100.0, 0.0, 1000.0) == (False, None)
+    holder.execute("ROLLBACK")
+    holder.close()
+    store.put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
+    found, value = TrimStore(path).get("plant", 100.0, 0.0, 1000.0)
+    assert found and _same(value, _equilibrium(1))
 
 
 @pytest.mark.parametrize("make", ["unwritable", "corrupt"])

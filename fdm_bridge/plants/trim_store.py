@@ -14,10 +14,10 @@ The store is one SQLite database, ``jsbsim-trims.sqlite3`` in the acfc cache fol
 (``controller.design.design_cache.cache_dir``), a row per plant fingerprint and condition
 holding ``[x0, u0]`` as float64 bytes (a stored trim equals the computed one to the bit; a
 read runs no code) or NULL where the plant has no trim (``PlantTrimError``). SQLite's locking
-serialises the writers of concurrent processes; a write that would wait more than
-``BUSY_TIMEOUT_S`` is skipped and a folder that cannot be written or a database that cannot
-be read switches the store off for the process: it is a cache, so trims are then computed as
-without it. Remove the file to empty it; keep the cache folder on a local disk (SQLite's
+serialises the writers of concurrent processes; an opening or a write that would wait more
+than ``BUSY_TIMEOUT_S`` is skipped (a miss; the next call tries again), and a folder that
+cannot be written or a database that cannot be read switches the store off for the process:
+it is a cache, so trims are then computed as without it. Remove the file to empty it; keep the cache folder on a local disk (SQLite's
 locks are unreliable on network file systems).
 """
 
@@ -27,6 +27,7 @@ import functools
 import hashlib
 import os
 import sqlite3
+import time
 from pathlib import Path
 
 import jsbsim
@@ -37,6 +38,7 @@ from controller.design.design_cache import cache_dir
 
 STORE_FILE = "jsbsim-trims.sqlite3"
 BUSY_TIMEOUT_S = 10.0
+_RETRY_S = 0.01
 _SCHEMA = ("CREATE TABLE IF NOT EXISTS trims (plant TEXT NOT NULL, V_fps REAL NOT NULL, gamma_rad REAL NOT NULL, "
            "h_ft REAL NOT NULL, value BLOB, PRIMARY KEY (plant, V_fps, gamma_rad, h_ft)) WITHOUT ROWID")
 _VALUE = np.dtype("<f8")
@@ -81,6 +83,30 @@ def plant_fingerprint(acfc_folder: Path, definition_folder: Path, faults: dict[s
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def _busy(error: sqlite3.OperationalError) -> bool:
+    """Whether ``error`` is another connection's lock (SQLITE_BUSY or SQLITE_LOCKED, any variant)."""
+    return getattr(error, "sqlite_errorcode", 0) & 0xFF in (sqlite3.SQLITE_BUSY, sqlite3.SQLITE_LOCKED)
+
+
+def _prepare(db: sqlite3.Connection) -> None:
+    """Switch ``db`` to write-ahead logging (readers never wait for a writer) and make the table.
+
+    Changing the journal mode while another process opens the same new file fails at once
+    with SQLITE_BUSY, without SQLite's busy handler, so it is retried here until
+    ``BUSY_TIMEOUT_S``; then the error is raised.
+    """
+    deadline = time.monotonic() + BUSY_TIMEOUT_S
+    while True:
+        try:
+            db.execute("PRAGMA journal_mode=WAL")
+            db.execute(_SCHEMA)
+            return
+        except sqlite3.OperationalError as error:
+            if not _busy(error) or time.monotonic() > deadline:
+                raise
+            time.sleep(_RETRY_S)
+
+
 class TrimStore:
     """The trims of every plant fingerprint, on disk (module docstring).
 
@@ -103,8 +129,11 @@ class TrimStore:
             try:
                 self.path.parent.mkdir(parents=True, exist_ok=True)
                 db = sqlite3.connect(self.path, timeout=BUSY_TIMEOUT_S, isolation_level=None)
-                db.execute("PRAGMA journal_mode=WAL")  # readers never wait for a writer
-                db.execute(_SCHEMA)
+                _prepare(db)
+            except sqlite3.OperationalError as error:
+                if not _busy(error):
+                    self._off = True
+                return None  # busy beyond the timeout: the next call opens again
             except (OSError, sqlite3.Error):
                 self._off = True
                 return None
