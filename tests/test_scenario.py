@@ -83,6 +83,8 @@ BAD = [
     ("speed below stall", lambda t: t.replace("delta = 5.0", "delta = -90.0"), "command[1].delta", "stall"),
     ("speed above maximum", lambda t: t.replace("delta = 5.0", "delta = 150.0"), "command[1].delta", "maximum level speed"),
     ("initial speed below stall", lambda t: t.replace("V_fps = 181.23", "V_fps = 90.0"), "initial.V_fps", "stall"),
+    ("on the ground", lambda t: t.replace("h_ft = 3000.0", "h_ft = 0.0"), "initial.h_ft", "above 0 ft"),
+    ("below the ground", lambda t: t.replace("h_ft = 3000.0", "h_ft = -5.0"), "initial.h_ft", "above 0 ft"),
     ("above the ceiling", lambda t: t.replace("h_ft = 3000.0", "h_ft = 30000.0"), "initial.h_ft", "ceiling"),
     ("steep gamma command", lambda t: t.replace("delta = 2.0", "delta = 40.0"), "command[0].delta", "30"),
     ("negative scale", lambda t: t.replace("scale = 0.9\n\n", "scale = -0.5\n\n"), "fault[0].scale", ">= 0"),

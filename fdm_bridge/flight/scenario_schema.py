@@ -54,8 +54,15 @@ class Initial(_Strict):
     """Trimmed, wings-level initial condition."""
 
     V_fps: Positive
-    h_ft: Annotated[float, Field(ge=0.0, le=TROPOPAUSE_FT)]  # the atmosphere model's range
+    h_ft: Annotated[float, Field(le=TROPOPAUSE_FT)]  # the atmosphere model's range
     gamma_deg: float = 0.0
+
+    @field_validator("h_ft")
+    @classmethod
+    def _above_the_ground(cls, v: float) -> float:
+        if v <= 0.0:  # the stop rules' ground is 0 ft: the first step's sink would end the flight
+            raise ValueError(f"the flight would start on the ground (at 0 ft) or below it; allowed: above 0 ft, got {v}")
+        return v
 
 
 def _one_of(value: str, allowed, what: str) -> str:
