@@ -11,6 +11,11 @@ class PlantTrimError(PlantError, TrimError):
     """The plant has no steady flight at the requested condition (or its trim failed)."""
 
 
+class EngineStartError(PlantTrimError):
+    """JSBSim's engine start (``propulsion/set-running``) left an engine stopped, so its trim,
+    which runs the same steady-state engine search, cannot trim the aircraft."""
+
+
 class UnknownPropertyError(PlantError, KeyError):
     """A JSBSim property that the aircraft does not define (JSBSim would silently create it)."""
 

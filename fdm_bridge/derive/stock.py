@@ -177,7 +177,7 @@ class StockJSBSim:
                 self.set_property(jp.DO_TRIM.name, 1.0)
         except jsbsim.TrimFailureError:
             raise PlantTrimError(f"{where}: JSBSim's full trim did not converge") from None
-        return self.get_property(jp.ENGINE_RPM.name)
+        return self.get_property(jp.PROPELLER_RPM.name)
 
     def _blade_secant(self, where: str, b0: float, lo: float, hi: float, target: float) -> None:
         r0 = self._full_trim(where)
@@ -190,7 +190,7 @@ class StockJSBSim:
             slope = (r1 - r0) / (b1 - b0) if b1 != b0 else -100.0
             b0, r0 = b1, r1
             b1 = min(max(b1 - (r1 - target) / (slope if slope < 0 else -100.0), lo), hi)
-        raise PlantTrimError(f"{where}: engine speed {r1:.0f} rpm did not reach the governor's {target:.0f} rpm")
+        raise PlantTrimError(f"{where}: propeller speed {r1:.0f} rpm did not reach the governor's {target:.0f} rpm")
 
     def step(self, throttle_norm: float, elevator_rad: float) -> None:
         """Hold throttle lever (0..1) and elevator (rad, TED +, pitch trim zeroed) for ``dt_s``."""

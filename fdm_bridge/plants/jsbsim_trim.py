@@ -14,7 +14,7 @@ Trim is JSBSim's full trim (a longitudinal-only trim leaves the propeller torque
 and a single-engine aircraft drifts off in roll and yaw). JSBSim's governor cannot be run
 inside its own trim (the engine steady-state search marches with 0.5 s steps, at which the
 governor loop is unstable and stalls the engine), so the blade angle is held during the
-trim and adjusted by an outer secant iteration until the trimmed engine turns at the
+trim and adjusted by an outer secant iteration until the trimmed propeller turns at the
 governor's set speed; the governor is switched on afterwards, at equilibrium.
 
 That search (``FGPropulsion::GetSteadyState``, called at every throttle change of the trim)
@@ -35,12 +35,14 @@ bonanza.xml also trims governed in a plain JSBSim ``do_trim(1)``, through its FC
 from __future__ import annotations
 
 import math
+import xml.etree.ElementTree as ET
 
 import jsbsim
 
-from fdm_bridge.errors import PlantError, PlantTrimError
+from fdm_bridge.errors import EngineStartError, PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.engines import set_each
+from fdm_bridge.plants.definition_files import thruster_file
+from fdm_bridge.plants.engines import each_engine, set_each
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, JSBSimAircraft, quiet_stdout
 
 RPM_TOLERANCE = 0.5  # rpm: trimmed engine speed vs governor set speed
@@ -113,6 +115,7 @@ def _start(aircraft: JSBSimAircraft, where: str, V_fps: float, h_ft: float, gamm
         set_each(aircraft, jp.CONSTANT_SPEED.name, 0.0)
         set_each(aircraft, jp.BLADE_ANGLE.name, blade_deg)
     aircraft.set(jp.SET_RUNNING, -1.0)
+    _check_running(aircraft, where)
     if cfg.mixture.mode == "held":
         set_each(aircraft, cfg.mixture.property, cfg.mixture.value)
     if cfg.propeller.mode == "advance":
@@ -121,8 +124,27 @@ def _start(aircraft: JSBSimAircraft, where: str, V_fps: float, h_ft: float, gamm
         aircraft.set_property(cfg.propeller.property, cfg.propeller.value)
 
 
+def _check_running(aircraft: JSBSimAircraft, where: str) -> None:
+    """Raise :class:`EngineStartError` when JSBSim's engine start left an engine stopped.
+
+    ``propulsion/set-running`` runs ``FGPropulsion::GetSteadyState`` (module docstring), whose
+    0.5 s Euler steps of the rotor diverge where the propeller's rotating inertia is small for
+    its torque: the rotor speed overshoots through zero and stays there (the stock p51d's
+    ``<ixx>`` 23.6 slug ft^2, at 250-400 ft/s; measured, the search converges from ~100). The
+    trim runs the same search at every throttle change, so no trim can follow."""
+    for i, prop in enumerate(each_engine(jp.ENGINE_RUNNING.name, aircraft.engines)):
+        if aircraft.get_property(prop) == 0.0:
+            propeller = thruster_file(aircraft.paths.xml, aircraft.paths.engine_dir)
+            ixx = ET.parse(propeller).getroot().findtext("ixx", "?").strip()
+            raise EngineStartError(
+                f"{where}: JSBSim's engine start (propulsion/set-running) left engine {i} stopped: its steady-state "
+                f"search, 0.5 s steps of the rotor, diverges for this propeller's rotating inertia (<ixx> {ixx} slug "
+                f"ft^2, {propeller.name}), and JSBSim's trim, which runs that search at every throttle change, cannot "
+                f"trim it here")
+
+
 def _full_trim(aircraft: JSBSimAircraft, where: str) -> float:
-    """One JSBSim full trim at the current blade angle; returns the engine rpm.
+    """One JSBSim full trim at the current blade angle; returns the propeller rpm (what the governor holds: the engine rpm over the gear ratio).
 
     JSBSim's trimmer prints its failures to the process's standard output whatever the
     debug level; they become the typed error below, so the output is silenced here.
@@ -132,7 +154,7 @@ def _full_trim(aircraft: JSBSimAircraft, where: str) -> float:
             aircraft.set(jp.DO_TRIM, 1.0)
     except jsbsim.TrimFailureError:
         raise PlantTrimError(f"{where}: JSBSim's full trim did not converge (outside the flight envelope?)") from None
-    return aircraft.get(jp.ENGINE_RPM)
+    return aircraft.get(jp.PROPELLER_RPM)
 
 
 def _trim_blade_angle(aircraft: JSBSimAircraft, where: str, pitch_limits_deg: tuple[float, float],
@@ -152,4 +174,4 @@ def _trim_blade_angle(aircraft: JSBSimAircraft, where: str, pitch_limits_deg: tu
         slope = (r1 - r0) / (b1 - b0) if b1 != b0 else -100.0
         b0, r0 = b1, r1
         b1 = min(max(b1 - (r1 - target) / (slope if slope < 0 else -100.0), lo), hi)
-    raise PlantTrimError(f"{where}: engine speed {r1:.0f} rpm did not reach the governor's {target:.0f} rpm")
+    raise PlantTrimError(f"{where}: propeller speed {r1:.0f} rpm did not reach the governor's {target:.0f} rpm")

@@ -53,6 +53,7 @@ MIXTURE_POS = JSBSimProperty("fcs/mixture-pos-norm", "1", "mixture, scheduled by
 GEAR_CMD = JSBSimProperty("gear/gear-cmd-norm", "1", "landing gear command, 1 down (JSBSim's default), 0 up: retractable gear is flown up", True)
 
 # --- engine and propeller -------------------------------------------------------------------
+ENGINE_RUNNING = JSBSimProperty("propulsion/engine/set-running", "1", "1 while the engine runs (JSBSim's Running)")
 SET_RUNNING = JSBSimProperty("propulsion/set-running", "1", "-1 starts all engines (magnetos on, running)", True)
 FUEL_FREEZE = JSBSimProperty("propulsion/fuel_freeze", "1", "1: no fuel burn, so the weight stays at 3,400 lb", True)
 CONSTANT_SPEED = JSBSimProperty(
@@ -60,7 +61,10 @@ CONSTANT_SPEED = JSBSimProperty(
     "1: the governor sets the blade angle; 0: blade angle held (used while trimming)", True,
 )
 BLADE_ANGLE = JSBSimProperty("propulsion/engine/blade-angle", "deg", "propeller blade angle at 0.75 R", True)
-ENGINE_RPM = JSBSimProperty("propulsion/engine/engine-rpm", "rpm", "engine (= propeller) speed")
+ENGINE_RPM = JSBSimProperty("propulsion/engine/engine-rpm", "rpm", "engine speed")
+#: What JSBSim's governor holds (``minrpm + (maxrpm - minrpm) x advance`` of the propeller file):
+#: the engine speed over the propeller's ``<gearratio>`` (the p51d's 2.38; 1 on direct drive).
+PROPELLER_RPM = JSBSimProperty("propulsion/engine/propeller-rpm", "rpm", "propeller speed (engine / gear ratio)")
 ENGINE_POWER = JSBSimProperty("propulsion/engine/power-hp", "hp", "engine shaft power")
 PROP_THRUST = JSBSimProperty("propulsion/engine/thrust-lbs", "lbf", "propeller thrust (before the thrust fault)")
 GOVERNOR_RPM = JSBSimProperty("fcs/governor-rpm-cmd", "rpm", "propeller governor set speed (bonanza.xml FCS)", True)
