@@ -5,17 +5,23 @@ stopped, and a geared constant-speed propeller (the governor holds the propeller
 from __future__ import annotations
 
 import math
+import os
 import shutil
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
 
 from controller.assumed.params import aircraft_dir
-from fdm_bridge.errors import EngineStartError
+from fdm_bridge.errors import EngineStartError, PlantConfigError
 from fdm_bridge.plants import jsbsim_trim, stock_wrapper
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.jsbsim_aircraft import JSBSimAircraft
+from fdm_bridge.plants.plant_config import load_plant_config
+
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
 
 #: The p51d's adapter as a new user writes it before measuring the map (the numbers: p51d.xml).
 P51D_PLANT = """
@@ -76,12 +82,42 @@ def _p51d(tmp_path, monkeypatch, override: bool) -> str:
     return "mustang"
 
 
+def test_a_stock_fcs_writing_the_throttle_lever_is_refused_in_one_line_without_the_override(tmp_path, monkeypatch):
+    cfg = load_plant_config(_p51d(tmp_path, monkeypatch, override=False))
+    with pytest.raises(PlantConfigError) as err:
+        stock_wrapper.wrapped_definition(cfg)
+    message = str(err.value)
+    assert "\n" not in message
+    assert "writes the throttle lever itself (output fcs/throttle-pos-norm" in message
+    assert "allowed: override_stock_lever = true" in message
+
+
+@pytest.mark.jsbsim
+def test_the_throttle_tool_measures_the_lever_the_wrapper_writes_over_a_stock_fcs(tmp_path, monkeypatch):
+    # the stock p51d's manifold-pressure loop reads FlightGear's /engines/engine/mp-inhg (0 in
+    # JSBSim alone) and holds the butterfly open whatever the command: measured on the stock
+    # aircraft every lever gave the same power and every command mapped to lever 0
+    name = _p51d(tmp_path, monkeypatch, override=True)
+    env = {**os.environ, "ACFC_CACHE_DIR": str(tmp_path / "cache")}
+    done = subprocess.run([sys.executable, str(TOOLS / "stock_throttle_table.py"), name, "--V-fps", "400"],
+                          capture_output=True, text=True, env=env, check=False)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    # only the table (JSBSim's load-time notes on the p51d's systems, on stdout, are silenced)
+    assert all(line.startswith(("#", "map_", "  [", "]")) for line in lines), lines[:5]
+    rows = [[float(v) for v in line.strip(" [],").split(",")] for line in lines if line.startswith("  [")]
+    assert len(rows) == 21
+    assert 0.4 < rows[0][0] < rows[10][0] < rows[19][0] < rows[20][0]  # the power follows the lever
+    sea_level = next(line for line in lines if line.split()[:2] == ["#", "0"])
+    assert 2500.0 < float(sea_level.split()[2]) < 3500.0  # hp at full throttle, 400 ft/s
+
+
 @pytest.mark.jsbsim
 def test_an_engine_jsbsims_start_leaves_stopped_is_said_so_not_outside_the_envelope(tmp_path, monkeypatch):
     # P51prop.xml's rotor inertia (23.6 slug ft^2) makes JSBSim's 0.5 s steady-state engine
     # search diverge: set-running leaves the engine at 0 rpm, and every trim then failed with
     # "did not converge (outside the flight envelope?)"
-    aircraft = JSBSimAircraft(_p51d(tmp_path, monkeypatch, override=False))
+    aircraft = JSBSimAircraft(_p51d(tmp_path, monkeypatch, override=True))
     with pytest.raises(EngineStartError) as err:
         jsbsim_trim.trim_aircraft(aircraft, "at 400 ft/s", 400.0, 5000.0, 0.0, math.radians(10.5), {})
     message = str(err.value)

@@ -4,10 +4,13 @@ The controller's throttle 0..1 means the fraction of the full-throttle shaft pow
 current altitude (the assumed model's meaning, README "Units"); a stock aircraft's lever
 (``fcs/throttle-cmd-norm``, passed to the engine unchanged by its FCS) sets the manifold
 pressure instead. As ``tools/throttle_table.py`` does for the Bonanza, this measures the
-lever-to-power curve of the stock engine and propeller, untouched (loaded from
-``jsbsim.get_default_root_dir()``), and prints the ``[throttle]`` keys of the aircraft's
-``plant.toml``; the wrapper (``fdm_bridge.plants.fault_system``) writes the map into its
-flight controls.
+lever-to-power curve of the stock engine and propeller (the stock definition in the wrapper the
+plant flies, ``fdm_bridge.plants.stock_wrapper``, without a map: its lever is the command, and
+at the clean values it flies as the stock aircraft), and prints the ``[throttle]`` keys of the
+aircraft's ``plant.toml``; the wrapper (``fdm_bridge.plants.fault_system``) writes the map into
+its flight controls. A stock definition writing the lever itself (the p51d) is measured with
+the wrapper's lever over it, as flown (``[throttle] override_stock_lever``); without that key,
+refused in one line.
 
 Method ("wind tunnel"): the aircraft is loaded with the settings of its ``plant.toml``
 (mixture, advance lever: governed at that lever's speed; a fixed pitch turns at whatever the
@@ -39,10 +42,9 @@ import numpy as np
 
 import bad_input
 from fdm_bridge.plants.engines import each_engine, engine_count
-from fdm_bridge.plants.fault_system import P0_PSF
-from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
-from fdm_bridge.plants.plant_config import load_plant_config
-from fdm_bridge.plants.stock_wrapper import stock_definition, stock_root
+from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, quiet_stdout
+from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
+from fdm_bridge.plants.stock_wrapper import wrapped_definition
 
 ALTITUDES_FT = (0.0, 3000.0, 6000.0, 9000.0, 12000.0, 15000.0)
 #: Reference speed of the shipped aircraft's maps (ft/s): its cruise, the tests' trim condition
@@ -57,25 +59,35 @@ SETTLE_S = 3.0
 FLAT_RATED = 1e-3
 
 
+def without_map(cfg: PlantConfig) -> PlantConfig:
+    """``cfg`` with its throttle the lever itself (no map): what this tool measures."""
+    lever = cfg.throttle.model_copy(update={"meaning": "lever", "map_altitudes_ft": None, "map_commands": None,
+                                            "map_levers": None})
+    return cfg.model_copy(update={"throttle": lever})
+
+
 def shaft_power_hp(cfg, engines: int, V_fps: float, h_ft: float) -> np.ndarray:
     """Steady shaft power (hp, the sum over its ``engines``) at each lever of ``LEVERS`` at
-    (V, h), held in a head wind."""
+    (V, h), held in a head wind; ``cfg`` as :func:`without_map` gives it."""
     jsbsim.FGJSBBase().debug_lvl = 0  # JSBSim's global level: no startup banner in the printed table
 
     def set_each(name: str, value: float) -> None:
         for prop in each_engine(name, engines):
             fdm[prop] = value
 
-    fdm = jsbsim.FGFDMExec(str(stock_root()))
+    paths = wrapped_definition(cfg)
+    fdm = jsbsim.FGFDMExec(str(paths.root_dir))
     fdm.set_debug_level(0)
-    fdm.load_model(cfg.model)
+    fdm.set_aircraft_path(".")
+    fdm.set_engine_path(str(paths.engine_dir))
+    fdm.set_systems_path(str(paths.systems_dir))
+    with quiet_stdout():  # JSBSim's load-time notes (the p51d's "already defined") are no part of the table
+        fdm.load_model(paths.model)
     fdm["ic/terrain-elevation-ft"], fdm["ic/h-sl-ft"], fdm["ic/vt-fps"] = TERRAIN_FT, h_ft, V_fps
     fdm.run_ic()
     fdm["propulsion/fuel_freeze"] = 1.0
     fdm["propulsion/set-running"] = -1.0
-    if cfg.mixture.mode == "auto":  # the wrapper's schedule, at this (held) altitude's pressure
-        set_each("fcs/mixture-cmd-norm", min(1.0, fdm["atmosphere/P-psf"] / P0_PSF))
-    elif cfg.mixture.mode == "held":  # after the start, which resets it
+    if cfg.mixture.mode == "held":  # after the start, which resets it ('auto': the wrapper's schedule)
         set_each(cfg.mixture.property, cfg.mixture.value)
     if cfg.propeller.mode == "advance":
         set_each(cfg.propeller.property, cfg.propeller.value)
@@ -121,8 +133,8 @@ def main() -> None:
     if V is None:
         parser.error(f"aircraft '{name}': give its reference speed (--V-fps, ft/s: its cruise); defaults exist "
                      f"for {', '.join(sorted(SPEED_FPS))}")
-    cfg = load_plant_config(name)
-    engines = engine_count(ET.parse(stock_definition(cfg)).getroot())
+    cfg = without_map(load_plant_config(name))
+    engines = engine_count(ET.parse(wrapped_definition(cfg).xml).getroot())  # refusals before the table
     print(f"# tools/stock_throttle_table.py {name} --V-fps {V:g} (jsbsim {jsbsim.__version__})")
     columns = []
     print(f"# {'h_ft':>6} {'P_full_hp':>10}  max |fraction(V +- 30 ft/s) - command|: all commands, >= {HIGH_COMMAND}")

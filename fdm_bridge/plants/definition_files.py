@@ -83,8 +83,22 @@ def has_retractable_gear(root: ET.Element) -> bool:
     return any(map(retractable, root.iter("contact")))
 
 
+def _outputs_to(root: ET.Element, prefix: str) -> list[str]:
+    """The ``<output>`` properties of the parsed definition ``root`` that start with ``prefix``."""
+    return [o.text.strip() for o in root.iter("output") if (o.text or "").strip().startswith(prefix)]
+
+
 def mixture_schedules(root: ET.Element) -> list[str]:
     """The outputs of the parsed definition ``root`` (its systems written inline) that write an
     engine's mixture position: where there are any, the definition schedules the mixture itself
     (the c310's "Automatic Mixture Control")."""
-    return [o.text.strip() for o in root.iter("output") if (o.text or "").strip().startswith(jp.MIXTURE_POS.name)]
+    return _outputs_to(root, jp.MIXTURE_POS.name)
+
+
+def lever_writers(root: ET.Element) -> list[str]:
+    """The outputs of the parsed definition ``root`` (its systems written inline) that write an
+    engine's throttle lever: where there are any, the definition manages the lever itself and
+    the command ``fcs/throttle-cmd-norm`` does not reach the engine (the p51d's manifold-pressure
+    controller, ``Systems/propulsion.xml``, whose loop reads FlightGear's
+    ``/engines/engine/mp-inhg``, never set by JSBSim alone: its butterfly stays open)."""
+    return _outputs_to(root, jp.THROTTLE_LEVER.name)

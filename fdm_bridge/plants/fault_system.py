@@ -31,7 +31,7 @@ import xml.etree.ElementTree as ET
 from controller.assumed.failures import FAILURES, MULTIPLIERS
 from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import mixture_schedules
+from fdm_bridge.plants.definition_files import lever_writers, mixture_schedules
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import TERM_MULTIPLIERS, PlantConfig
 from fdm_bridge.plants.xml_elements import element as _el
@@ -148,13 +148,14 @@ def thrust_forces(root: ET.Element) -> list[ET.Element]:
     return forces
 
 
-def engine_channel(cfg: PlantConfig, engines: int) -> ET.Element | None:
+def engine_channel(cfg: PlantConfig, engines: int, override_lever: bool = False) -> ET.Element | None:
     """The engine management ``plant.toml`` asks of the wrapper, after the stock channels
     (JSBSim copies each engine's command to its position before any channel runs, so these
     outputs stand), each written to every one of the ``engines`` (``fdm_bridge.plants.engines``):
     the throttle map (``[throttle]`` with ``map_*``) from the one commanded throttle, or with
-    several engines and no map that throttle passed to every lever (the controller writes
-    engine 0's command only); and the automatic mixture (``[mixture] mode = "auto"``, the
+    several engines and no map (or ``override_lever``: the stock definition writes the lever
+    itself) that throttle passed to every lever (the controller writes engine 0's command
+    only); and the automatic mixture (``[mixture] mode = "auto"``, the
     Bonanza's: ``min(1, p / p0)``). None when none of them."""
     components = []
     thr = cfg.throttle
@@ -168,7 +169,7 @@ def engine_channel(cfg: PlantConfig, engines: int) -> ET.Element | None:
         components.append(_el("fcs_function", name="fcs/throttle-map-norm", children=[
             _el("function", children=[table]),
             _el("clipto", children=[_el("min", "0.0"), _el("max", "1.0")]), *levers]))
-    elif engines > 1:
+    elif engines > 1 or override_lever:
         components.append(_el("fcs_function", name="fcs/throttle-all-norm", children=[
             _el("function", children=[_prop(thr.property)]),
             _el("clipto", children=[_el("min", "0.0"), _el("max", "1.0")]), *levers]))
@@ -191,10 +192,16 @@ def add_failure_system(root: ET.Element, cfg: PlantConfig) -> None:
         raise PlantConfigError(f"{cfg.path}: [mixture] mode 'auto': the stock '{cfg.model}' schedules the mixture in "
                                f"its own flight controls (output {scheduled[0]}), which the wrapper's would override; "
                                f"allowed: 'fcs' (its own schedule) or 'held'")
+    writers = lever_writers(root)
+    if writers and not cfg.throttle.override_stock_lever:
+        raise PlantConfigError(f"{cfg.path}: [throttle]: the stock '{cfg.model}' writes the throttle lever itself "
+                               f"(output {writers[0]} in its own flight controls or systems), so {cfg.throttle.property} does not reach "
+                               f"the engine; allowed: override_stock_lever = true (the wrapper writes the lever "
+                               f"after the stock channels, bypassing them)")
     for i, prop in enumerate(fault_properties(cfg)):
         fcs.insert(i, prop)
     fcs.append(stuck_elevator_channel())
-    engine = engine_channel(cfg, engine_count(root))
+    engine = engine_channel(cfg, engine_count(root), bool(writers))
     if engine is not None:
         fcs.append(engine)
     add_term_faults(root, cfg)

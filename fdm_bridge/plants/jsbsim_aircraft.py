@@ -140,7 +140,8 @@ class JSBSimAircraft:
         fdm.set_engine_path(str(self.paths.engine_dir))
         fdm.set_systems_path(str(self.paths.systems_dir))
         try:
-            loaded = fdm.load_model(self.paths.model)
+            with quiet_stdout():  # JSBSim's load-time notes (the p51d's "already defined"), whatever the level
+                loaded = fdm.load_model(self.paths.model)
         except jsbsim.BaseError as exc:
             raise AircraftDefinitionError(f"JSBSim could not load {self.paths.xml}: {' '.join(str(exc).split())} "
                                           f"(aircraft '{self.name}', {self.config.path})") from None

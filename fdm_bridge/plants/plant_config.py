@@ -74,7 +74,10 @@ class ThrottleConfig(_Section):
     ``power_fraction`` with ``map_*`` keys (a stock aircraft): the wrapper maps the command to
     the lever through the table ``map_levers`` (a row per ``map_commands``, a column per
     ``map_altitudes_ft``, measured by ``tools/stock_throttle_table.py``); without them (an
-    ``acfc`` aircraft) the definition's FCS maps it itself.
+    ``acfc`` aircraft) the definition's FCS maps it itself. ``override_stock_lever``: where the
+    stock definition writes the lever itself (``definition_files.lever_writers``), the wrapper
+    writes it after the stock channels (the map's lever, or the command), bypassing that; off,
+    such a definition is refused.
     """
 
     property: Property = "fcs/throttle-cmd-norm"
@@ -82,6 +85,7 @@ class ThrottleConfig(_Section):
     map_altitudes_ft: list[Annotated[float, Field(ge=0.0, le=TROPOPAUSE_FT)]] | None = None
     map_commands: list[float] | None = None
     map_levers: list[list[Annotated[float, Field(ge=0.0, le=1.0)]]] | None = None  # the lever's travel
+    override_stock_lever: bool = False
     source: str
 
     @model_validator(mode="after")

@@ -5,7 +5,8 @@ into the repository nor edited) is read, the failure system of ``fault_system`` 
 that tree, and the result written as ``NAME/NAME.xml`` under a folder of the acfc cache
 (``controller.design.design_cache.cache_dir``: ``$ACFC_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/acfc``, else ``~/.cache/acfc``) named by a hash of the stock files (the
-aircraft, its engines and thrusters), the aircraft's ``plant.toml``, the generator's code and
+aircraft, its engines and thrusters), the aircraft's ``plant.toml`` (its file and the settings read
+from it, which a tool may have changed: ``tools/stock_throttle_table.py``), the generator's code and
 the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. Files of
 the stock aircraft's own folder that its definition loads by name (the c310's ``<autopilot
 file="c310ap">``: JSBSim looks for them beside the definition) are copied beside the wrapper. The
@@ -123,6 +124,7 @@ def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
         When an engine, thruster or system file the stock definition names is not found.
     """
     digest = hashlib.sha256(f"jsbsim {jsbsim.__version__}".encode())
+    digest.update(cfg.model_dump_json().encode())
     root = ET.parse(stock_xml).getroot()
     systems = [path for _, path in system_files(root, stock_xml)]
     files = [stock_xml, *definition_files.engine_files(stock_xml, stock_root() / "engine"),
