@@ -172,3 +172,23 @@ def test_a_power_plant_flat_rated_to_altitude_is_refused_by_the_propulsion_fit()
         fit_propulsion(points(lambda h: 816.0 + 0.0096 * h), (0.0, 150.0, 200.0))
     piston = fit_propulsion(points(lambda h: 300.0 * (float(density_ratio(h)) - 0.12) / 0.88), (0.0, 150.0, 200.0))
     assert piston.lapse_offset == pytest.approx(0.12) and piston.power_sl_hp == pytest.approx(300.0)
+
+
+@pytest.mark.parametrize(("power_at", "how"), [
+    # the stock Camel (measured by derive-model, 140 ft/s): its mixture schedule, a table in
+    # pressure, gives 100 hp at 6,000 ft and 103 hp at 8,000 ft; the message had said "an engine
+    # flat-rated to altitude, a turboprop's; allowed: an engine whose power falls with the density"
+    ({0.0: 119.0, 6000.0: 100.0, 8000.0: 103.0, 10000.0: 89.0}, "it rises with altitude (100 hp at 6000 ft, 103 hp at 8000 ft)"),
+    # falling all the way, but more slowly than the density (c < 0)
+    ({0.0: 119.0, 6000.0: 105.0, 10000.0: 95.0}, "it falls more slowly than the air density (79.8% of the power where the density is 73.9%)"),
+])
+def test_a_power_lapse_the_model_cannot_express_is_refused_saying_which_way_it_departs(power_at, how):
+    from fdm_bridge.derive.propulsion_fit import TunnelPoint, fit_propulsion
+
+    points = [TunnelPoint(V, h, 1.0, 400.0 - V, P, 1250.0, True) for h, P in power_at.items() for V in (0.0, 140.0, 180.0)]
+    with pytest.raises(ParameterError) as err:
+        fit_propulsion(points, (0.0, 140.0, 180.0))
+    message = str(err.value)
+    assert "\n" not in message and "cannot express it (c = -" in message
+    assert how in message
+    assert "allowed: an engine whose power falls at least as fast as the air density" in message

@@ -26,6 +26,7 @@ advance ratio): the fit is the best single one and its residual says how far tha
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -133,6 +134,27 @@ def measure(plant, altitudes_ft, speeds_fps, trim_at) -> list[TunnelPoint]:
     return points
 
 
+def _lapse_refusal(by_altitude: list[TunnelPoint], slope: float, offset: float, V_fps: float) -> str:
+    """The one line refusing full-throttle powers (``by_altitude``, lowest first) whose least-squares
+    lapse ``P = slope sigma + b`` has ``c = offset`` outside ``0 <= c < 1``, saying which way the
+    power departs from the model's lapse (which falls at least as fast as the density)."""
+    low, high = by_altitude[0], by_altitude[-1]
+    rises = [(a, b) for a, b in itertools.pairwise(by_altitude) if b.power_hp >= a.power_hp]
+    if rises:
+        a, b = rises[0]
+        how = f"it rises with altitude ({a.power_hp:.0f} hp at {a.h_ft:.0f} ft, {b.power_hp:.0f} hp at {b.h_ft:.0f} ft)"
+    elif slope > 0.0 and offset < 0.0:
+        ratio = float(density_ratio(high.h_ft) / density_ratio(low.h_ft))
+        how = (f"it falls more slowly than the air density ({high.power_hp / low.power_hp:.1%} of the power where "
+               f"the density is {ratio:.1%})")
+    else:
+        how = "the fit puts the power's zero at or above the lowest altitude's density"
+    return (f"full-throttle shaft power {low.power_hp:.0f} hp at {low.h_ft:.0f} ft and {high.power_hp:.0f} hp at "
+            f"{high.h_ft:.0f} ft ({V_fps:.0f} ft/s): the assumed model's power lapse, P_SL (sigma - c) / (1 - c) "
+            f"with 0 <= c < 1, cannot express it (c = {offset:.3g}): {how}; allowed: an engine whose power falls "
+            f"at least as fast as the air density")
+
+
 def fit_propulsion(points: list[TunnelPoint], speeds_fps) -> PropulsionFit:
     """The model's propulsion coefficients from :func:`measure`'s points."""
     mid = float(speeds_fps[len(speeds_fps) // 2])
@@ -144,12 +166,7 @@ def fit_propulsion(points: list[TunnelPoint], speeds_fps) -> PropulsionFit:
     power_sl = lapse["0"] + lapse["sigma"]
     offset = -lapse["0"] / lapse["sigma"]
     if not 0.0 <= offset < 1.0:  # the power does not fall with the density as the model's lapse can
-        low, high = min(at_mid, key=lambda p: p.h_ft), max(at_mid, key=lambda p: p.h_ft)
-        raise ParameterError(
-            f"full-throttle shaft power {low.power_hp:.0f} hp at {low.h_ft:.0f} ft and {high.power_hp:.0f} hp at "
-            f"{high.h_ft:.0f} ft ({mid:.0f} ft/s): the assumed model's power lapse, P_SL (sigma - c) / (1 - c) with "
-            f"0 <= c < 1, cannot express it (c = {offset:.3g}; an engine flat-rated to altitude, a turboprop's); "
-            f"allowed: an engine whose power falls with the air density")
+        raise ParameterError(_lapse_refusal(sorted(at_mid, key=lambda p: p.h_ft), lapse["sigma"], offset, mid))
     measured_static = next(p.thrust_lbf for p in full if p.V_fps == 0.0 and p.h_ft == h0)
     V, h, T = (np.array([getattr(p, k) for p in full]) for k in ("V_fps", "h_ft", "thrust_lbf"))
 
