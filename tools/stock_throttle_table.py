@@ -42,7 +42,7 @@ import numpy as np
 
 import bad_input
 from fdm_bridge.plants.engines import each_engine, engine_count
-from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, quiet_stdout
+from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, quiet_stdout, run_ic
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import wrapped_definition
 
@@ -84,7 +84,7 @@ def shaft_power_hp(cfg, engines: int, V_fps: float, h_ft: float) -> np.ndarray:
     with quiet_stdout():  # JSBSim's load-time notes (the p51d's "already defined") are no part of the table
         fdm.load_model(paths.model)
     fdm["ic/terrain-elevation-ft"], fdm["ic/h-sl-ft"], fdm["ic/vt-fps"] = TERRAIN_FT, h_ft, V_fps
-    fdm.run_ic()
+    run_ic(fdm, f"{paths.xml} (aircraft '{cfg.name}', {cfg.path})")
     fdm["propulsion/fuel_freeze"] = 1.0
     fdm["propulsion/set-running"] = -1.0
     if cfg.mixture.mode == "held":  # after the start, which resets it ('auto': the wrapper's schedule)

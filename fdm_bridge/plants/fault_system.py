@@ -183,7 +183,9 @@ def engine_channel(cfg: PlantConfig, engines: int, override_lever: bool = False)
 
 def add_failure_system(root: ET.Element, cfg: PlantConfig) -> None:
     """Add the failure system, and the engine management of ``engine_channel``, to the parsed
-    stock definition ``root`` (in place)."""
+    stock definition ``root`` (in place); declare at 0 the FlightGear properties ``[jsbsim]
+    flightgear_properties`` lists (JSBSim binds a component's inputs when it first runs, so a
+    declaration anywhere in the definition serves)."""
     fcs = root.find("flight_control")
     if fcs is None:
         raise PlantConfigError(f"{cfg.path}: the stock '{cfg.model}' has no <flight_control> for the elevator fault")
@@ -198,7 +200,8 @@ def add_failure_system(root: ET.Element, cfg: PlantConfig) -> None:
                                f"(output {writers[0]} in its own flight controls or systems), so {cfg.throttle.property} does not reach "
                                f"the engine; allowed: override_stock_lever = true (the wrapper writes the lever "
                                f"after the stock channels, bypassing them)")
-    for i, prop in enumerate(fault_properties(cfg)):
+    declared = [_el("property", name, value=0.0) for name in cfg.jsbsim.flightgear_properties]
+    for i, prop in enumerate([*declared, *fault_properties(cfg)]):
         fcs.insert(i, prop)
     fcs.append(stuck_elevator_channel())
     engine = engine_channel(cfg, engine_count(root), bool(writers))

@@ -58,6 +58,20 @@ def quiet_stdout():
         os.close(saved)
 
 
+def run_ic(fdm, where: str) -> bool:
+    """``fdm.run_ic()``, JSBSim's errors as one line: :class:`AircraftDefinitionError` naming
+    ``where`` (a stock system reading a property JSBSim alone never defines, FlightGear's: the
+    stock dr1's ``Systems/pushback.xml``, ``/sim/model/pushback/ki``)."""
+    try:
+        with quiet_stdout():  # JSBSim prints the error there too; it is in the message
+            return fdm.run_ic()
+    except jsbsim.BaseError as exc:
+        reason = " ".join(str(exc).split())
+        hint = ("; allowed: the property in [jsbsim] flightgear_properties (the wrapper declares it at 0)"
+                if "does not exist" in reason else "")
+        raise AircraftDefinitionError(f"JSBSim cannot run {where}: {reason}{hint}") from None
+
+
 @dataclass(frozen=True)
 class PropellerLimits:
     """Blade-angle range (deg) and governed-speed range (rpm, NaN for a fixed pitch) of a propeller file."""
@@ -154,6 +168,10 @@ class JSBSimAircraft:
         self.fdm, self._nodes = fdm, {}
         for name, value in settings.items():
             self.set_property(name, value)
+
+    def run_ic(self) -> bool:
+        """:func:`run_ic` of the loaded FDM."""
+        return run_ic(self.fdm, f"{self.paths.xml} (aircraft '{self.name}', {self.config.path})")
 
     def check_definition(self) -> None:
         """Check that the loaded definition has every property ``plant.toml`` and the failure

@@ -168,7 +168,7 @@ class JSBSimPlant:
         PlantError
             When JSBSim's ``run_ic`` fails.
         """
-        if not self._aircraft.fdm.run_ic():
+        if not self._aircraft.run_ic():
             raise PlantError("JSBSim run_ic failed")
 
     # --- stepping -------------------------------------------------------------------------

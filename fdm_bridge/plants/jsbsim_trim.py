@@ -106,7 +106,7 @@ def _start(aircraft: JSBSimAircraft, where: str, V_fps: float, h_ft: float, gamm
     aircraft.set(jp.IC_GAMMA, gamma_rad)
     if aircraft.retractable_gear:
         aircraft.set(jp.GEAR_CMD, 0.0)
-    if not aircraft.fdm.run_ic():
+    if not aircraft.run_ic():
         raise PlantError(f"{where}: JSBSim run_ic failed")
     aircraft.set(jp.FUEL_FREEZE, 1.0)
     aircraft.set(jp.ALPHA_MIN, math.radians(cfg.alpha.min_deg))

@@ -66,6 +66,8 @@ class DefinitionConfig(_Section):
     source: Literal["acfc", "jsbsim"]
     model: str | None = None  # JSBSim model name (its NAME.xml); default: the folder's name
     reference: str = ""
+    #: FlightGear's properties (absolute paths) a stock system reads, never defined by JSBSim alone: declared at 0
+    flightgear_properties: list[Annotated[str, Field(pattern=r"^/[A-Za-z0-9_./\[\]-]+$", max_length=PROPERTY_MAX_CHARS)]] = []
 
 
 class ThrottleConfig(_Section):

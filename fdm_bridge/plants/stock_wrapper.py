@@ -7,7 +7,8 @@ that tree, and the result written as ``NAME/NAME.xml`` under a folder of the acf
 ``$XDG_CACHE_HOME/acfc``, else ``~/.cache/acfc``) named by a hash of the stock files (the
 aircraft, its engines and thrusters), the aircraft's ``plant.toml`` (its file and the settings read
 from it, which a tool may have changed: ``tools/stock_throttle_table.py``), the generator's code and
-the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. Files of
+the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too, and
+JSBSim's pitch trim is wired in where the stock flight controls ignore it (``pitch_trim``). Files of
 the stock aircraft's own folder that its definition loads by name (the c310's ``<autopilot
 file="c310ap">``: JSBSim looks for them beside the definition) are copied beside the wrapper. The
 folder is written in a temporary sibling and renamed into place, so concurrent flights never
@@ -39,11 +40,13 @@ from fdm_bridge.plants import (
     engines,
     fault_system,
     lateral_sas,
+    pitch_trim,
     xml_elements,
 )
 from fdm_bridge.plants.plant_config import PlantConfig
 
-_GENERATOR = tuple(Path(m.__file__) for m in (definition_files, engines, fault_system, lateral_sas, xml_elements)) + (
+_GENERATOR = tuple(Path(m.__file__) for m in (definition_files, engines, fault_system, lateral_sas, pitch_trim,
+                                                xml_elements)) + (
     Path(__file__),)
 #: The stock aircraft's own engine folder (JSBSim searches it before the engine path).
 OWN_ENGINES = definition_files.OWN_FOLDERS["engine"]
@@ -151,6 +154,7 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     if not paths.xml.is_file():
         tree = ET.parse(stock_xml)
         inline_systems(tree.getroot(), stock_xml)
+        pitch_trim.add_pitch_trim(tree.getroot(), cfg.elevator.command_property)
         fault_system.add_failure_system(tree.getroot(), cfg)
         if cfg.lateral is not None:
             lateral_sas.add_lateral_sas(tree.getroot(), cfg.lateral, str(cfg.path))
