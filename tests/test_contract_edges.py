@@ -139,6 +139,15 @@ def test_a_design_with_no_level_flight_says_so(tmp_path, capsys, mine):
     assert "nan" not in err
 
 
+def test_a_design_whose_minimum_thrust_speed_is_in_the_stall_says_so(tmp_path, capsys, mine):
+    # the stock dr1's drag polar (derived: CDk 0.0066, CD0 0.033): its minimum-thrust speed,
+    # the thesis's lower edge, is below the stall speed; the message was "no level flight there"
+    _edit(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.002")
+    code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", "no design band at h = 0.0 ft: its lower edge, the minimum-thrust "
+                     "speed (eq 75)", "is below the stall speed", "has its minimum drag in the stall")
+
+
 def test_derive_model_names_a_malformed_design_file(tmp_path, capsys, mine):
     (mine / "design.toml").write_text("[grid\n")
     out = tmp_path / "model.toml"

@@ -133,6 +133,12 @@ def design_grid(p: ModelParams, altitudes_ft, n_speeds: int, upper_margin_fps: f
     for h in altitudes_ft:
         v_lo = float(min_thrust_speed_fps(h, p))
         v_max = max_level_speed_fps(float(h), p)
+        v_stall = float(stall_speed_fps(h, p))
+        if not math.isfinite(v_max) and v_lo < v_stall:  # the lower edge in the stall: no trim to search up from
+            raise DesignError(f"no design band at h = {h} ft: its lower edge, the minimum-thrust speed (eq 75) "
+                              f"{v_lo:.1f} ft/s, is below the stall speed {v_stall:.1f} ft/s (a drag polar this flat, "
+                              f"CDk / CD0 = {p.failures.cdk_scale * p.CDk / p.CD0:.3g}, has its minimum drag in the "
+                              f"stall), where the assumed model has no level flight")
         if not math.isfinite(v_max):
             raise DesignError(f"no design band at h = {h} ft: the assumed model has no level flight there")
         v_hi = v_max - upper_margin_fps
