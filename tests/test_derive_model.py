@@ -116,6 +116,21 @@ def _xml_weight_lbf(definition) -> float:
 
 
 @pytest.mark.jsbsim
+def test_a_lift_rising_again_past_its_peak_is_refused_in_one_line(tmp_path, monkeypatch, capsys):
+    # the stock c172x sums CLwbh (the c172p's, held past its last row) and aero/coefficient/CLalpha
+    # (alpha x a table): its static lift peaks at 19.5 deg and grows again; the message was
+    # "'lift.post_stall_slope_ratio' must be >= 0 (...), got -0.637 (derived; nothing written)"
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(tmp_path))
+    out = tmp_path / "c172x.toml"
+    assert main(["derive-model", "--aircraft", "c172x", "--out", str(out), "--altitudes", "2000",
+                 "--speeds", "120,160", "--gammas", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and not out.exists()
+    assert "aircraft 'c172x': the static lift at 120 ft/s, 2000 ft rises again past its first peak" in err
+    assert "allowed: an aircraft whose lift falls past its peak" in err
+
+
+@pytest.mark.jsbsim
 def test_derive_model_on_a_stock_aircraft_found_in_the_jsbsim_package(tmp_path, monkeypatch):
     """The c172p's lift rate and elevator terms are constants in its XML (CLadot 1.7, CLq 3.9,
     CLDe 0.43, not scaled by ground effect): recovered exactly; its weight is its XML's."""

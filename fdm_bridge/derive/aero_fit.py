@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from controller.errors import ParameterError
 from fdm_bridge.derive.fitting import Fit, fit_linear
 from fdm_bridge.derive.probe import AeroProbe, AeroSample
 from fdm_bridge.plants.plant import TrimInfo
@@ -138,8 +139,16 @@ def fit_stall(probe: AeroProbe, static: Fit, rates: Fit, V_fps: float, h_ft: flo
     post = np.linspace(a_s, a_s + width + math.radians(POST_STALL_SPAN_DEG), 17)
     d2 = post - a_s
     drop = np.where(d2 <= width, d2 * d2 / (2 * width), width / 2 + (d2 - width))
-    ratio = fit_linear((-slope * drop)[:, None], [cl_static(a) - cl_max for a in post], ("ratio",))
+    after = [cl_static(a) for a in post]
+    ratio = fit_linear((-slope * drop)[:, None], [c - cl_max for c in after], ("ratio",))
     cl_static(0.0)
+    if ratio["ratio"] < 0.0:  # the model's stall shape has the lift fall past its peak
+        top = int(np.argmax(after))
+        raise ParameterError(
+            f"the static lift at {V_fps:.0f} ft/s, {h_ft:.0f} ft rises again past its first peak (CL {cl_max:.3f} at "
+            f"{math.degrees(a_s):.1f} deg, {after[top]:.3f} at {math.degrees(post[top]):.1f} deg): the assumed "
+            f"model's stall, its lift falling past alpha_stall (post_stall_slope_ratio >= 0), cannot express it "
+            f"(least squares: {ratio['ratio']:.3g}); allowed: an aircraft whose lift falls past its peak")
     return StallFit(a_s, width, ratio["ratio"], cl_max, V_fps, h_ft, ratio.rms)
 
 

@@ -160,7 +160,10 @@ def derive_model(aircraft: str, grid: Grid, out: Path | None = None) -> Derived:
     plant.trim(level[0].V_fps, level[0].h_ft, 0.0)
     lo_rad, hi_rad, rate_radps, rate_limited = elevator_limits(plant, level[0])
     probe = AeroProbe(plant, (-1.0 / lo_rad, 1.0 / hi_rad))
-    aero = fit_aero(probe, trims)
+    try:
+        aero = fit_aero(probe, trims)
+    except ParameterError as exc:  # a stall the model's lift cannot express
+        raise ParameterError(f"aircraft '{aircraft}': {exc}") from None
     h0 = min(grid.altitudes_ft + (0.0,))
     tunnel_alts = sorted({0.0, *grid.altitudes_ft})
     at_h0 = sorted(t.V_fps for t in level if t.h_ft == min(t.h_ft for t in level))
