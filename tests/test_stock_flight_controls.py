@@ -116,3 +116,35 @@ def test_the_pitch_trim_is_wired_only_where_the_stock_controls_ignore_it(tmp_pat
     inputs = [i.text.strip() for i in root.iter("input")]
     assert jp.ELEVATOR_CMD.name not in inputs and pitch_trim.ELEVATOR_SUM in inputs
     assert aircraft_dir("c182")  # the shipped aircraft are still found beside ACFC_AIRCRAFT_PATH
+
+
+@pytest.mark.jsbsim
+def test_an_elevator_actuator_is_measured_by_its_command_scale_not_at_dt_0(tmp_path, monkeypatch):
+    # the stock c172x's pitch channel: 28 / 23 deg per command, then an actuator (lag 60 /s,
+    # hysteresis 0.05 rad, bias 0.002 rad, clipped at +-0.34 rad); read at run_ic's dt = 0 both
+    # sides were -0.34 rad, and derive-model wrote "elevator_max_deg must be > 0, got -19.48"
+    from fdm_bridge.derive.stock import StockJSBSim
+
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(tmp_path))
+    lo, hi = StockJSBSim("c172x").elevator_travel_rad
+    assert (lo, hi) == pytest.approx((-28.0 * 0.01745, 23.0 * 0.01745), abs=1e-12)  # its aerosurface_scale
+    # the same as the c172p's, which has no actuator (measured the old way, at dt = 0)
+    assert StockJSBSim("c172p").elevator_travel_rad == pytest.approx((lo, hi), abs=1e-12)
+
+
+@pytest.mark.jsbsim
+def test_the_wrapper_leaves_out_the_stock_outputs(tmp_path, monkeypatch):
+    # the c172x's <output> elements: a CSV written beside the wrapper (JSBout172B.csv, by every
+    # flight at once) and sockets to localhost 1138 and 1140
+    folder = tmp_path / "aircraft" / "x172"
+    folder.mkdir(parents=True)
+    text = (aircraft_dir("c172p") / "plant.toml").read_text()
+    (folder / "plant.toml").write_text(text.replace('model = "c172p"', 'model = "c172x"'))
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    monkeypatch.setenv("ACFC_CACHE_DIR", str(tmp_path / "cache"))
+    aircraft = JSBSimAircraft("x172")
+    assert ET.parse(aircraft.paths.xml).getroot().find("output") is None
+    jsbsim_trim.trim_aircraft(aircraft, "at 150 ft/s", 150.0, 3000.0, 0.0, math.radians(16.0), {})
+    for _ in range(120):
+        aircraft.fdm.run()
+    assert not list((tmp_path / "cache").rglob("*.csv"))

@@ -21,6 +21,7 @@ lever (``fcs/advance-cmd-norm``, where the aircraft has one): 1, the governor's 
 from __future__ import annotations
 
 import math
+import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -37,6 +38,8 @@ SEA_LEVEL_PRESSURE_PSF = 2116.22  # ISA (ICAO Doc 7488)
 ADVANCE_CMD = "fcs/advance-cmd-norm"
 RPM_TOLERANCE = 0.5  # rpm, as fdm_bridge.plants.jsbsim_trim
 _MAX_PITCH_ITERATIONS = 10
+ELEVATOR_PROBES = (0.25, 0.5)  # commands between which the elevator's scale is measured (inside any clip)
+ELEVATOR_SETTLE_S = 1.5  # long enough for a lagged actuator to settle (the c172x's 60 /s: 1e-39 left)
 
 
 def governor_range(definition: Path) -> tuple[float, float, float] | None:
@@ -86,6 +89,7 @@ class StockJSBSim:
         jsbsim.FGJSBBase().debug_lvl = 0
         fdm = jsbsim.FGFDMExec(root_dir=str(stock_root()))
         fdm.set_debug_level(0)
+        fdm.set_output_path(os.devnull)  # a definition's file outputs (the c172x's CSV) open nothing
         with quiet_stdout():
             loaded = fdm.load_model(self.name)
         if not loaded:
@@ -94,10 +98,25 @@ class StockJSBSim:
         self.fdm = fdm
 
     def _elevator_at(self, norm: float) -> float:
+        """Deflection (rad) per full command on the side of ``norm``: the slope between the
+        positions at a quarter and a half command, each held down for :data:`ELEVATOR_SETTLE_S`.
+        An actuator in the pitch channel (the c172x's: lag 60 /s, hysteresis 0.05 rad, bias 0.002
+        rad, clipped at +-0.34 rad, under its 28 / 23 deg per command) neither moves at
+        ``run_ic``'s dt = 0 (both sides read the first side's -0.34 rad), nor shows the command's
+        scale at a full command (on its clip) or at one command (offset by the hysteresis and
+        bias, the same at both of the slope's, approached from 0 alike)."""
         self.set_property(jp.PITCH_TRIM_CMD.name, 0.0)
-        self.set_property(jp.ELEVATOR_CMD.name, norm)
+        self.set_property(jp.ELEVATOR_CMD.name, 0.0)
         self.fdm.run_ic()
-        return self.get_property(jp.ELEVATOR_POS.name)
+        self.set_property(jp.HOLD_DOWN.name, 1.0)
+        positions = []
+        for part in (math.copysign(c, norm) for c in ELEVATOR_PROBES):
+            self.set_property(jp.ELEVATOR_CMD.name, part)
+            for _ in range(round(ELEVATOR_SETTLE_S / FRAME_DT_S)):
+                self.fdm.run()
+            positions.append(self.get_property(jp.ELEVATOR_POS.name))
+        self.set_property(jp.HOLD_DOWN.name, 0.0)
+        return (positions[1] - positions[0]) / (ELEVATOR_PROBES[1] - ELEVATOR_PROBES[0])
 
     # --- properties ---------------------------------------------------------------------------
     def has_property(self, name: str) -> bool:

@@ -8,7 +8,9 @@ that tree, and the result written as ``NAME/NAME.xml`` under a folder of the acf
 aircraft, its engines and thrusters), the aircraft's ``plant.toml`` (its file and the settings read
 from it, which a tool may have changed: ``tools/stock_throttle_table.py``), the generator's code and
 the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too, and
-JSBSim's pitch trim is wired in where the stock flight controls ignore it (``pitch_trim``). Files of
+JSBSim's pitch trim is wired in where the stock flight controls ignore it (``pitch_trim``). The
+stock ``<output>`` elements are left out (the c172x's wrote ``JSBout172B.csv`` beside the wrapper
+and opened sockets on localhost). Files of
 the stock aircraft's own folder that its definition loads by name (the c310's ``<autopilot
 file="c310ap">``: JSBSim looks for them beside the definition) are copied beside the wrapper. The
 folder is written in a temporary sibling and renamed into place, so concurrent flights never
@@ -154,6 +156,8 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     if not paths.xml.is_file():
         tree = ET.parse(stock_xml)
         inline_systems(tree.getroot(), stock_xml)
+        for output in tree.getroot().findall("output"):  # its data logging and sockets are no part of the plant
+            tree.getroot().remove(output)
         pitch_trim.add_pitch_trim(tree.getroot(), cfg.elevator.command_property)
         fault_system.add_failure_system(tree.getroot(), cfg)
         if cfg.lateral is not None:
