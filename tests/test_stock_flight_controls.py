@@ -130,6 +130,8 @@ def test_an_elevator_actuator_is_measured_by_its_command_scale_not_at_dt_0(tmp_p
     assert (lo, hi) == pytest.approx((-28.0 * 0.01745, 23.0 * 0.01745), abs=1e-12)  # its aerosurface_scale
     # the same as the c172p's, which has no actuator (measured the old way, at dt = 0)
     assert StockJSBSim("c172p").elevator_travel_rad == pytest.approx((lo, hi), abs=1e-12)
+    # its <output name="JSBout172B.csv"> opened nothing (it was written into the jsbsim package's folder)
+    assert not (stock_wrapper.stock_root() / "JSBout172B.csv").exists()
 
 
 @pytest.mark.jsbsim
