@@ -115,6 +115,26 @@ def _xml_weight_lbf(definition) -> float:
     return total + sum(float(tank.findtext("contents")) for tank in root.iter("tank"))
 
 
+def test_a_lapse_falling_a_little_more_slowly_than_the_density_is_held_at_its_bound():
+    # the stock Camel's shaft power over 0-6,000 ft (derive-model, 140 ft/s): 119 / 100 hp at
+    # sea level / 6,000 ft, 84.1 % where the density is 83.6 %: c = -0.042 was refused; held at 0
+    # (P = P_SL sigma) the fit is within 1 % at every altitude
+    from controller.assumed.atmosphere import density_ratio
+    from fdm_bridge.derive.propulsion_fit import (
+        LAPSE_HELD_MAX_ERROR,
+        TunnelPoint,
+        fit_propulsion,
+    )
+
+    power_at = {h: 119.0 * float(density_ratio(h)) ** 0.97 for h in (0.0, 2000.0, 4000.0, 6000.0)}
+    points = [TunnelPoint(V, h, 1.0, 400.0 - V, P, 1250.0, True) for h, P in power_at.items() for V in (0.0, 140.0, 180.0)]
+    fit = fit_propulsion(points, (0.0, 140.0, 180.0))
+    assert fit.lapse_offset == 0.0
+    sigma = np.array([float(density_ratio(h)) for h in power_at])
+    assert np.max(np.abs(fit.power_sl_hp * sigma / np.array(list(power_at.values())) - 1.0)) <= LAPSE_HELD_MAX_ERROR
+    assert "c fitted -0.0" in fit.lapse_note and "held there: P = P_SL sigma" in fit.lapse_note
+
+
 @pytest.mark.jsbsim
 def test_a_lift_rising_again_past_its_peak_is_refused_in_one_line(tmp_path, monkeypatch, capsys):
     # the stock c172x sums CLwbh (the c172p's, held past its last row) and aero/coefficient/CLalpha

@@ -241,12 +241,12 @@ def _entries(src: AircraftSource, aero, prop, mass, elevator, speeds, h0) -> dic
         ("pitch", "Cm_q_per_rad"): (aero.pitch_rates["q_hat"], f"{d}{rates}, {aero.pitch_rates.quality()}"),
         ("pitch", "Cm_de_per_rad"): (aero.pitch_rates["de"], f"{d}{rates}, {aero.pitch_rates.quality()}"),
         ("propulsion", "power_sl_hp"): (prop.power_sl_hp, f"{d}{tunnel}: shaft power at {speeds[1]:.0f} ft/s, "
-                                        f"P = a sigma + b, P_SL = a + b, {prop.lapse.quality()}"),
+                                        f"P = a sigma + b, P_SL = a + b, {prop.lapse.quality()}{prop.lapse_note}"),
         ("propulsion", "rated_rpm"): (prop.rated_rpm, f"{d}{tunnel}: engine rpm at {h0:.0f} ft, {speeds[-1]:.0f} ft/s "
                                       f"(range over the flight speeds "
                                       f"{prop.rpm_range[0]:.0f}-{prop.rpm_range[1]:.0f})"),
         ("propulsion", "lapse_offset"): (prop.lapse_offset, f"{d}{tunnel}: c = -b / a of P = a sigma + b, "
-                                         f"{prop.lapse.quality()}"),
+                                         f"{prop.lapse.quality()}{prop.lapse_note}"),
         ("propulsion", "prop_efficiency"): (prop.prop_efficiency, f"{d}{_efficiency_source(prop, tunnel)}"),
         ("propulsion", "static_thrust_lbf"): (prop.static_thrust_lbf, f"{d}{tunnel}: fitted with prop_efficiency "
                                               "(same fit); measured at full throttle, 0 ft, no wind: "

@@ -11,7 +11,10 @@ engines (``fdm_bridge.plants.engines.total``: the model has one power plant), th
 
 * ``P_SL`` and ``c``: the full-throttle shaft power at each altitude of the grid (at the
   middle wind speed) is linear in the density ratio, ``P = a sigma + b``: ``P_SL = a + b``,
-  ``c = -b / a`` (least squares);
+  ``c = -b / a`` (least squares); a ``c`` below the model's bound 0 (a power falling a little
+  more slowly than the density: the stock Camel's mixture schedule) is held at 0, ``P = P_SL
+  sigma`` fitted alone, where that fit is within :data:`LAPSE_HELD_MAX_ERROR` at every altitude
+  (else refused, as a ``c`` of 1 or more is);
 * ``eta`` and ``T_static``: the pair that makes the model's thrust closest (least squares,
   in lbf) to the measured full-throttle thrust at every speed of the grid and every altitude,
   the static point (sea level, no wind) included; the measured static thrust is reported
@@ -44,6 +47,9 @@ SETTLE_S, SETTLE_MAX_S, SETTLE_CHECK_S, SETTLED_LBF = 6.0, 30.0, 0.5, 0.05
 THROTTLES = (0.25, 0.5, 0.75, 1.0)
 ETA_BOUNDS = (0.2, 1.0)
 STATIC_BOUNDS = (0.5, 3.0)  # static-thrust search range, times the measured static thrust
+#: Largest relative error of the lapse held at c = 0 that is accepted: the spread the throttle
+#: maps already carry (their fraction off by 0.2-2.3 % at +-30 ft/s, commands >= 0.35, plant.toml).
+LAPSE_HELD_MAX_ERROR = 0.02
 
 
 @dataclass(frozen=True)
@@ -76,6 +82,7 @@ class PropulsionFit:
     rpm_range: tuple[float, float]
     throttle: Fit
     points: tuple[TunnelPoint, ...]
+    lapse_note: str = ""  # how c was held at its bound, for the source strings
 
     @property
     def unsettled(self) -> int:
@@ -165,6 +172,15 @@ def fit_propulsion(points: list[TunnelPoint], speeds_fps) -> PropulsionFit:
                        ("0", "sigma"))
     power_sl = lapse["0"] + lapse["sigma"]
     offset = -lapse["0"] / lapse["sigma"]
+    note = ""
+    if offset < 0.0 < lapse["sigma"]:  # held at the bound where P = P_SL sigma fits as closely as the maps do
+        sigma, power = (np.array(v) for v in zip(*[(float(density_ratio(p.h_ft)), p.power_hp) for p in at_mid]))
+        held = fit_linear(sigma[:, None], power, ("sigma",))
+        error = float(np.max(np.abs(held["sigma"] * sigma - power) / power))
+        if error <= LAPSE_HELD_MAX_ERROR:
+            note = (f"; c fitted {offset:.3g}, below the lapse's bound 0, held there: P = P_SL sigma, "
+                    f"{held.quality()}, largest error {error:.1%}")
+            power_sl, offset, lapse = held["sigma"], 0.0, held
     if not 0.0 <= offset < 1.0:  # the power does not fall with the density as the model's lapse can
         raise ParameterError(_lapse_refusal(sorted(at_mid, key=lambda p: p.h_ft), lapse["sigma"], offset, mid))
     measured_static = next(p.thrust_lbf for p in full if p.V_fps == 0.0 and p.h_ft == h0)
@@ -191,5 +207,5 @@ def fit_propulsion(points: list[TunnelPoint], speeds_fps) -> PropulsionFit:
         thrust_r2=1.0 - float(np.sum(resid**2) / np.sum((T - T.mean()) ** 2)),
         thrust_max_rel_err=float(np.max(np.abs(resid) / T)),
         rated_rpm=next(p.rpm for p in full if p.h_ft == h0 and p.V_fps == fastest),
-        rpm_range=(min(rpms), max(rpms)), throttle=throttle, points=tuple(points),
+        rpm_range=(min(rpms), max(rpms)), throttle=throttle, points=tuple(points), lapse_note=note,
     )
