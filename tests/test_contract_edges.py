@@ -8,6 +8,7 @@ import re
 import shutil
 import warnings
 
+import numpy as np
 import pytest
 from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, write
 
@@ -142,10 +143,28 @@ def test_a_design_with_no_level_flight_says_so(tmp_path, capsys, mine):
 def test_a_design_whose_minimum_thrust_speed_is_in_the_stall_says_so(tmp_path, capsys, mine):
     # the stock dr1's drag polar (derived: CDk 0.0066, CD0 0.033): its minimum-thrust speed,
     # the thesis's lower edge, is below the stall speed; the message was "no level flight there"
-    _edit(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.002")
+    _edit(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.01")
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", "no design band at h = 0.0 ft: its lower edge, the minimum-thrust "
-                     "speed (eq 75)", "is below the stall speed", "has its minimum drag in the stall")
+                     "speed (eq 75)", "is below the stall speed", "has its minimum drag in the stall",
+                     "allowed: [grid] stall_margin")
+
+
+def test_a_stall_margin_puts_a_flat_polars_lower_edge_above_the_stall(tmp_path, capsys, mine):
+    # the same polar with [grid] stall_margin = 1.3: the design is built, its lowest speed at
+    # each altitude 1.3 x the stall speed (the maximum level speed searched from above the stall)
+    from controller.assumed.envelope import stall_speed_fps
+    from controller.assumed.params import load_params
+
+    _edit(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.01")
+    _edit(mine / "design.toml", r"^upper_margin_fps = .*$", "upper_margin_fps = 20.0\nstall_margin = 1.3")
+    code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", tmp_path / "out"], capsys)
+    assert code == 0, err
+    points = np.loadtxt(tmp_path / "out" / "operating_points.csv", delimiter=",", skiprows=1, usecols=(0, 1))
+    p = load_params(mine / "assumed_model.toml")
+    for h in sorted(set(points[:-1, 1])):
+        lowest = points[points[:, 1] == h, 0].min()
+        assert lowest == pytest.approx(1.3 * float(stall_speed_fps(h, p)), rel=1e-9)
 
 
 def test_derive_model_names_a_malformed_design_file(tmp_path, capsys, mine):

@@ -26,6 +26,12 @@ from controller.errors import DesignError
 
 SERVICE_CEILING_ROC_FPS = 100.0 / 60.0  # 100 ft/min, the service-ceiling definition
 _V_SEARCH_MAX_FPS = 600.0
+#: The maximum-level-speed search starts at the minimum-thrust speed, or this multiple of the
+#: stall speed where that is in the stall (a flat polar: the stock dr1's, Camel's).
+LEVEL_SEARCH_STALL_RATIO = 1.1
+#: There the best rate of climb is searched from the stall speed to this multiple of it (the
+#: 0.6-1.6 x minimum-thrust-speed window would hold a few speeds or none above the stall).
+CLIMB_SEARCH_STALL_RATIO = 2.5
 
 
 def stall_speed_fps(h_ft, p: ModelParams, CL_max: float | None = None):
@@ -67,7 +73,7 @@ def max_level_speed_fps(h_ft: float, p: ModelParams) -> float:
     Returns NaN above the absolute ceiling (no speed with trim throttle <= 1). Memoised on
     ``(h_ft, p)`` (a model search; every flight's set-up and scenario check asks it).
     """
-    v_lo = float(min_thrust_speed_fps(h_ft, p))
+    v_lo = max(float(min_thrust_speed_fps(h_ft, p)), LEVEL_SEARCH_STALL_RATIO * float(stall_speed_fps(h_ft, p)))
     if not _level_throttle(v_lo, h_ft, p) < 1.0:
         return float("nan")
     v_hi = v_lo
@@ -84,8 +90,12 @@ def max_rate_of_climb_fps(h_ft: float, p: ModelParams) -> float:
     Drag from the polar at the level-flight lift coefficient (small climb angles).
     """
     rho = density_slugft3(h_ft)
-    speeds = np.linspace(0.6 * min_thrust_speed_fps(h_ft, p), 1.6 * min_thrust_speed_fps(h_ft, p), 201)
-    speeds = speeds[speeds > stall_speed_fps(h_ft, p)]
+    v_md, v_stall = float(min_thrust_speed_fps(h_ft, p)), float(stall_speed_fps(h_ft, p))
+    if v_md < v_stall:  # a flat polar, its minimum-drag speed in the stall (the stock dr1's): above the stall
+        speeds = np.linspace(v_stall, CLIMB_SEARCH_STALL_RATIO * v_stall, 201)[1:]
+    else:
+        speeds = np.linspace(0.6 * v_md, 1.6 * v_md, 201)
+        speeds = speeds[speeds > v_stall]
     qbar_S = 0.5 * rho * speeds**2 * p.S_ft2
     drag = qbar_S * (p.CD0 + p.failures.cdk_scale * p.CDk * (p.W_lbf / qbar_S) ** 2)
     roc = (thrust_lbf(speeds, h_ft, 1.0, p) - drag) * speeds / p.W_lbf
@@ -121,24 +131,30 @@ def flight_envelope(p: ModelParams, h_max_ft: float | None = None, n: int = 41) 
     )
 
 
-def design_grid(p: ModelParams, altitudes_ft, n_speeds: int, upper_margin_fps: float, extra_points=()) -> np.ndarray:
+def design_grid(p: ModelParams, altitudes_ft, n_speeds: int, upper_margin_fps: float, extra_points=(),
+                stall_margin: float | None = None) -> np.ndarray:
     """Design points ``[(V_fps, h_ft), ...]`` on and inside the design region.
 
     At each altitude, ``n_speeds`` speeds evenly spaced from the minimum-thrust speed (the
     thesis's lower edge, eq 75) to the maximum level speed less ``upper_margin_fps`` (so that
     the controller keeps some throttle in hand). ``extra_points`` (named design points, e.g.
-    the thesis's) are appended.
+    the thesis's) are appended. ``stall_margin``: the lower edge is at least that multiple of
+    the stall speed (``[grid] stall_margin``; for a drag polar so flat that the minimum-thrust
+    speed is in the stall, where every speed above the stall is on the front of the power curve,
+    which is what the thesis's lower edge keeps the design to).
     """
     points = []
     for h in altitudes_ft:
-        v_lo = float(min_thrust_speed_fps(h, p))
-        v_max = max_level_speed_fps(float(h), p)
-        v_stall = float(stall_speed_fps(h, p))
-        if not math.isfinite(v_max) and v_lo < v_stall:  # the lower edge in the stall: no trim to search up from
+        v_lo, v_stall = float(min_thrust_speed_fps(h, p)), float(stall_speed_fps(h, p))
+        if stall_margin is not None:
+            v_lo = max(v_lo, stall_margin * v_stall)
+        if v_lo < v_stall:  # the lower edge in the stall
             raise DesignError(f"no design band at h = {h} ft: its lower edge, the minimum-thrust speed (eq 75) "
                               f"{v_lo:.1f} ft/s, is below the stall speed {v_stall:.1f} ft/s (a drag polar this flat, "
                               f"CDk / CD0 = {p.failures.cdk_scale * p.CDk / p.CD0:.3g}, has its minimum drag in the "
-                              f"stall), where the assumed model has no level flight")
+                              f"stall), where the assumed model has no level flight; allowed: [grid] stall_margin, "
+                              f"the lower edge at least that multiple of the stall speed")
+        v_max = max_level_speed_fps(float(h), p)
         if not math.isfinite(v_max):
             raise DesignError(f"no design band at h = {h} ft: the assumed model has no level flight there")
         v_hi = v_max - upper_margin_fps

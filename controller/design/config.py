@@ -38,6 +38,8 @@ class GridConfig(_Strict):
     speeds_per_altitude: int = Field(ge=2, le=MAX_GRID)
     upper_margin_fps: float = Field(ge=0.0)
     extra_points: list[Pair] = Field(default=[], max_length=MAX_GRID)
+    #: The lower edge at least this multiple of the stall speed (envelope.design_grid); none: the thesis's
+    stall_margin: float | None = Field(default=None, gt=1.0, le=2.0)
 
     @field_validator("altitudes_ft")
     @classmethod

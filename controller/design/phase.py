@@ -222,7 +222,8 @@ class Design:
 def run_design(p: ModelParams, cfg: DesignConfig) -> Design:
     """Trim, linearise and design the PI-LQR at every design point of the grid."""
     grid = design_grid(
-        p, cfg.grid.altitudes_ft, cfg.grid.speeds_per_altitude, cfg.grid.upper_margin_fps, cfg.grid.extra_points
+        p, cfg.grid.altitudes_ft, cfg.grid.speeds_per_altitude, cfg.grid.upper_margin_fps, cfg.grid.extra_points,
+        cfg.grid.stall_margin,
     )
     regions = Regions(grid)
     models = [linearize(trim(float(V), float(h), p), p) for V, h in grid]

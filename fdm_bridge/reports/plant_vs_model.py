@@ -102,7 +102,8 @@ def design_points(aircraft: str = DEFAULT_AIRCRAFT) -> np.ndarray:
     folder = aircraft_dir(aircraft)
     params = load_params(folder / "assumed_model.toml")
     g = load_design_config(folder / "design.toml").grid
-    return design_grid(params, g.altitudes_ft, g.speeds_per_altitude, g.upper_margin_fps, g.extra_points)
+    return design_grid(params, g.altitudes_ft, g.speeds_per_altitude, g.upper_margin_fps, g.extra_points,
+                       g.stall_margin)
 
 
 def compare_all(points, aircraft: str = DEFAULT_AIRCRAFT, progress: TextIO | None = sys.stderr) -> list[PointComparison]:
