@@ -115,6 +115,41 @@ def _xml_weight_lbf(definition) -> float:
     return total + sum(float(tank.findtext("contents")) for tank in root.iter("tank"))
 
 
+def test_a_lapse_falling_a_little_more_slowly_than_the_density_is_held_at_its_bound():
+    # the stock Camel's shaft power over 0-6,000 ft (derive-model, 140 ft/s): 119 / 100 hp at
+    # sea level / 6,000 ft, 84.1 % where the density is 83.6 %: c = -0.042 was refused; held at 0
+    # (P = P_SL sigma) the fit is within 1 % at every altitude
+    from controller.assumed.atmosphere import density_ratio
+    from fdm_bridge.derive.propulsion_fit import (
+        LAPSE_HELD_MAX_ERROR,
+        TunnelPoint,
+        fit_propulsion,
+    )
+
+    power_at = {h: 119.0 * float(density_ratio(h)) ** 0.97 for h in (0.0, 2000.0, 4000.0, 6000.0)}
+    points = [TunnelPoint(V, h, 1.0, 400.0 - V, P, 1250.0, True) for h, P in power_at.items() for V in (0.0, 140.0, 180.0)]
+    fit = fit_propulsion(points, (0.0, 140.0, 180.0))
+    assert fit.lapse_offset == 0.0
+    sigma = np.array([float(density_ratio(h)) for h in power_at])
+    assert np.max(np.abs(fit.power_sl_hp * sigma / np.array(list(power_at.values())) - 1.0)) <= LAPSE_HELD_MAX_ERROR
+    assert "c fitted -0.0" in fit.lapse_note and "held there: P = P_SL sigma" in fit.lapse_note
+
+
+@pytest.mark.jsbsim
+def test_a_lift_rising_again_past_its_peak_is_refused_in_one_line(tmp_path, monkeypatch, capsys):
+    # the stock c172x sums CLwbh (the c172p's, held past its last row) and aero/coefficient/CLalpha
+    # (alpha x a table): its static lift peaks at 19.5 deg and grows again; the message was
+    # "'lift.post_stall_slope_ratio' must be >= 0 (...), got -0.637 (derived; nothing written)"
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(tmp_path))
+    out = tmp_path / "c172x.toml"
+    assert main(["derive-model", "--aircraft", "c172x", "--out", str(out), "--altitudes", "2000",
+                 "--speeds", "120,160", "--gammas", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and not out.exists()
+    assert "aircraft 'c172x': the static lift at 120 ft/s, 2000 ft rises again past its first peak" in err
+    assert "allowed: an aircraft whose lift falls past its peak" in err
+
+
 @pytest.mark.jsbsim
 def test_derive_model_on_a_stock_aircraft_found_in_the_jsbsim_package(tmp_path, monkeypatch):
     """The c172p's lift rate and elevator terms are constants in its XML (CLadot 1.7, CLq 3.9,
@@ -172,3 +207,23 @@ def test_a_power_plant_flat_rated_to_altitude_is_refused_by_the_propulsion_fit()
         fit_propulsion(points(lambda h: 816.0 + 0.0096 * h), (0.0, 150.0, 200.0))
     piston = fit_propulsion(points(lambda h: 300.0 * (float(density_ratio(h)) - 0.12) / 0.88), (0.0, 150.0, 200.0))
     assert piston.lapse_offset == pytest.approx(0.12) and piston.power_sl_hp == pytest.approx(300.0)
+
+
+@pytest.mark.parametrize(("power_at", "how"), [
+    # the stock Camel (measured by derive-model, 140 ft/s): its mixture schedule, a table in
+    # pressure, gives 100 hp at 6,000 ft and 103 hp at 8,000 ft; the message had said "an engine
+    # flat-rated to altitude, a turboprop's; allowed: an engine whose power falls with the density"
+    ({0.0: 119.0, 6000.0: 100.0, 8000.0: 103.0, 10000.0: 89.0}, "it rises with altitude (100 hp at 6000 ft, 103 hp at 8000 ft)"),
+    # falling all the way, but more slowly than the density (c < 0)
+    ({0.0: 119.0, 6000.0: 105.0, 10000.0: 95.0}, "it falls more slowly than the air density (79.8% of the power where the density is 73.9%)"),
+])
+def test_a_power_lapse_the_model_cannot_express_is_refused_saying_which_way_it_departs(power_at, how):
+    from fdm_bridge.derive.propulsion_fit import TunnelPoint, fit_propulsion
+
+    points = [TunnelPoint(V, h, 1.0, 400.0 - V, P, 1250.0, True) for h, P in power_at.items() for V in (0.0, 140.0, 180.0)]
+    with pytest.raises(ParameterError) as err:
+        fit_propulsion(points, (0.0, 140.0, 180.0))
+    message = str(err.value)
+    assert "\n" not in message and "cannot express it (c = -" in message
+    assert how in message
+    assert "allowed: an engine whose power falls at least as fast as the air density" in message

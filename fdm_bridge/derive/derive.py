@@ -160,7 +160,10 @@ def derive_model(aircraft: str, grid: Grid, out: Path | None = None) -> Derived:
     plant.trim(level[0].V_fps, level[0].h_ft, 0.0)
     lo_rad, hi_rad, rate_radps, rate_limited = elevator_limits(plant, level[0])
     probe = AeroProbe(plant, (-1.0 / lo_rad, 1.0 / hi_rad))
-    aero = fit_aero(probe, trims)
+    try:
+        aero = fit_aero(probe, trims)
+    except ParameterError as exc:  # a stall the model's lift cannot express
+        raise ParameterError(f"aircraft '{aircraft}': {exc}") from None
     h0 = min(grid.altitudes_ft + (0.0,))
     tunnel_alts = sorted({0.0, *grid.altitudes_ft})
     at_h0 = sorted(t.V_fps for t in level if t.h_ft == min(t.h_ft for t in level))
@@ -238,12 +241,12 @@ def _entries(src: AircraftSource, aero, prop, mass, elevator, speeds, h0) -> dic
         ("pitch", "Cm_q_per_rad"): (aero.pitch_rates["q_hat"], f"{d}{rates}, {aero.pitch_rates.quality()}"),
         ("pitch", "Cm_de_per_rad"): (aero.pitch_rates["de"], f"{d}{rates}, {aero.pitch_rates.quality()}"),
         ("propulsion", "power_sl_hp"): (prop.power_sl_hp, f"{d}{tunnel}: shaft power at {speeds[1]:.0f} ft/s, "
-                                        f"P = a sigma + b, P_SL = a + b, {prop.lapse.quality()}"),
+                                        f"P = a sigma + b, P_SL = a + b, {prop.lapse.quality()}{prop.lapse_note}"),
         ("propulsion", "rated_rpm"): (prop.rated_rpm, f"{d}{tunnel}: engine rpm at {h0:.0f} ft, {speeds[-1]:.0f} ft/s "
                                       f"(range over the flight speeds "
                                       f"{prop.rpm_range[0]:.0f}-{prop.rpm_range[1]:.0f})"),
         ("propulsion", "lapse_offset"): (prop.lapse_offset, f"{d}{tunnel}: c = -b / a of P = a sigma + b, "
-                                         f"{prop.lapse.quality()}"),
+                                         f"{prop.lapse.quality()}{prop.lapse_note}"),
         ("propulsion", "prop_efficiency"): (prop.prop_efficiency, f"{d}{_efficiency_source(prop, tunnel)}"),
         ("propulsion", "static_thrust_lbf"): (prop.static_thrust_lbf, f"{d}{tunnel}: fitted with prop_efficiency "
                                               "(same fit); measured at full throttle, 0 ft, no wind: "

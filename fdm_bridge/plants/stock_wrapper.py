@@ -5,8 +5,12 @@ into the repository nor edited) is read, the failure system of ``fault_system`` 
 that tree, and the result written as ``NAME/NAME.xml`` under a folder of the acfc cache
 (``controller.design.design_cache.cache_dir``: ``$ACFC_CACHE_DIR``, else
 ``$XDG_CACHE_HOME/acfc``, else ``~/.cache/acfc``) named by a hash of the stock files (the
-aircraft, its engines and thrusters), the aircraft's ``plant.toml``, the generator's code and
-the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too. Files of
+aircraft, its engines and thrusters), the aircraft's ``plant.toml`` (its file and the settings read
+from it, which a tool may have changed: ``tools/stock_throttle_table.py``), the generator's code and
+the JSBSim version; with ``[lateral]``, the lateral SAS of ``lateral_sas`` is added too, and
+JSBSim's pitch trim is wired in where the stock flight controls ignore it (``pitch_trim``). The
+stock ``<output>`` elements are left out (the c172x's wrote ``JSBout172B.csv`` beside the wrapper
+and opened sockets on localhost). Files of
 the stock aircraft's own folder that its definition loads by name (the c310's ``<autopilot
 file="c310ap">``: JSBSim looks for them beside the definition) are copied beside the wrapper. The
 folder is written in a temporary sibling and renamed into place, so concurrent flights never
@@ -38,11 +42,13 @@ from fdm_bridge.plants import (
     engines,
     fault_system,
     lateral_sas,
+    pitch_trim,
     xml_elements,
 )
 from fdm_bridge.plants.plant_config import PlantConfig
 
-_GENERATOR = tuple(Path(m.__file__) for m in (definition_files, engines, fault_system, lateral_sas, xml_elements)) + (
+_GENERATOR = tuple(Path(m.__file__) for m in (definition_files, engines, fault_system, lateral_sas, pitch_trim,
+                                                xml_elements)) + (
     Path(__file__),)
 #: The stock aircraft's own engine folder (JSBSim searches it before the engine path).
 OWN_ENGINES = definition_files.OWN_FOLDERS["engine"]
@@ -123,6 +129,7 @@ def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
         When an engine, thruster or system file the stock definition names is not found.
     """
     digest = hashlib.sha256(f"jsbsim {jsbsim.__version__}".encode())
+    digest.update(cfg.model_dump_json().encode())
     root = ET.parse(stock_xml).getroot()
     systems = [path for _, path in system_files(root, stock_xml)]
     files = [stock_xml, *definition_files.engine_files(stock_xml, stock_root() / "engine"),
@@ -149,6 +156,9 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     if not paths.xml.is_file():
         tree = ET.parse(stock_xml)
         inline_systems(tree.getroot(), stock_xml)
+        for output in tree.getroot().findall("output"):  # its data logging and sockets are no part of the plant
+            tree.getroot().remove(output)
+        pitch_trim.add_pitch_trim(tree.getroot(), cfg.elevator.command_property)
         fault_system.add_failure_system(tree.getroot(), cfg)
         if cfg.lateral is not None:
             lateral_sas.add_lateral_sas(tree.getroot(), cfg.lateral, str(cfg.path))
