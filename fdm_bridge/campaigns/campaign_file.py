@@ -234,10 +234,14 @@ def parse_campaign(data: dict, source: Path, params: ModelParams | None = None, 
             _set_value(data_i, key, value)
         _tidy(data_i)
         name = data_i["plant"].get("aircraft", DEFAULT_AIRCRAFT)
-        if params is None and isinstance(name, str) and name in known and name not in models:
-            models[name] = load_params(aircraft=name)
+        law = data_i.get("law")
+        design = law.get("design_aircraft", name) if isinstance(law, dict) else name
+        for each in {name, design}:
+            if isinstance(each, str) and each in known and each not in models:
+                models[each] = load_params(aircraft=each)
         try:
-            scenario = parse_scenario(data_i, f"{source} run {i}", params or models.get(name))
+            scenario = parse_scenario(data_i, f"{source} run {i}", params or models.get(name),
+                                      design_params=models.get(design) if isinstance(design, str) else None)
         except ScenarioError as exc:
             raise CampaignError(str(exc)) from None
         runs.append(Run(i, run_values, scenario))

@@ -30,7 +30,9 @@ Rules beyond the types (decisions written down here):
 * no number is subnormal (nonzero and closer to 0 than 2.2e-308: it would underflow);
 * a fault kind acts at most once at a given time (two would leave the order undefined);
 * ``[plant] aircraft`` and ``[law] design_aircraft`` name shipped aircraft (folders of
-  ``aircraft/`` with an assumed model); the envelope and trim rules are the plant aircraft's;
+  ``aircraft/`` with an assumed model); the envelope and trim rules are the plant aircraft's,
+  and a design aircraft other than the plant's must trim at the initial condition too (the
+  laws are designed on its model there);
 * ``[plant] turbulence`` is ``none``, ``light``, ``moderate`` or ``severe``
   (MIL-F-8785C, ``fdm_bridge.plants.turbulence``) and ``[plant] seed`` (an integer >= 0, default
   0) seeds it: the same seed flies the same gusts.
@@ -45,7 +47,7 @@ from pydantic import ValidationError
 from controller.assumed.params import ModelParams, load_params
 from controller.errors import ParameterError
 from controller.toml_input import read_toml
-from fdm_bridge.flight.scenario_checks import first_semantic_error
+from fdm_bridge.flight.scenario_checks import design_trim_error, first_semantic_error
 from fdm_bridge.flight.scenario_schema import Scenario, allowed_keys
 from fdm_bridge.flight.tomlio import pydantic_message
 
@@ -55,12 +57,14 @@ class ScenarioError(ParameterError):
 
 
 def parse_scenario(data: dict, source: str, params: ModelParams | None = None, aircraft: str | None = None,
-                   design_aircraft: str | None = None) -> Scenario:
+                   design_aircraft: str | None = None, design_params: ModelParams | None = None) -> Scenario:
     """Validate a scenario given as a dict (the parsed TOML); ``source`` names it in errors.
 
     ``aircraft`` and ``design_aircraft`` replace the file's ``[plant] aircraft`` and ``[law]
     design_aircraft`` (``--aircraft``, ``--design-aircraft``); the envelope and trim rules
-    are those of the plant's aircraft (its assumed model: ``params``, default loaded).
+    are those of the plant's aircraft (its assumed model: ``params``, default loaded); a design
+    aircraft other than the plant's must trim at the initial condition (its assumed model:
+    ``design_params``, default loaded).
 
     Raises
     ------
@@ -77,6 +81,10 @@ def parse_scenario(data: dict, source: str, params: ModelParams | None = None, a
     if params is None:
         params = load_params(aircraft=scenario.plant.aircraft)
     error = first_semantic_error(scenario, params)
+    if error is None and scenario.design_aircraft != scenario.plant.aircraft:
+        if design_params is None:
+            design_params = load_params(aircraft=scenario.design_aircraft)
+        error = design_trim_error(scenario, design_params)
     if error is not None:
         raise ScenarioError(f"{source}: '{error[0]}': {error[1]}")
     return scenario

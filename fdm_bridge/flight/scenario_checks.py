@@ -42,6 +42,26 @@ def first_semantic_error(s: Scenario, params: ModelParams) -> tuple[str, str] | 
                                       f"scenario against ({type(exc).__name__}: {exc})")
 
 
+def design_trim_error(s: Scenario, design_params: ModelParams) -> tuple[str, str] | None:
+    """The error of a design aircraft (``[law] design_aircraft``, other than the plant's) whose
+    assumed model has no trim at the initial condition, as ``(key, message)``; None. The laws
+    are designed on that model at the initial condition (the PI-LQR, the oracle and the
+    incremental model trim it there), so a condition outside its envelope designs no law."""
+    init = s.initial
+    with np.errstate(all="ignore"):
+        try:
+            trim(init.V_fps, init.h_ft, design_params, math.radians(init.gamma_deg))
+        except TrimError as exc:
+            reason = str(exc)
+        except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            reason = f"{type(exc).__name__}: {exc}"
+        else:
+            return None
+    return "law.design_aircraft", (f"the laws are designed on the {s.design_aircraft}'s assumed model at the initial "
+                                   f"condition, which it does not trim ({reason}); allowed: a design aircraft that "
+                                   f"trims at the initial condition, or an initial condition inside both envelopes")
+
+
 def _rules(s: Scenario, params: ModelParams):
     for section, items in (("command", s.command), ("fault", s.fault)):
         for i, item in enumerate(items):
