@@ -4,8 +4,13 @@ one line naming the file and key, and nothing written."""
 
 from __future__ import annotations
 
+import re
+import shutil
+
 import pytest
 from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, write
+
+from controller.assumed.params import aircraft_dir
 
 J3CUB = '\n[law]\ndesign_aircraft = "j3cub"\n'  # laws designed on a Cub, flown at a Bonanza's 211 ft/s
 
@@ -25,3 +30,41 @@ def test_a_campaign_with_such_a_design_aircraft_is_bad_input(tmp_path, capsys):
     out = tmp_path / "out"
     code, err = cli(["campaign", path, "--design-aircraft", "j3cub", "--workers", "1", "--out", out], capsys)
     assert_bad_input(code, err, out, f"{path}: 'scenario'", "'law.design_aircraft'", "j3cub")
+
+
+@pytest.fixture
+def mine(tmp_path, monkeypatch):
+    """A copy of the stock c182's folder on ``$ACFC_AIRCRAFT_PATH``, to be broken by a test."""
+    folder = tmp_path / "aircraft" / "my-c182"
+    shutil.copytree(aircraft_dir("c182"), folder)
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder
+
+
+def _edit(path, pattern, replacement):
+    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.MULTILINE)
+    assert n == 1, pattern
+    path.write_text(text)
+
+
+def _fly_mine(tmp_path, capsys, plant="jsbsim"):
+    scenario = write(tmp_path / "in", "m.toml", SHORT.replace("211.74", "180.0") + '\n[plant]\naircraft = "my-c182"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", plant, "--law", "lqr", "--out", out], capsys)
+    return code, err, out
+
+
+@pytest.mark.parametrize("pattern, replacement, words", [
+    # a throttle map whose lever falls as the command rises (more power asked, less given): was flown
+    (r"^  \[0.3854, 0.3991,", "  [0.3854, 1e-300,", ("[throttle]", "map_levers at 3000 ft", "rise with the command")),
+    (r"^  \[0.2413, (.*)\],$", r"  [0.9, \1],", ("[throttle]", "map_levers at 0 ft", "rise with the command")),
+    # an elevator travel beyond what a full command deflects (JSBSim clips the command): was flown
+    (r"^teu_per_command_deg = .*$", "teu_per_command_deg = 1e-300", ("[elevator]", "min_deg", "teu_per_command_deg")),
+    (r"^max_deg = 22.99566110757559$", "max_deg = 30.0", ("[elevator]", "max_deg 30.0", "ted_per_command_deg")),
+])
+def test_a_plant_file_whose_controls_cannot_mean_what_it_says_is_bad_input(tmp_path, capsys, mine, pattern,
+                                                                          replacement, words):
+    _edit(mine / "plant.toml", pattern, replacement)
+    code, err, out = _fly_mine(tmp_path, capsys)
+    assert_bad_input(code, err, out, str(mine / "plant.toml"), *words)
+

@@ -50,10 +50,8 @@ class _Section(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)  # "1.0", true: refused
 
 
-#: A JSBSim property's name: a path without spaces (``fcs/throttle-cmd-norm``); whether the
-#: definition has it is checked when the aircraft is loaded.
-#: The longest property path accepted (JSBSim's longest stock paths are under 80 characters;
-#: a longer one is a mistake, and an error message need not echo 5,000 of them).
+#: A JSBSim property's name: a path without spaces (``fcs/throttle-cmd-norm``; whether the definition has it
+#: is checked when it is loaded), of at most ``PROPERTY_MAX_CHARS`` (JSBSim's stock paths are under 80).
 PROPERTY_MAX_CHARS = 200
 Property = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$", max_length=PROPERTY_MAX_CHARS)]
 #: An angle of the elevator or of attack, deg.
@@ -99,6 +97,10 @@ class ThrottleConfig(_Section):
                                      f"lookup), got {values}")
             if not (0.0 <= self.map_commands[0] and self.map_commands[-1] <= 1.0):
                 raise ValueError(f"map_commands are throttle commands within 0..1, got {self.map_commands}")
+            for h_ft, levers in zip(self.map_altitudes_ft, zip(*self.map_levers)):  # more power, more lever
+                if any(b < a for a, b in itertools.pairwise(levers)) or levers[-1] <= levers[0]:
+                    raise ValueError(f"map_levers at {h_ft:g} ft must rise with the command (never fall, the last "
+                                     f"above the first), got {list(levers)}")
         return self
 
     def has_map(self) -> bool:
@@ -150,9 +152,8 @@ class PropellerConfig(_Section):
 
 
 class ElevatorConfig(_Section):
-    """``[elevator]``: deflection (deg) of a command of -1 (``teu_per_command_deg``, trailing
-    edge up) and +1 (``ted_per_command_deg``); each side is normalised by its own value.
-    ``min_deg`` / ``max_deg``: the travel."""
+    """``[elevator]``: deflection (deg) of a command of -1 (``teu_per_command_deg``, trailing edge up) and +1
+    (``ted_per_command_deg``), each side normalised by its own; ``min_deg`` / ``max_deg``: the travel."""
 
     command_property: Property = "fcs/elevator-cmd-norm"
     teu_per_command_deg: float = Field(gt=0.0, le=90.0)
@@ -161,11 +162,19 @@ class ElevatorConfig(_Section):
     max_deg: Angle = Field(gt=0.0)
     source: str
 
+    @model_validator(mode="after")
+    def _travel_reachable(self):  # a deflection past a full command's is clipped by JSBSim: another elevator
+        for side, limit, reach, per in (("min_deg", -self.min_deg, self.teu_per_command_deg, "teu"),
+                                        ("max_deg", self.max_deg, self.ted_per_command_deg, "ted")):
+            if limit > reach * (1.0 + 1e-9):
+                raise ValueError(f"{side} {getattr(self, side)} is beyond the {reach} deg a full command gives "
+                                 f"({per}_per_command_deg); allowed: a travel within the full command's deflections")
+        return self
+
 
 class AlphaConfig(_Section):
-    """``[alpha]``: the trim's angle-of-attack limits (both written: JSBSim's alpha-min is 0
-    without ``<alphalimits>``) and the stall angle (the trim's upper limit, moved by an
-    ``alpha_stall`` failure)."""
+    """``[alpha]``: the trim's angle-of-attack limits (both written: JSBSim's alpha-min is 0 without
+    ``<alphalimits>``) and the stall angle (the trim's upper limit, moved by an ``alpha_stall`` failure)."""
 
     min_deg: Angle = Field(lt=0.0)
     max_deg: Angle = Field(gt=0.0)
@@ -181,10 +190,8 @@ class AlphaConfig(_Section):
 
 #: The stock coefficient functions a multiplier scales: properties, each once (``_complete``).
 Terms = Annotated[list[Property], Field(min_length=1)]
-#: Bounds of a lift coefficient and a lift slope per radian (an aircraft's are a few units).
-MAX_COEFFICIENT = 20.0
-#: The highest governor set speed accepted (a piston engine's is 2,000-3,000 rpm).
-MAX_RPM = 10_000.0
+MAX_COEFFICIENT = 20.0  # bound of a lift coefficient and a lift slope per radian (an aircraft's: a few units)
+MAX_RPM = 10_000.0  # the highest governor set speed accepted (a piston engine's is 2,000-3,000 rpm)
 
 
 class FailureTermsConfig(_Section):
