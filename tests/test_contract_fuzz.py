@@ -68,3 +68,18 @@ def test_a_plant_file_whose_controls_cannot_mean_what_it_says_is_bad_input(tmp_p
     code, err, out = _fly_mine(tmp_path, capsys)
     assert_bad_input(code, err, out, str(mine / "plant.toml"), *words)
 
+
+@pytest.mark.parametrize("vary", [
+    'key = "fault[0].deg"\ndistribution = "uniform"\nlow = 1.0\nhigh = 5.0',  # the base's fault is a thrust scale
+    'key = "command[0].period_s"\ndistribution = "choice"\nvalues = [0.5, 1.0]',  # the base's command is a step
+])
+def test_a_campaign_key_that_no_run_takes_is_bad_input(tmp_path, capsys, vary):
+    # was flown, with a column of values that changed nothing in campaign.csv and its plots
+    fault = '\n[[fault]]\nt_s = 0.1\nkind = "thrust"\nscale = 0.9\n'
+    write(tmp_path / "in", "short.toml", SHORT + fault)
+    text = CAMPAIGN.split("[[vary]]")[0] + "[[vary]]\n" + vary + "\n"
+    path = write(tmp_path / "in", "c.toml", text)
+    out = tmp_path / "out"
+    code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(path), "'vary[0].key'", "taken by no run")
+

@@ -158,6 +158,19 @@ def _tidy(data: dict) -> None:
                 c.pop(key, None)
 
 
+def _taken(data: dict, key: str) -> bool:
+    """Whether a run's scenario dict (values set, before :func:`_tidy`) takes the varied ``key``:
+    a fault's ``scale`` or ``deg`` where its kind takes that unit, a command's ``duration_s``
+    or ``period_s`` where its shape does; every other key always."""
+    item = ITEM_KEY.match(key)
+    if item is None or item[3] not in ("scale", "deg", "duration_s", "period_s"):
+        return True
+    entry = data[item[1]][int(item[2])]
+    if item[3] in ("scale", "deg"):
+        return entry.get("kind") in FAILURES and FAILURES[entry["kind"]].unit == item[3]
+    return {"ramp": "duration_s", "doublet": "duration_s", "sine": "period_s"}.get(entry.get("shape")) == item[3]
+
+
 def _missing_items(spec: CampaignFile, base: dict):
     """``(key, message)`` for each varied command or fault that the base scenario lacks."""
     for i, v in enumerate(spec.vary):
@@ -226,12 +239,13 @@ def parse_campaign(data: dict, source: Path, params: ModelParams | None = None, 
     if design_aircraft is not None:
         base.setdefault("law", {})["design_aircraft"] = design_aircraft
     models, known = {}, set(shipped_aircraft())  # aircraft -> its assumed model (loaded once); the folders read once
-    runs = []
+    runs, unused = [], {v.key for v in spec.vary}  # the varied keys no run has taken yet
     for i, run_values in enumerate(values):
         data_i = copy.deepcopy(base)
         data_i.setdefault("plant", {})["kind"] = plant
         for key, value in run_values.items():
             _set_value(data_i, key, value)
+        unused -= {key for key in unused if _taken(data_i, key)}
         _tidy(data_i)
         name = data_i["plant"].get("aircraft", DEFAULT_AIRCRAFT)
         law = data_i.get("law")
@@ -245,6 +259,10 @@ def parse_campaign(data: dict, source: Path, params: ModelParams | None = None, 
         except ScenarioError as exc:
             raise CampaignError(str(exc)) from None
         runs.append(Run(i, run_values, scenario))
+    for i, v in enumerate(spec.vary):
+        if v.key in unused:  # a column of values that changed nothing would be read as a result
+            raise CampaignError(f"{source}: 'vary[{i}].key': '{v.key}' is taken by no run (no run's fault kind or "
+                                f"command shape uses it); allowed: a key the varied item's kind or shape takes")
     return Campaign(source, spec, plant, runs, keys)
 
 
