@@ -83,3 +83,9 @@ def test_a_campaign_key_that_no_run_takes_is_bad_input(tmp_path, capsys, vary):
     code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
     assert_bad_input(code, err, out, str(path), "'vary[0].key'", "taken by no run")
 
+
+def test_a_propeller_more_than_100_percent_efficient_is_bad_input(tmp_path, capsys, mine):
+    # was designed and flown: thrust power above the shaft power
+    _edit(mine / "assumed_model.toml", r"(^prop_efficiency = \{ value = )[-0-9.e]+", r"\g<1>1.3")
+    code, err, out = _fly_mine(tmp_path, capsys, plant="model")
+    assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "'propulsion.prop_efficiency'", "<= 1")

@@ -227,6 +227,9 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
     if not 0.0 <= values["lapse_offset"] < 1.0:
         raise ParameterError(f"{path}: 'propulsion.lapse_offset' must be >= 0 and < 1 (the Gagg-Ferrar lapse's "
                              f"c: the power left where the density ratio is c is none), got {values['lapse_offset']}")
+    if not values["prop_efficiency"] <= 1.0:
+        raise ParameterError(f"{path}: 'propulsion.prop_efficiency' must be > 0 and <= 1 (the share of the shaft "
+                             f"power the propeller turns into thrust power), got {values['prop_efficiency']}")
     if not values["alpha_stall_rad"] < math.pi / 2.0:
         raise ParameterError(f"{path}: 'lift.alpha_stall_deg' must be < 90, got {data['lift']['alpha_stall_deg']['value']!r}")
     if values["post_stall_slope_ratio"] < 0.0:
