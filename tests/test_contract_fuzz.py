@@ -62,6 +62,7 @@ def _fly_mine(tmp_path, capsys, plant="jsbsim"):
     (r"^teu_per_command_deg = .*$", "teu_per_command_deg = 1e-300", ("[elevator]", "min_deg", "teu_per_command_deg")),
     (r"^max_deg = 22.99566110757559$", "max_deg = 30.0", ("[elevator]", "max_deg 30.0", "ted_per_command_deg")),
 ])
+@pytest.mark.jsbsim
 def test_a_plant_file_whose_controls_cannot_mean_what_it_says_is_bad_input(tmp_path, capsys, mine, pattern,
                                                                           replacement, words):
     _edit(mine / "plant.toml", pattern, replacement)
@@ -89,3 +90,42 @@ def test_a_propeller_more_than_100_percent_efficient_is_bad_input(tmp_path, caps
     _edit(mine / "assumed_model.toml", r"(^prop_efficiency = \{ value = )[-0-9.e]+", r"\g<1>1.3")
     code, err, out = _fly_mine(tmp_path, capsys, plant="model")
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "'propulsion.prop_efficiency'", "<= 1")
+
+
+@pytest.fixture
+def my_bonanza(tmp_path, monkeypatch):
+    """A copy of the Bonanza (an ``acfc`` definition, ``my-bonanza.xml``) on ``$ACFC_AIRCRAFT_PATH``."""
+    folder = tmp_path / "aircraft" / "my-bonanza"
+    shutil.copytree(aircraft_dir("bonanza"), folder)
+    (folder / "bonanza.xml").rename(folder / "my-bonanza.xml")
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder
+
+
+@pytest.mark.parametrize("breakage, words", [
+    # malformed XML was exit 1 (ElementTree's ParseError)
+    (lambda text: "", ("not well-formed XML", "line 1")),
+    (lambda text: text[: len(text) // 2], ("not well-formed XML",)),
+    (lambda text: "\x00binary", ("not well-formed XML",)),
+    # a property read and never defined: JSBSim's destructor threw, std::terminate aborted the process
+    (lambda text: text.replace('<property value="1.0"> fault/cm-q-scale </property>', ""),
+     ("reads JSBSim properties that nothing defines", "fault/cm-q-scale")),
+])
+@pytest.mark.jsbsim
+def test_a_jsbsim_definition_that_is_broken_is_bad_input(tmp_path, capsys, my_bonanza, breakage, words):
+    xml = my_bonanza / "my-bonanza.xml"
+    xml.write_text(breakage(xml.read_text()))
+    scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(xml), *words)
+
+
+@pytest.mark.jsbsim
+def test_a_propeller_file_with_a_word_for_a_number_is_bad_input(tmp_path, capsys, my_bonanza):
+    prop = my_bonanza / "Engines" / "prop_84in2v.xml"  # was exit 1 (float('thirty'))
+    _edit(prop, r"<maxpitch>\s*[-0-9.]+", "<maxpitch> thirty")
+    scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(prop), "<maxpitch>", "not a number")

@@ -14,7 +14,6 @@ the mass and geometry JSBSim read from the definition's ``<metrics>`` and ``<mas
 from __future__ import annotations
 
 import tomllib
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -25,7 +24,12 @@ from controller.errors import ParameterError
 from fdm_bridge.derive.stock import StockJSBSim, stock_definition, stock_root
 from fdm_bridge.errors import PlantError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import find_file, thruster_file
+from fdm_bridge.plants.definition_files import (
+    find_file,
+    parse_xml,
+    thruster_file,
+    xml_number,
+)
 from fdm_bridge.plants.plant import TrimInfo
 
 ELEVATOR_HOLD_S = 1.5  # long enough for a 60 deg/s actuator to cross the whole travel
@@ -62,7 +66,7 @@ def _short(path: Path) -> str:
 def _engine_files(definition: Path) -> tuple[Path, Path]:
     """``(engine, propeller)`` files of the first engine: the aircraft's own ``Engines/`` first
     (this project's layout, and the stock J3Cub's), then the jsbsim package's ``engine/``."""
-    engine = ET.parse(definition).getroot().find("propulsion/engine")
+    engine = parse_xml(definition).find("propulsion/engine")
     if engine is None or not engine.get("file"):
         raise PlantError(f"{definition}: no propulsion/engine element")
     return (find_file(definition, engine.get("file"), "engine", stock_root() / "engine"),
@@ -114,11 +118,12 @@ def open_aircraft(name: str) -> AircraftSource:
 
 def propeller_diameter_ft(propeller: Path) -> float:
     """``<diameter>`` of the propeller file, in ft (the file states inches)."""
-    node = ET.parse(propeller).getroot().find("diameter")
+    root = parse_xml(propeller)
+    node = root.find("diameter")
     if node is None:
         raise PlantError(f"{propeller}: no <diameter>")
     unit = (node.get("unit") or "IN").upper()
-    value = float(node.text)
+    value = xml_number(root, "diameter", propeller)
     return value / 12.0 if unit == "IN" else value * 3.28084 if unit == "M" else value
 
 

@@ -21,14 +21,19 @@ lever (``fcs/advance-cmd-norm``, where the aircraft has one): 1, the governor's 
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import jsbsim
 
 from fdm_bridge.errors import AircraftNotFoundError, PlantError, PlantTrimError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import has_retractable_gear, mixture_schedules, thruster_file
+from fdm_bridge.plants.definition_files import (
+    has_retractable_gear,
+    mixture_schedules,
+    parse_xml,
+    thruster_file,
+    xml_number,
+)
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, TERRAIN_FT, quiet_stdout
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
@@ -41,10 +46,11 @@ _MAX_PITCH_ITERATIONS = 10
 
 def governor_range(definition: Path) -> tuple[float, float, float] | None:
     """``(minpitch, maxpitch, maxrpm)`` of a variable-pitch propeller, ``None`` for a fixed one."""
-    prop = ET.parse(thruster_file(definition, stock_root() / "engine")).getroot()
+    path = thruster_file(definition, stock_root() / "engine")
+    prop = parse_xml(path)
     if prop.findtext("maxpitch") is None or prop.findtext("maxrpm") is None:
         return None
-    return float(prop.findtext("minpitch")), float(prop.findtext("maxpitch")), float(prop.findtext("maxrpm"))
+    return xml_number(prop, "minpitch", path), xml_number(prop, "maxpitch", path), xml_number(prop, "maxrpm", path)
 
 
 def stock_root() -> Path:
@@ -72,7 +78,7 @@ class StockJSBSim:
         self._load()
         self.elevator_travel_rad = (self._elevator_at(-1.0), self._elevator_at(1.0))
         self.governor = governor_range(self.definition) if self.has_property(ADVANCE_CMD) else None
-        root = ET.parse(self.definition).getroot()
+        root = parse_xml(self.definition)
         self.engines = engine_count(root)
         self._gear = has_retractable_gear(root)
         self._own_mixture = bool(mixture_schedules(root))

@@ -21,6 +21,39 @@ from fdm_bridge.plants import properties as jp
 OWN_FOLDERS = {"engine": "Engines", "system": "Systems"}
 
 
+def parse_xml(path: Path) -> ET.Element:
+    """The root element of the XML file ``path`` (a definition, engine, propeller or system).
+
+    Raises
+    ------
+    AircraftDefinitionError
+        When it cannot be read or is not well-formed XML (naming the file and where; exit 2).
+    """
+    try:
+        return ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise AircraftDefinitionError(f"{path}: not well-formed XML ({exc}); allowed: a JSBSim XML file") from None
+    except (OSError, UnicodeError) as exc:
+        raise AircraftDefinitionError(f"{path}: cannot be read ({type(exc).__name__}: {exc})") from None
+
+
+def xml_number(root: ET.Element, tag: str, path: Path) -> float:
+    """``<tag>`` of ``root`` (parsed from ``path``) as a number; NaN when there is none.
+
+    Raises
+    ------
+    AircraftDefinitionError
+        When its text is not a number.
+    """
+    text = root.findtext(tag)
+    if text is None:
+        return float("nan")
+    try:
+        return float(text)
+    except ValueError:
+        raise AircraftDefinitionError(f"{path}: <{tag}> {text.strip()[:40]!r} is not a number") from None
+
+
 def file_name(name: str) -> str:
     """``name`` as JSBSim opens it: ``.xml`` appended unless it already ends so."""
     name = name.strip()
@@ -46,7 +79,7 @@ def find_file(definition: Path, name: str, kind: str, fallback: Path) -> Path:
 
 def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
     """Every engine and thruster file of ``definition`` (engines first, in their order)."""
-    root = ET.parse(definition).getroot()
+    root = parse_xml(definition)
     names = [e.get("file") for e in root.findall("propulsion/engine")]
     names += [t.get("file") for t in root.findall("propulsion/engine/thruster")]
     return [find_file(definition, n, "engine", engine_dir) for n in names if n]
@@ -62,7 +95,7 @@ def thruster_file(definition: Path, engine_dir: Path) -> Path:
         When it has no ``propulsion/engine/thruster`` element, the engines' propellers differ,
         or the file is not found.
     """
-    files = [t.get("file", "").strip() for t in ET.parse(definition).getroot().findall("propulsion/engine/thruster")]
+    files = [t.get("file", "").strip() for t in parse_xml(definition).findall("propulsion/engine/thruster")]
     if not files or not all(files):
         raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element with a file")
     names = set(map(file_name, files))

@@ -17,8 +17,8 @@ for the cruise and climb every scenario flies.
 from __future__ import annotations
 
 import os
+import re
 import sys
-import xml.etree.ElementTree as ET
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -32,7 +32,12 @@ from fdm_bridge.errors import (
     UnknownPropertyError,
 )
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import has_retractable_gear, thruster_file
+from fdm_bridge.plants.definition_files import (
+    has_retractable_gear,
+    parse_xml,
+    thruster_file,
+    xml_number,
+)
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import DefinitionPaths, wrapped_definition
@@ -70,10 +75,9 @@ class PropellerLimits:
 
 def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
     """The first engine's propeller limits, read from the aircraft's JSBSim files."""
-    prop = ET.parse(thruster_file(paths.xml, paths.engine_dir)).getroot()
-    values = [float(prop.findtext(k)) if prop.find(k) is not None else float("nan")
-              for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")]
-    return PropellerLimits(*values)
+    path = thruster_file(paths.xml, paths.engine_dir)
+    prop = parse_xml(path)
+    return PropellerLimits(*(xml_number(prop, k, path) for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")))
 
 
 def definition_paths(cfg: PlantConfig) -> DefinitionPaths:
@@ -91,6 +95,31 @@ def definition_paths(cfg: PlantConfig) -> DefinitionPaths:
     if not paths.xml.is_file():
         raise AircraftNotFoundError(f"{folder}: no JSBSim definition {cfg.model}.xml ({cfg.path}: [jsbsim] source 'acfc')")
     return paths
+
+
+#: JSBSim's message for a property that a definition reads and nothing defines (``FGPropertyValue``).
+_UNBOUND = re.compile(r"The property (\S+) does not exist")
+_BOUND_CHECKED: set[tuple[str, int]] = set()  # definitions (path, mtime) whose every property is defined
+
+
+def bind_unbound(fdm) -> list[str]:
+    """The properties that ``fdm``'s definition reads and nothing defines, found by JSBSim's own
+    initial run (``run_ic`` evaluates every model once), each then created so that ``fdm`` can be
+    freed: JSBSim 1.3's ``FGFDMExec`` destructor reads them again, and its exception ends the
+    process (``std::terminate``: no Python error, no exit code of acfc's)."""
+    missing: list[str] = []
+    while len(missing) < 100:
+        try:
+            with quiet_stdout():
+                fdm.run_ic()
+            break
+        except jsbsim.BaseError as exc:
+            found = _UNBOUND.search(str(exc))
+            if found is None or found[1] in missing:
+                break
+            missing.append(found[1])
+            fdm.get_property_manager().get_node(found[1], True)
+    return missing
 
 
 class JSBSimAircraft:
@@ -117,12 +146,32 @@ class JSBSimAircraft:
         self.paths = definition_paths(self.config)
         self.name = name
         self.propeller = propeller_limits(self.paths)
-        definition = ET.parse(self.paths.xml).getroot()
+        definition = parse_xml(self.paths.xml)
         self.engines = engine_count(definition)
         self.retractable_gear = has_retractable_gear(definition)
         self.fdm = None
         self.stream: FlightGearStream | None = None
         self._nodes: dict[str, object] = {}
+        self._check_bound()
+
+    def _check_bound(self) -> None:
+        """Refuse a definition that reads a property nothing defines (once per definition file
+        and process), found on a probe FDM of its own (:func:`bind_unbound`).
+
+        Raises
+        ------
+        AircraftDefinitionError
+            Naming the definition and the properties.
+        """
+        key = (str(self.paths.xml), self.paths.xml.stat().st_mtime_ns)
+        if key in _BOUND_CHECKED:
+            return
+        missing = bind_unbound(self._new_fdm())
+        if missing:
+            raise AircraftDefinitionError(f"{self.paths.xml}: reads JSBSim properties that nothing defines: "
+                                          f"{', '.join(missing)} (aircraft '{self.name}', {self.config.path}); "
+                                          f"allowed: a definition that defines each property it reads")
+        _BOUND_CHECKED.add(key)
 
     def load(self, settings: dict[str, float]) -> None:
         """Load a fresh FGFDMExec at JSBSim's frame step, add ``stream``'s FlightGear output
@@ -133,6 +182,16 @@ class JSBSimAircraft:
         AircraftDefinitionError
             When JSBSim cannot load the aircraft (a PlantError and bad input: exit 2).
         """
+        fdm = self._new_fdm()
+        fdm.set_dt(FRAME_DT_S)
+        if self.stream is not None:
+            self.stream.attach(fdm)
+        self.fdm, self._nodes = fdm, {}
+        for name, value in settings.items():
+            self.set_property(name, value)
+
+    def _new_fdm(self):
+        """A new FGFDMExec with the aircraft loaded (AircraftDefinitionError if JSBSim cannot)."""
         jsbsim.FGJSBBase().debug_lvl = 0  # JSBSim's global level: no startup banner on stdout
         fdm = jsbsim.FGFDMExec(root_dir=str(self.paths.root_dir))
         fdm.set_debug_level(0)
@@ -147,12 +206,7 @@ class JSBSimAircraft:
         if not loaded:
             raise AircraftDefinitionError(f"JSBSim could not load {self.paths.xml} (aircraft '{self.name}', "
                                           f"{self.config.path})")
-        fdm.set_dt(FRAME_DT_S)
-        if self.stream is not None:
-            self.stream.attach(fdm)
-        self.fdm, self._nodes = fdm, {}
-        for name, value in settings.items():
-            self.set_property(name, value)
+        return fdm
 
     def check_definition(self) -> None:
         """Check that the loaded definition has every property ``plant.toml`` and the failure

@@ -99,7 +99,7 @@ def inline_systems(root: ET.Element, stock_xml: Path) -> None:
     for ref, path in system_files(root, stock_xml):
         index = list(root).index(ref)
         root.remove(ref)
-        root.insert(index, ET.parse(path).getroot())
+        root.insert(index, definition_files.parse_xml(path))
 
 
 def _own_engine_files(stock_xml: Path) -> list[Path]:
@@ -123,7 +123,7 @@ def wrapper_key(cfg: PlantConfig, stock_xml: Path) -> str:
         When an engine, thruster or system file the stock definition names is not found.
     """
     digest = hashlib.sha256(f"jsbsim {jsbsim.__version__}".encode())
-    root = ET.parse(stock_xml).getroot()
+    root = definition_files.parse_xml(stock_xml)
     systems = [path for _, path in system_files(root, stock_xml)]
     files = [stock_xml, *definition_files.engine_files(stock_xml, stock_root() / "engine"),
              *_own_engine_files(stock_xml), *systems, *_own_files(root, stock_xml), cfg.path, *_GENERATOR]
@@ -147,7 +147,7 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     folder = cache_dir() / "jsbsim-wrappers" / f"{cfg.model}-{wrapper_key(cfg, stock_xml)[:24]}"
     paths = DefinitionPaths(folder, stock_root() / "engine", stock_root() / "systems", cfg.model)
     if not paths.xml.is_file():
-        tree = ET.parse(stock_xml)
+        tree = ET.ElementTree(definition_files.parse_xml(stock_xml))
         inline_systems(tree.getroot(), stock_xml)
         fault_system.add_failure_system(tree.getroot(), cfg)
         if cfg.lateral is not None:
