@@ -129,3 +129,29 @@ def test_a_propeller_file_with_a_word_for_a_number_is_bad_input(tmp_path, capsys
     out = tmp_path / "out"
     code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
     assert_bad_input(code, err, out, str(prop), "<maxpitch>", "not a number")
+
+
+@pytest.mark.parametrize("name, pattern, replacement, words", [
+    # each ended the process inside JSBSim (a segmentation fault, or an abort), with no line of acfc's
+    ("prop_84in2v.xml", r'<table name="C_POWER".*?</table>', "", ("JSBSim", "my-bonanza.xml", "my-bonanza")),
+    ("prop_84in2v.xml", r"(<diameter[^>]*>)[^<]*", r"\g<1> big ", ("prop_84in2v.xml", "<diameter> 'big'", "not a number")),
+    ("IO520B.xml", r"(<maxhp>)[^<]*", r"\g<1> lots ", ("IO520B.xml", "<maxhp> 'lots'", "not a number")),
+    # a propeller JSBSim reads as of no size: no trim anywhere, blamed on the scenario's initial condition
+    ("prop_84in2v.xml", r"<diameter.*?</diameter>", "", ("prop_84in2v.xml", "<diameter> missing", "> 0")),
+    ("prop_84in2v.xml", r"<ixx[ >].*?</ixx>", "", ("prop_84in2v.xml", "<ixx> missing", "> 0")),
+])
+@pytest.mark.parametrize("command", ["run", "plant-vs-model"])
+@pytest.mark.jsbsim
+def test_an_engine_or_propeller_file_jsbsim_cannot_read_is_bad_input(tmp_path, capsys, my_bonanza, name, pattern,
+                                                                    replacement, words, command):
+    path = my_bonanza / "Engines" / name
+    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.DOTALL)
+    assert n == 1
+    path.write_text(text)
+    out = tmp_path / "out"
+    if command == "run":
+        scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
+        code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    else:
+        code, err = cli(["plant-vs-model", "--aircraft", "my-bonanza", "--out", out], capsys)
+    assert_bad_input(code, err, out, *words)

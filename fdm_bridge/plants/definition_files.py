@@ -85,6 +85,33 @@ def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
     return [find_file(definition, n, "engine", engine_dir) for n in names if n]
 
 
+#: Leaf elements of an engine or propeller file that hold names or prose, not numbers (those of
+#: the jsbsim package's engine files: property paths, a function's ``<p>``, descriptions).
+TEXT_LEAVES = frozenset({"property", "p", "independentVar", "description", "documentation", "controlmap"})
+
+
+def check_engine_numbers(definition: Path, engine_dir: Path) -> None:
+    """Every number of the engine and propeller files of ``definition`` is a number (a table's
+    rows included): JSBSim's engine and propeller readers end the process with a segmentation
+    fault on a word where they read a number.
+
+    Raises
+    ------
+    AircraftDefinitionError
+        Naming the file, the element and its text.
+    """
+    for path in engine_files(definition, engine_dir):
+        for element in parse_xml(path).iter():
+            text = (element.text or "").strip()
+            if len(element) or not text or element.tag in TEXT_LEAVES:
+                continue
+            try:
+                [float(word) for word in text.replace(",", " ").split()]
+            except ValueError:
+                raise AircraftDefinitionError(f"{path}: <{element.tag}> {text[:40]!r} is not a number; allowed: "
+                                              f"numbers (JSBSim's engine and propeller readers need them)") from None
+
+
 def thruster_file(definition: Path, engine_dir: Path) -> Path:
     """The propeller file of the engines of ``definition`` (every engine is driven alike:
     ``fdm_bridge.plants.engines``, so they must share it).

@@ -17,7 +17,6 @@ for the cruise and climb every scenario flies.
 from __future__ import annotations
 
 import os
-import re
 import sys
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -33,11 +32,13 @@ from fdm_bridge.errors import (
 )
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.definition_files import (
+    check_engine_numbers,
     has_retractable_gear,
     parse_xml,
     thruster_file,
     xml_number,
 )
+from fdm_bridge.plants.definition_probe import probe_definition
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import DefinitionPaths, wrapped_definition
@@ -77,6 +78,10 @@ def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
     """The first engine's propeller limits, read from the aircraft's JSBSim files."""
     path = thruster_file(paths.xml, paths.engine_dir)
     prop = parse_xml(path)
+    for tag in ("diameter", "ixx"):  # JSBSim takes a missing one for 0: a propeller without thrust or inertia
+        if not xml_number(prop, tag, path) > 0.0:
+            raise AircraftDefinitionError(f"{path}: <{tag}> {prop.findtext(tag, 'missing').strip()}; allowed: a "
+                                          f"number > 0 (JSBSim reads no <{tag}> as 0)")
     return PropellerLimits(*(xml_number(prop, k, path) for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")))
 
 
@@ -95,31 +100,6 @@ def definition_paths(cfg: PlantConfig) -> DefinitionPaths:
     if not paths.xml.is_file():
         raise AircraftNotFoundError(f"{folder}: no JSBSim definition {cfg.model}.xml ({cfg.path}: [jsbsim] source 'acfc')")
     return paths
-
-
-#: JSBSim's message for a property that a definition reads and nothing defines (``FGPropertyValue``).
-_UNBOUND = re.compile(r"The property (\S+) does not exist")
-_BOUND_CHECKED: set[tuple[str, int]] = set()  # definitions (path, mtime) whose every property is defined
-
-
-def bind_unbound(fdm) -> list[str]:
-    """The properties that ``fdm``'s definition reads and nothing defines, found by JSBSim's own
-    initial run (``run_ic`` evaluates every model once), each then created so that ``fdm`` can be
-    freed: JSBSim 1.3's ``FGFDMExec`` destructor reads them again, and its exception ends the
-    process (``std::terminate``: no Python error, no exit code of acfc's)."""
-    missing: list[str] = []
-    while len(missing) < 100:
-        try:
-            with quiet_stdout():
-                fdm.run_ic()
-            break
-        except jsbsim.BaseError as exc:
-            found = _UNBOUND.search(str(exc))
-            if found is None or found[1] in missing:
-                break
-            missing.append(found[1])
-            fdm.get_property_manager().get_node(found[1], True)
-    return missing
 
 
 class JSBSimAircraft:
@@ -145,6 +125,7 @@ class JSBSimAircraft:
         self.config = load_plant_config(name)
         self.paths = definition_paths(self.config)
         self.name = name
+        check_engine_numbers(self.paths.xml, self.paths.engine_dir)
         self.propeller = propeller_limits(self.paths)
         definition = parse_xml(self.paths.xml)
         self.engines = engine_count(definition)
@@ -152,26 +133,8 @@ class JSBSimAircraft:
         self.fdm = None
         self.stream: FlightGearStream | None = None
         self._nodes: dict[str, object] = {}
-        self._check_bound()
-
-    def _check_bound(self) -> None:
-        """Refuse a definition that reads a property nothing defines (once per definition file
-        and process), found on a probe FDM of its own (:func:`bind_unbound`).
-
-        Raises
-        ------
-        AircraftDefinitionError
-            Naming the definition and the properties.
-        """
-        key = (str(self.paths.xml), self.paths.xml.stat().st_mtime_ns)
-        if key in _BOUND_CHECKED:
-            return
-        missing = bind_unbound(self._new_fdm())
-        if missing:
-            raise AircraftDefinitionError(f"{self.paths.xml}: reads JSBSim properties that nothing defines: "
-                                          f"{', '.join(missing)} (aircraft '{self.name}', {self.config.path}); "
-                                          f"allowed: a definition that defines each property it reads")
-        _BOUND_CHECKED.add(key)
+        probe_definition(self.paths.root_dir, self.paths.engine_dir, self.paths.systems_dir, self.paths.model,
+                         self.paths.xml, f"aircraft '{name}', {self.config.path}")
 
     def load(self, settings: dict[str, float]) -> None:
         """Load a fresh FGFDMExec at JSBSim's frame step, add ``stream``'s FlightGear output
@@ -182,16 +145,6 @@ class JSBSimAircraft:
         AircraftDefinitionError
             When JSBSim cannot load the aircraft (a PlantError and bad input: exit 2).
         """
-        fdm = self._new_fdm()
-        fdm.set_dt(FRAME_DT_S)
-        if self.stream is not None:
-            self.stream.attach(fdm)
-        self.fdm, self._nodes = fdm, {}
-        for name, value in settings.items():
-            self.set_property(name, value)
-
-    def _new_fdm(self):
-        """A new FGFDMExec with the aircraft loaded (AircraftDefinitionError if JSBSim cannot)."""
         jsbsim.FGJSBBase().debug_lvl = 0  # JSBSim's global level: no startup banner on stdout
         fdm = jsbsim.FGFDMExec(root_dir=str(self.paths.root_dir))
         fdm.set_debug_level(0)
@@ -206,7 +159,12 @@ class JSBSimAircraft:
         if not loaded:
             raise AircraftDefinitionError(f"JSBSim could not load {self.paths.xml} (aircraft '{self.name}', "
                                           f"{self.config.path})")
-        return fdm
+        fdm.set_dt(FRAME_DT_S)
+        if self.stream is not None:
+            self.stream.attach(fdm)
+        self.fdm, self._nodes = fdm, {}
+        for name, value in settings.items():
+            self.set_property(name, value)
 
     def check_definition(self) -> None:
         """Check that the loaded definition has every property ``plant.toml`` and the failure
