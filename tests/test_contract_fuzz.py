@@ -4,6 +4,7 @@ one line naming the file and key, and nothing written."""
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
 
@@ -155,3 +156,34 @@ def test_an_engine_or_propeller_file_jsbsim_cannot_read_is_bad_input(tmp_path, c
     else:
         code, err = cli(["plant-vs-model", "--aircraft", "my-bonanza", "--out", out], capsys)
     assert_bad_input(code, err, out, *words)
+
+
+@pytest.mark.parametrize("make, out, words", [
+    # each was derived for seconds and then exit 1 (the rename failed), or replaced a device node
+    (lambda d: (d / "dd").mkdir(), "dd", ("is a folder",)),
+    (lambda d: os.mkfifo(d / "pipe"), "pipe", ("not a regular file",)),
+    (lambda d: (d / "f").write_text("x"), "f/m.toml", ("is a file, not a folder",)),
+    (lambda d: None, "sub/", ("names a folder",)),
+])
+def test_derive_model_refuses_an_out_it_cannot_write_before_deriving(tmp_path, capsys, make, out, words):
+    make(tmp_path)
+    before = sorted(tmp_path.rglob("*"))
+    code, err = cli(["derive-model", "--aircraft", "bonanza", "--out", f"{tmp_path}/{out}", "--speeds", "180,200",
+                     "--altitudes", "3000"], capsys)
+    assert code == 2 and err.count("\n") == 1 and err.startswith("acfc: error: --out "), err
+    for word in words:
+        assert word in err, err
+    assert sorted(tmp_path.rglob("*")) == before
+
+
+@pytest.mark.parametrize("command, name", [("run", "lqr-model.csv"), ("run", "lqr-model.json"),
+                                           ("run", "lqr-model-altitude.png"), ("compare", "comparison-model.csv")])
+def test_a_folder_where_acfc_writes_a_file_is_bad_input_and_nothing_is_written(tmp_path, capsys, command, name):
+    # was exit 1 after the flight (the rename onto a folder failed)
+    path = write(tmp_path / "in", "s.toml", SHORT)
+    out = tmp_path / "out"
+    (out / "short" / name).mkdir(parents=True)
+    law = ["--law", "lqr"] if command == "run" else ["--laws", "lqr"]
+    code, err = cli([command, path, *law, "--plant", "model", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and "is a folder, where acfc writes a file" in err, err
+    assert sorted(p.name for p in (out / "short").iterdir()) == [name]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 from controller.assumed.params import DEFAULT_AIRCRAFT
@@ -49,8 +50,14 @@ def derive_command(aircraft: str, out: str | None, altitudes: str | None, speeds
         For a bad option, an aircraft without a JSBSim definition, or a grid where it does
         not trim (one line, exit 2).
     """
-    from fdm_bridge.derive.derive import DEFAULT_GAMMAS_DEG, Grid, default_altitudes, derive_model
+    from fdm_bridge.derive.derive import (
+        DEFAULT_GAMMAS_DEG,
+        Grid,
+        default_altitudes,
+        derive_model,
+    )
     from fdm_bridge.errors import AircraftNotFoundError, PlantTrimError
+    from fdm_bridge.flight.output_folder import check_output_file
 
     grid = Grid(
         altitudes_ft=number_list("--altitudes", altitudes, default_altitudes(aircraft)),
@@ -60,6 +67,9 @@ def derive_command(aircraft: str, out: str | None, altitudes: str | None, speeds
     if min(grid.speeds_fps or (1.0,)) <= 0 or max(map(abs, grid.gammas_deg)) >= 30 or min(grid.altitudes_ft) < 0:
         raise ParameterError("--speeds must be > 0 ft/s, --altitudes >= 0 ft and --gammas within +-30 deg")
     path = Path(out or f"{aircraft}_assumed_model.toml")
+    if out is not None and out.endswith(("/", os.sep)):
+        raise ParameterError(f"--out {out}: names a folder; allowed: a file name, e.g. {out}assumed_model.toml")
+    check_output_file(path)  # before the derivation (seconds to a minute): not an error at its end
     try:
         derived = derive_model(aircraft, grid, path)
     except (AircraftNotFoundError, PlantTrimError) as exc:

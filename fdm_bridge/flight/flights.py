@@ -30,7 +30,14 @@ from controller.design.phase import Design
 from controller.errors import ParameterError
 from controller.laws.registry import LAW_NAMES
 from fdm_bridge.errors import PlantTrimError
-from fdm_bridge.flight.logs import remove_stale_temporaries, run_stem, write_comparison, write_log, write_summary
+from fdm_bridge.flight.logs import (
+    check_file_name,
+    remove_stale_temporaries,
+    run_stem,
+    write_comparison,
+    write_log,
+    write_summary,
+)
 from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.metrics import summarize
 from fdm_bridge.flight.output_folder import claimed_folder
@@ -122,6 +129,9 @@ def fly_laws(scenario: Scenario, laws: list[str], plant: str, design: Design, fo
     for law in laws:
         log, summary = fly_one(scenario, law, plant, design, source, stream)
         if not logs:
+            stems = [run_stem(each, plant_label(scenario, plant)) for each in laws]
+            for name in (*stale, *(f"{stem}.{ext}" for stem in stems for ext in ("csv", "json"))):
+                check_file_name(folder / name)  # before the first write: nothing written on this error
             remove_stale_temporaries(folder)
             for name in stale:
                 (folder / name).unlink(missing_ok=True)
@@ -143,12 +153,14 @@ def _check(laws: list[str], plant: str) -> None:
 def run_one(scenario: Scenario, law: str, plant: str, design: Design, out: Path, source: str = "scenario",
             stream: FlightGearStream | None = None) -> dict:
     """``acfc run``: one law (sent to FlightGear by ``stream``, if given); returns its summary."""
-    from fdm_bridge.flight.plots import write_figures
+    from fdm_bridge.flight.plots import FIGURES, write_figures
 
     _check([law], plant)
     with claimed_folder(Path(out) / scenario.name) as folder:
-        logs, summaries = fly_laws(scenario, [law], plant, design, folder, source, stream=stream)
         label = plant_label(scenario, plant)
+        for name in FIGURES:
+            check_file_name(folder / f"{run_stem(law, label)}-{name}.png")
+        logs, summaries = fly_laws(scenario, [law], plant, design, folder, source, stream=stream)
         write_figures(logs, folder, run_stem(law, label), f"{scenario.name} ({law}, {label})")
     return summaries[0]
 

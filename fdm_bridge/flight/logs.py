@@ -18,6 +18,7 @@ from typing import Callable
 import pandas as pd
 
 from fdm_bridge.flight.metrics import SUMMARY_KEYS
+from fdm_bridge.flight.output_folder import OutputError
 
 TEMPORARY_PATTERN = ".*.tmp"
 
@@ -28,9 +29,19 @@ def _umask() -> int:
     return mask
 
 
+def check_file_name(path: Path) -> None:
+    """Refuse to write ``path`` where something other than a file has its name (a folder, which
+    the rename cannot replace, or a device or pipe, which it would): OutputError, one line."""
+    if path.exists() and not path.is_file():
+        kind = "a folder" if path.is_dir() else "not a regular file"
+        raise OutputError(f"--out {path}: is {kind}, where acfc writes a file; allowed: remove or rename it")
+
+
 def atomic_write(path: Path, write: Callable[[Path], None]) -> Path:
-    """Call ``write(temporary path)``, then rename the temporary file to ``path``."""
+    """Call ``write(temporary path)``, then rename the temporary file to ``path`` (OutputError
+    if something other than a file has its name, :func:`check_file_name`)."""
     path = Path(path)
+    check_file_name(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)

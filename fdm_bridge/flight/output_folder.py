@@ -99,3 +99,27 @@ def claimed_folder(folder: Path, option: str = "--out"):
             with contextlib.suppress(OSError):
                 p.rmdir()
         raise
+
+
+def check_output_file(path: Path, option: str = "--out") -> None:
+    """Before a long computation, that ``path`` can be written as a file (renamed into place,
+    ``fdm_bridge.flight.logs.atomic_write``): it is a regular file or nothing yet (a folder,
+    a device such as ``/dev/null``, a pipe would be replaced by it), below no file, and its
+    nearest existing folder is writable. Nothing is made here.
+
+    Raises
+    ------
+    OutputError
+        Naming the option, the path and what is allowed.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_file():
+        kind = "a folder" if path.is_dir() else "not a regular file (a device, a pipe or a socket)"
+        raise OutputError(f"{option} {path}: is {kind}; allowed: a file name (written, or replaced if it is a file)")
+    for folder in path.absolute().parents:
+        if folder.exists():
+            if not folder.is_dir():
+                raise OutputError(f"{option} {path}: {folder} is a file, not a folder")
+            if not os.access(folder, os.W_OK | os.X_OK):
+                raise OutputError(f"{option} {path}: cannot write into {folder} (permission denied)")
+            return
