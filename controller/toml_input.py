@@ -9,8 +9,14 @@ the aircraft's files (``assumed_model.toml``, ``design.toml``, ``plant.toml``).
 
 from __future__ import annotations
 
+import os
 import tomllib
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # Windows: no named pipes of this kind
+    fcntl = None
 
 MAX_FILE_BYTES = 1_000_000  # an input file is a few hundred bytes to a few kilobytes
 MAX_NESTING = 32  # arrays and tables nested deeper than any input file needs
@@ -29,12 +35,22 @@ def _depth(text: str) -> int:
     return deepest
 
 
+def _opened(path: Path):
+    """``path`` opened for reading without waiting for a writer: a named pipe nothing writes to
+    reads as empty instead of blocking the command forever (one a process writes to, as
+    ``acfc run <(...)`` gives, is read as it is written)."""
+    fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    if fcntl is not None:
+        fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~os.O_NONBLOCK)
+    return os.fdopen(fd, "rb")
+
+
 def read_toml(path: Path, error: type[Exception], what: str) -> dict:
     """Parse ``path``; raises ``error`` with one line naming the file when it cannot be read
     (``what`` names the kind of file: ``scenario``, ``campaign``, ``aircraft model``)."""
     path = Path(path)
     try:
-        with open(path, "rb") as fh:
+        with _opened(path) as fh:
             raw = fh.read(MAX_FILE_BYTES + 1)
     except (FileNotFoundError, NotADirectoryError):
         raise error(f"{path}: {what} file not found") from None

@@ -7,9 +7,11 @@ from __future__ import annotations
 import os
 import re
 import shutil
+import subprocess
+import sys
 
 import pytest
-from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, write
+from contract_helpers import CAMPAIGN, ROOT, SHORT, assert_bad_input, cli, write
 
 from controller.assumed.params import aircraft_dir
 
@@ -187,3 +189,18 @@ def test_a_folder_where_acfc_writes_a_file_is_bad_input_and_nothing_is_written(t
     code, err = cli([command, path, *law, "--plant", "model", "--out", out], capsys)
     assert code == 2 and err.count("\n") == 1 and "is a folder, where acfc writes a file" in err, err
     assert sorted(p.name for p in (out / "short").iterdir()) == [name]
+
+
+@pytest.mark.parametrize("what", ["scenario", "design.toml"])
+def test_a_named_pipe_nothing_writes_to_is_read_as_empty_not_waited_for(tmp_path, mine, what):
+    # was a command blocked forever in open() (a scenario, or an aircraft file, that is a FIFO)
+    scenario = write(tmp_path / "in", "s.toml", SHORT.replace("211.74", "180.0") + '\n[plant]\naircraft = "my-c182"\n')
+    pipe = scenario if what == "scenario" else mine / "design.toml"
+    pipe.unlink()
+    os.mkfifo(pipe)
+    argv = [sys.executable, "-m", "fdm_bridge.cli", "run", scenario, "--plant", "model", "--out", tmp_path / "out"]
+    done = subprocess.run(list(map(str, argv)), check=False, env={**os.environ, "PYTHONPATH": str(ROOT)}, capture_output=True,
+                          text=True, timeout=120)
+    assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
+    assert str(pipe) in done.stderr and "required" in done.stderr.lower()
+    assert not (tmp_path / "out").exists()
