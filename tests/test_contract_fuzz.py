@@ -137,7 +137,8 @@ def test_a_propeller_file_with_a_word_for_a_number_is_bad_input(tmp_path, capsys
 @pytest.mark.parametrize("name, pattern, replacement, words", [
     # each ended the process inside JSBSim (a segmentation fault, or an abort), with no line of acfc's
     ("prop_84in2v.xml", r'<table name="C_POWER".*?</table>', "", ("JSBSim", "my-bonanza.xml", "my-bonanza")),
-    ("prop_84in2v.xml", r"(<diameter[^>]*>)[^<]*", r"\g<1> big ", ("prop_84in2v.xml", "<diameter> 'big'", "not a number")),
+    ("prop_84in2v.xml", r"(<diameter[^>]*>)[^<]*", r"\g<1> big ",
+     ("prop_84in2v.xml", "<diameter> 'big'", "not a number")),
     ("IO520B.xml", r"(<maxhp>)[^<]*", r"\g<1> lots ", ("IO520B.xml", "<maxhp> 'lots'", "not a number")),
     # a propeller JSBSim reads as of no size: no trim anywhere, blamed on the scenario's initial condition
     ("prop_84in2v.xml", r"<diameter.*?</diameter>", "", ("prop_84in2v.xml", "<diameter> missing", "> 0")),
@@ -199,8 +200,8 @@ def test_a_named_pipe_nothing_writes_to_is_read_as_empty_not_waited_for(tmp_path
     pipe.unlink()
     os.mkfifo(pipe)
     argv = [sys.executable, "-m", "fdm_bridge.cli", "run", scenario, "--plant", "model", "--out", tmp_path / "out"]
-    done = subprocess.run(list(map(str, argv)), check=False, env={**os.environ, "PYTHONPATH": str(ROOT)}, capture_output=True,
-                          text=True, timeout=120)
+    done = subprocess.run(list(map(str, argv)), check=False, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                          capture_output=True, text=True, timeout=120)
     assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
     assert str(pipe) in done.stderr and "required" in done.stderr.lower()
     assert not (tmp_path / "out").exists()
