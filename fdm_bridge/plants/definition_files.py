@@ -21,6 +21,39 @@ from fdm_bridge.plants import properties as jp
 OWN_FOLDERS = {"engine": "Engines", "system": "Systems"}
 
 
+def parse_xml(path: Path) -> ET.Element:
+    """The root element of the XML file ``path`` (a definition, engine, propeller or system).
+
+    Raises
+    ------
+    AircraftDefinitionError
+        When it cannot be read or is not well-formed XML (naming the file and where; exit 2).
+    """
+    try:
+        return ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise AircraftDefinitionError(f"{path}: not well-formed XML ({exc}); allowed: a JSBSim XML file") from None
+    except (OSError, UnicodeError) as exc:
+        raise AircraftDefinitionError(f"{path}: cannot be read ({type(exc).__name__}: {exc})") from None
+
+
+def xml_number(root: ET.Element, tag: str, path: Path) -> float:
+    """``<tag>`` of ``root`` (parsed from ``path``) as a number; NaN when there is none.
+
+    Raises
+    ------
+    AircraftDefinitionError
+        When its text is not a number.
+    """
+    text = root.findtext(tag)
+    if text is None:
+        return float("nan")
+    try:
+        return float(text)
+    except ValueError:
+        raise AircraftDefinitionError(f"{path}: <{tag}> {text.strip()[:40]!r} is not a number") from None
+
+
 def file_name(name: str) -> str:
     """``name`` as JSBSim opens it: ``.xml`` appended unless it already ends so."""
     name = name.strip()
@@ -46,10 +79,37 @@ def find_file(definition: Path, name: str, kind: str, fallback: Path) -> Path:
 
 def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
     """Every engine and thruster file of ``definition`` (engines first, in their order)."""
-    root = ET.parse(definition).getroot()
+    root = parse_xml(definition)
     names = [e.get("file") for e in root.findall("propulsion/engine")]
     names += [t.get("file") for t in root.findall("propulsion/engine/thruster")]
     return [find_file(definition, n, "engine", engine_dir) for n in names if n]
+
+
+#: Leaf elements of an engine or propeller file that hold names or prose, not numbers (those of
+#: the jsbsim package's engine files: property paths, a function's ``<p>``, descriptions).
+TEXT_LEAVES = frozenset({"property", "p", "independentVar", "description", "documentation", "controlmap"})
+
+
+def check_engine_numbers(definition: Path, engine_dir: Path) -> None:
+    """Every number of the engine and propeller files of ``definition`` is a number (a table's
+    rows included): JSBSim's engine and propeller readers end the process with a segmentation
+    fault on a word where they read a number.
+
+    Raises
+    ------
+    AircraftDefinitionError
+        Naming the file, the element and its text.
+    """
+    for path in engine_files(definition, engine_dir):
+        for element in parse_xml(path).iter():
+            text = (element.text or "").strip()
+            if len(element) or not text or element.tag in TEXT_LEAVES:
+                continue
+            try:
+                [float(word) for word in text.replace(",", " ").split()]
+            except ValueError:
+                raise AircraftDefinitionError(f"{path}: <{element.tag}> {text[:40]!r} is not a number; allowed: "
+                                              f"numbers (JSBSim's engine and propeller readers need them)") from None
 
 
 def thruster_file(definition: Path, engine_dir: Path) -> Path:
@@ -62,7 +122,7 @@ def thruster_file(definition: Path, engine_dir: Path) -> Path:
         When it has no ``propulsion/engine/thruster`` element, the engines' propellers differ,
         or the file is not found.
     """
-    files = [t.get("file", "").strip() for t in ET.parse(definition).getroot().findall("propulsion/engine/thruster")]
+    files = [t.get("file", "").strip() for t in parse_xml(definition).findall("propulsion/engine/thruster")]
     if not files or not all(files):
         raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element with a file")
     names = set(map(file_name, files))

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import os
 import sys
-import xml.etree.ElementTree as ET
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -32,7 +31,14 @@ from fdm_bridge.errors import (
     UnknownPropertyError,
 )
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import has_retractable_gear, thruster_file
+from fdm_bridge.plants.definition_files import (
+    check_engine_numbers,
+    has_retractable_gear,
+    parse_xml,
+    thruster_file,
+    xml_number,
+)
+from fdm_bridge.plants.definition_probe import probe_definition
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
 from fdm_bridge.plants.stock_wrapper import DefinitionPaths, wrapped_definition
@@ -84,10 +90,13 @@ class PropellerLimits:
 
 def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
     """The first engine's propeller limits, read from the aircraft's JSBSim files."""
-    prop = ET.parse(thruster_file(paths.xml, paths.engine_dir)).getroot()
-    values = [float(prop.findtext(k)) if prop.find(k) is not None else float("nan")
-              for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")]
-    return PropellerLimits(*values)
+    path = thruster_file(paths.xml, paths.engine_dir)
+    prop = parse_xml(path)
+    for tag in ("diameter", "ixx"):  # JSBSim takes a missing one for 0: a propeller without thrust or inertia
+        if not xml_number(prop, tag, path) > 0.0:
+            raise AircraftDefinitionError(f"{path}: <{tag}> {prop.findtext(tag, 'missing').strip()}; allowed: a "
+                                          f"number > 0 (JSBSim reads no <{tag}> as 0)")
+    return PropellerLimits(*(xml_number(prop, k, path) for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")))
 
 
 def definition_paths(cfg: PlantConfig) -> DefinitionPaths:
@@ -130,13 +139,16 @@ class JSBSimAircraft:
         self.config = load_plant_config(name)
         self.paths = definition_paths(self.config)
         self.name = name
+        check_engine_numbers(self.paths.xml, self.paths.engine_dir)
         self.propeller = propeller_limits(self.paths)
-        definition = ET.parse(self.paths.xml).getroot()
+        definition = parse_xml(self.paths.xml)
         self.engines = engine_count(definition)
         self.retractable_gear = has_retractable_gear(definition)
         self.fdm = None
         self.stream: FlightGearStream | None = None
         self._nodes: dict[str, object] = {}
+        probe_definition(self.paths.root_dir, self.paths.engine_dir, self.paths.systems_dir, self.paths.model,
+                         self.paths.xml, f"aircraft '{name}', {self.config.path}")
 
     def load(self, settings: dict[str, float]) -> None:
         """Load a fresh FGFDMExec at JSBSim's frame step, add ``stream``'s FlightGear output

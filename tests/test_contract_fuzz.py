@@ -1,0 +1,207 @@
+"""Bad input found by fuzzing the command line (session 22): each case broke the contract
+(exit 1, a traceback, or files written before the error) before its fix; now exit 2 with
+one line naming the file and key, and nothing written."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+from contract_helpers import CAMPAIGN, ROOT, SHORT, assert_bad_input, cli, write
+
+from controller.assumed.params import aircraft_dir
+
+J3CUB = '\n[law]\ndesign_aircraft = "j3cub"\n'  # laws designed on a Cub, flown at a Bonanza's 211 ft/s
+
+
+@pytest.mark.parametrize("argv", [["run", "--law", "lqr"], ["run", "--law", "oracle"], ["run", "--law", "idhp"],
+                                  ["compare", "--laws", "tecs,lqr"]])
+def test_a_design_aircraft_that_cannot_trim_at_the_initial_condition_is_bad_input(tmp_path, capsys, argv):
+    path = write(tmp_path / "in", "s.toml", SHORT + J3CUB)
+    out = tmp_path / "out"
+    code, err = cli([argv[0], path, *argv[1:], "--plant", "model", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(path), "'law.design_aircraft'", "j3cub")
+
+
+def test_a_campaign_with_such_a_design_aircraft_is_bad_input(tmp_path, capsys):
+    write(tmp_path / "in", "short.toml", SHORT)
+    path = write(tmp_path / "in", "c.toml", CAMPAIGN)
+    out = tmp_path / "out"
+    code, err = cli(["campaign", path, "--design-aircraft", "j3cub", "--workers", "1", "--out", out], capsys)
+    assert_bad_input(code, err, out, f"{path}: 'scenario'", "'law.design_aircraft'", "j3cub")
+
+
+@pytest.fixture
+def mine(tmp_path, monkeypatch):
+    """A copy of the stock c182's folder on ``$ACFC_AIRCRAFT_PATH``, to be broken by a test."""
+    folder = tmp_path / "aircraft" / "my-c182"
+    shutil.copytree(aircraft_dir("c182"), folder)
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder
+
+
+def _edit(path, pattern, replacement):
+    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.MULTILINE)
+    assert n == 1, pattern
+    path.write_text(text)
+
+
+def _fly_mine(tmp_path, capsys, plant="jsbsim"):
+    scenario = write(tmp_path / "in", "m.toml", SHORT.replace("211.74", "180.0") + '\n[plant]\naircraft = "my-c182"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", plant, "--law", "lqr", "--out", out], capsys)
+    return code, err, out
+
+
+@pytest.mark.parametrize("pattern, replacement, words", [
+    # a throttle map whose lever falls as the command rises (more power asked, less given): was flown
+    (r"^  \[0.3854, 0.3991,", "  [0.3854, 1e-300,", ("[throttle]", "map_levers at 3000 ft", "rise with the command")),
+    (r"^  \[0.2413, (.*)\],$", r"  [0.9, \1],", ("[throttle]", "map_levers at 0 ft", "rise with the command")),
+    # an elevator travel beyond what a full command deflects (JSBSim clips the command): was flown
+    (r"^teu_per_command_deg = .*$", "teu_per_command_deg = 1e-300", ("[elevator]", "min_deg", "teu_per_command_deg")),
+    (r"^max_deg = 22.99566110757559$", "max_deg = 30.0", ("[elevator]", "max_deg 30.0", "ted_per_command_deg")),
+])
+@pytest.mark.jsbsim
+def test_a_plant_file_whose_controls_cannot_mean_what_it_says_is_bad_input(tmp_path, capsys, mine, pattern,
+                                                                          replacement, words):
+    _edit(mine / "plant.toml", pattern, replacement)
+    code, err, out = _fly_mine(tmp_path, capsys)
+    assert_bad_input(code, err, out, str(mine / "plant.toml"), *words)
+
+
+@pytest.mark.parametrize("vary", [
+    'key = "fault[0].deg"\ndistribution = "uniform"\nlow = 1.0\nhigh = 5.0',  # the base's fault is a thrust scale
+    'key = "command[0].period_s"\ndistribution = "choice"\nvalues = [0.5, 1.0]',  # the base's command is a step
+])
+def test_a_campaign_key_that_no_run_takes_is_bad_input(tmp_path, capsys, vary):
+    # was flown, with a column of values that changed nothing in campaign.csv and its plots
+    fault = '\n[[fault]]\nt_s = 0.1\nkind = "thrust"\nscale = 0.9\n'
+    write(tmp_path / "in", "short.toml", SHORT + fault)
+    text = CAMPAIGN.split("[[vary]]")[0] + "[[vary]]\n" + vary + "\n"
+    path = write(tmp_path / "in", "c.toml", text)
+    out = tmp_path / "out"
+    code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(path), "'vary[0].key'", "taken by no run")
+
+
+def test_a_propeller_more_than_100_percent_efficient_is_bad_input(tmp_path, capsys, mine):
+    # was designed and flown: thrust power above the shaft power
+    _edit(mine / "assumed_model.toml", r"(^prop_efficiency = \{ value = )[-0-9.e]+", r"\g<1>1.3")
+    code, err, out = _fly_mine(tmp_path, capsys, plant="model")
+    assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "'propulsion.prop_efficiency'", "<= 1")
+
+
+@pytest.fixture
+def my_bonanza(tmp_path, monkeypatch):
+    """A copy of the Bonanza (an ``acfc`` definition, ``my-bonanza.xml``) on ``$ACFC_AIRCRAFT_PATH``."""
+    folder = tmp_path / "aircraft" / "my-bonanza"
+    shutil.copytree(aircraft_dir("bonanza"), folder)
+    (folder / "bonanza.xml").rename(folder / "my-bonanza.xml")
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder
+
+
+@pytest.mark.parametrize("breakage, words", [
+    # malformed XML was exit 1 (ElementTree's ParseError)
+    (lambda text: "", ("not well-formed XML", "line 1")),
+    (lambda text: text[: len(text) // 2], ("not well-formed XML",)),
+    (lambda text: "\x00binary", ("not well-formed XML",)),
+    # a property read and never defined: JSBSim's destructor threw, std::terminate aborted the process
+    (lambda text: text.replace('<property value="1.0"> fault/cm-q-scale </property>', ""),
+     ("reads JSBSim properties that nothing defines", "fault/cm-q-scale")),
+])
+@pytest.mark.jsbsim
+def test_a_jsbsim_definition_that_is_broken_is_bad_input(tmp_path, capsys, my_bonanza, breakage, words):
+    xml = my_bonanza / "my-bonanza.xml"
+    xml.write_text(breakage(xml.read_text()))
+    scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(xml), *words)
+
+
+@pytest.mark.jsbsim
+def test_a_propeller_file_with_a_word_for_a_number_is_bad_input(tmp_path, capsys, my_bonanza):
+    prop = my_bonanza / "Engines" / "prop_84in2v.xml"  # was exit 1 (float('thirty'))
+    _edit(prop, r"<maxpitch>\s*[-0-9.]+", "<maxpitch> thirty")
+    scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(prop), "<maxpitch>", "not a number")
+
+
+@pytest.mark.parametrize("name, pattern, replacement, words", [
+    # each ended the process inside JSBSim (a segmentation fault, or an abort), with no line of acfc's
+    ("prop_84in2v.xml", r'<table name="C_POWER".*?</table>', "", ("JSBSim", "my-bonanza.xml", "my-bonanza")),
+    ("prop_84in2v.xml", r"(<diameter[^>]*>)[^<]*", r"\g<1> big ",
+     ("prop_84in2v.xml", "<diameter> 'big'", "not a number")),
+    ("IO520B.xml", r"(<maxhp>)[^<]*", r"\g<1> lots ", ("IO520B.xml", "<maxhp> 'lots'", "not a number")),
+    # a propeller JSBSim reads as of no size: no trim anywhere, blamed on the scenario's initial condition
+    ("prop_84in2v.xml", r"<diameter.*?</diameter>", "", ("prop_84in2v.xml", "<diameter> missing", "> 0")),
+    ("prop_84in2v.xml", r"<ixx[ >].*?</ixx>", "", ("prop_84in2v.xml", "<ixx> missing", "> 0")),
+])
+@pytest.mark.parametrize("command", ["run", "plant-vs-model"])
+@pytest.mark.jsbsim
+def test_an_engine_or_propeller_file_jsbsim_cannot_read_is_bad_input(tmp_path, capsys, my_bonanza, name, pattern,
+                                                                    replacement, words, command):
+    path = my_bonanza / "Engines" / name
+    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.DOTALL)
+    assert n == 1
+    path.write_text(text)
+    out = tmp_path / "out"
+    if command == "run":
+        scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
+        code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    else:
+        code, err = cli(["plant-vs-model", "--aircraft", "my-bonanza", "--out", out], capsys)
+    assert_bad_input(code, err, out, *words)
+
+
+@pytest.mark.parametrize("make, out, words", [
+    # each was derived for seconds and then exit 1 (the rename failed), or replaced a device node
+    (lambda d: (d / "dd").mkdir(), "dd", ("is a folder",)),
+    (lambda d: os.mkfifo(d / "pipe"), "pipe", ("not a regular file",)),
+    (lambda d: (d / "f").write_text("x"), "f/m.toml", ("is a file, not a folder",)),
+    (lambda d: None, "sub/", ("names a folder",)),
+])
+def test_derive_model_refuses_an_out_it_cannot_write_before_deriving(tmp_path, capsys, make, out, words):
+    make(tmp_path)
+    before = sorted(tmp_path.rglob("*"))
+    code, err = cli(["derive-model", "--aircraft", "bonanza", "--out", f"{tmp_path}/{out}", "--speeds", "180,200",
+                     "--altitudes", "3000"], capsys)
+    assert code == 2 and err.count("\n") == 1 and err.startswith("acfc: error: --out "), err
+    for word in words:
+        assert word in err, err
+    assert sorted(tmp_path.rglob("*")) == before
+
+
+@pytest.mark.parametrize("command, name", [("run", "lqr-model.csv"), ("run", "lqr-model.json"),
+                                           ("run", "lqr-model-altitude.png"), ("compare", "comparison-model.csv")])
+def test_a_folder_where_acfc_writes_a_file_is_bad_input_and_nothing_is_written(tmp_path, capsys, command, name):
+    # was exit 1 after the flight (the rename onto a folder failed)
+    path = write(tmp_path / "in", "s.toml", SHORT)
+    out = tmp_path / "out"
+    (out / "short" / name).mkdir(parents=True)
+    law = ["--law", "lqr"] if command == "run" else ["--laws", "lqr"]
+    code, err = cli([command, path, *law, "--plant", "model", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and "is a folder, where acfc writes a file" in err, err
+    assert sorted(p.name for p in (out / "short").iterdir()) == [name]
+
+
+@pytest.mark.parametrize("what", ["scenario", "design.toml"])
+def test_a_named_pipe_nothing_writes_to_is_read_as_empty_not_waited_for(tmp_path, mine, what):
+    # was a command blocked forever in open() (a scenario, or an aircraft file, that is a FIFO)
+    scenario = write(tmp_path / "in", "s.toml", SHORT.replace("211.74", "180.0") + '\n[plant]\naircraft = "my-c182"\n')
+    pipe = scenario if what == "scenario" else mine / "design.toml"
+    pipe.unlink()
+    os.mkfifo(pipe)
+    argv = [sys.executable, "-m", "fdm_bridge.cli", "run", scenario, "--plant", "model", "--out", tmp_path / "out"]
+    done = subprocess.run(list(map(str, argv)), check=False, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
+    assert str(pipe) in done.stderr and "required" in done.stderr.lower()
+    assert not (tmp_path / "out").exists()
