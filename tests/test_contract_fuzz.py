@@ -205,3 +205,25 @@ def test_a_named_pipe_nothing_writes_to_is_read_as_empty_not_waited_for(tmp_path
     assert done.returncode == 2 and done.stderr.count("\n") == 1, done.stderr
     assert str(pipe) in done.stderr and "required" in done.stderr.lower()
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.jsbsim
+def test_a_definition_loaded_fine_is_probed_once_until_one_of_its_files_changes(tmp_path, monkeypatch, my_bonanza):
+    from fdm_bridge.plants import definition_probe
+    from fdm_bridge.plants.jsbsim_aircraft import JSBSimAircraft
+
+    monkeypatch.setenv("ACFC_CACHE_DIR", str(tmp_path / "cache"))
+    children = []
+    run = definition_probe.subprocess.run
+    monkeypatch.setattr(definition_probe.subprocess, "run", lambda *a, **k: children.append(a) or run(*a, **k))
+
+    def load_in_a_new_process():
+        definition_probe._CHECKED.clear()  # what a new process starts with
+        JSBSimAircraft("my-bonanza")
+        return len(children)
+
+    assert load_in_a_new_process() == 1
+    assert load_in_a_new_process() == 1  # remembered on disk: no child
+    engine = my_bonanza / "Engines" / "IO520B.xml"
+    engine.write_text(engine.read_text() + "\n<!-- changed -->\n")
+    assert load_in_a_new_process() == 2  # another engine file: loaded in a child again

@@ -79,14 +79,14 @@ def _trim(aircraft: JSBSimAircraft) -> None:
 
 @pytest.mark.jsbsim
 def test_a_flightgear_property_a_stock_system_reads_is_one_line_naming_the_key(tmp_path, monkeypatch):
-    # JSBSim's run_ic raised LogExceptionError "The property /sim/model/pushback/... does not exist": a traceback
-    aircraft = JSBSimAircraft(_dr1(tmp_path, monkeypatch, []))
+    # JSBSim's run_ic raised LogExceptionError "The property /sim/model/pushback/... does not exist": a
+    # traceback; the definition's first load (fdm_bridge.plants.definition_probe) now finds them unbound
     with pytest.raises(AircraftDefinitionError) as err:
-        _trim(aircraft)
+        JSBSimAircraft(_dr1(tmp_path, monkeypatch, []))
     message = str(err.value)
-    assert "\n" not in message and "JSBSim cannot run" in message
-    assert "The property /sim/model/pushback/position-norm does not exist" in message
-    assert "allowed: the property in [jsbsim] flightgear_properties" in message
+    assert "\n" not in message and "reads JSBSim properties that nothing defines" in message
+    assert "/sim/model/pushback/position-norm" in message
+    assert "the property in [jsbsim] flightgear_properties" in message
 
 
 @pytest.mark.jsbsim

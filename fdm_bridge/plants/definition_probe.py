@@ -11,16 +11,26 @@ in a child that loads it, runs JSBSim's initial step once (which evaluates every
 every property read), reports what it found and leaves without destroying anything
 (``os._exit``). A child that dies by a signal, reports that JSBSim refused the files, or
 names properties nothing defines, is bad input: :class:`AircraftDefinitionError`.
+
+A definition that loaded fine is remembered on disk, in ``jsbsim-probed/`` of the acfc cache
+folder, by a digest of the JSBSim version and the bytes of every XML file JSBSim may read for it
+(its own folder and the engine and systems folders, those of the jsbsim package excepted, which
+the version covers): the same files load the same way, so later processes skip the child
+(~0.15 s). A cache folder that cannot be written only means the child runs each time.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import signal
 import subprocess
 import sys
 from pathlib import Path
 
+import jsbsim
+
+from controller.design.design_cache import cache_dir
 from fdm_bridge.errors import AircraftDefinitionError
 
 #: Seconds the child may take (a load and one initial step take well under one).
@@ -55,7 +65,32 @@ sys.stdout.write("\\n{_MARK}" + json.dumps(found) + "\\n")
 sys.stdout.flush()
 os._exit(0)
 """
-_CHECKED: set[tuple[str, int]] = set()  # (definition, mtime) loaded fine by a child in this process
+_CHECKED: set[str] = set()  # digests of definitions loaded fine (files_digest), in this process
+PROBED_FOLDER = "jsbsim-probed"
+
+
+def files_digest(xml: Path, engine_dir: Path, systems_dir: Path) -> str:
+    """SHA-256 of the JSBSim version and of every XML file (name and bytes) under the
+    definition's folder and the engine and systems folders, but the jsbsim package's own."""
+    package = Path(jsbsim.get_default_root_dir()).resolve()
+    digest = hashlib.sha256(f"jsbsim {jsbsim.__version__} {xml.name}".encode())
+    for folder in dict.fromkeys(f.resolve() for f in (xml.parent, engine_dir, systems_dir)):
+        if folder.is_relative_to(package) or not folder.is_dir():
+            continue
+        for path in sorted(folder.rglob("*.xml")):
+            digest.update(str(path.relative_to(folder)).encode())
+            digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def _remember(key: str) -> None:
+    _CHECKED.add(key)
+    try:
+        folder = cache_dir() / PROBED_FOLDER
+        folder.mkdir(parents=True, exist_ok=True)
+        (folder / key).touch()
+    except OSError:
+        pass  # a cache that cannot be written: the next process probes again
 
 
 def _last_line(text: str) -> str:
@@ -72,8 +107,8 @@ def probe_definition(root_dir: Path, engine_dir: Path, systems_dir: Path, model:
     AircraftDefinitionError
         When JSBSim crashes loading it, refuses it, or finds properties it reads that nothing defines.
     """
-    key = (str(xml), xml.stat().st_mtime_ns)
-    if key in _CHECKED:
+    key = files_digest(xml, engine_dir, systems_dir)
+    if key in _CHECKED or (cache_dir() / PROBED_FOLDER / key).is_file():
         return
     argv = [sys.executable, "-c", _CHILD, str(root_dir), str(engine_dir), str(systems_dir), model]
     try:
@@ -99,5 +134,7 @@ def probe_definition(root_dir: Path, engine_dir: Path, systems_dir: Path, model:
     if found["unbound"]:
         raise AircraftDefinitionError(f"{xml}: reads JSBSim properties that nothing defines: "
                                       f"{', '.join(found['unbound'])} ({where}); allowed: a definition that "
-                                      f"defines each property it reads")
-    _CHECKED.add(key)
+                                      f"defines each property it reads, or (a stock aircraft's FlightGear "
+                                      f"properties) the property in [jsbsim] flightgear_properties (the wrapper "
+                                      f"declares it at 0)")
+    _remember(key)

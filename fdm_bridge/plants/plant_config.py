@@ -30,7 +30,7 @@ import itertools
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import MULTIPLIERS
@@ -39,6 +39,13 @@ from controller.errors import ParameterError
 from controller.toml_input import read_toml
 from fdm_bridge.errors import PlantConfigError, UnknownAircraftError
 from fdm_bridge.plants.lateral_sas import LateralConfig
+from fdm_bridge.plants.plant_sections import (
+    FlightGearProperty,
+    MixtureConfig,
+    PropellerConfig,
+    Property,
+    Section,
+)
 
 PLANT_FILE = "plant.toml"
 #: The failure multipliers a wrapper builds from the stock coefficient functions (the thrust
@@ -46,38 +53,28 @@ PLANT_FILE = "plant.toml"
 TERM_MULTIPLIERS = tuple(m for m in MULTIPLIERS if m != "thrust_scale")
 
 
-class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)  # "1.0", true: refused
-
-
-#: A JSBSim property's name: a path without spaces (``fcs/throttle-cmd-norm``; whether the definition has it
-#: is checked when it is loaded), of at most ``PROPERTY_MAX_CHARS`` (JSBSim's stock paths are under 80).
-PROPERTY_MAX_CHARS = 200
-Property = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_./\[\]-]*$", max_length=PROPERTY_MAX_CHARS)]
 #: An angle of the elevator or of attack, deg.
 Angle = Annotated[float, Field(ge=-90.0, le=90.0)]
 
 
-class DefinitionConfig(_Section):
+class DefinitionConfig(Section):
     """``[jsbsim]``: where the JSBSim definition lives."""
 
     source: Literal["acfc", "jsbsim"]
     model: str | None = None  # JSBSim model name (its NAME.xml); default: the folder's name
     reference: str = ""
-    #: FlightGear's properties (absolute paths) a stock system reads, never defined by JSBSim alone: declared at 0
-    flightgear_properties: list[Annotated[str, Field(pattern=r"^/[A-Za-z0-9_./\[\]-]+$", max_length=PROPERTY_MAX_CHARS)]] = []
+    flightgear_properties: list[FlightGearProperty] = Field(default_factory=list)  # read by a stock system, never JSBSim's: declared at 0
 
 
-class ThrottleConfig(_Section):
+class ThrottleConfig(Section):
     """``[throttle]``: the property the controller's throttle 0..1 is written to, and its meaning.
 
     ``power_fraction`` with ``map_*`` keys (a stock aircraft): the wrapper maps the command to
     the lever through the table ``map_levers`` (a row per ``map_commands``, a column per
     ``map_altitudes_ft``, measured by ``tools/stock_throttle_table.py``); without them (an
-    ``acfc`` aircraft) the definition's FCS maps it itself. ``override_stock_lever``: where the
-    stock definition writes the lever itself (``definition_files.lever_writers``), the wrapper
-    writes it after the stock channels (the map's lever, or the command), bypassing that; off,
-    such a definition is refused.
+    ``acfc`` aircraft) the definition's FCS maps it itself. ``override_stock_lever``: where the stock
+    definition writes the lever itself (``definition_files.lever_writers``), the wrapper writes it after
+    the stock channels (the map's lever, or the command); off, such a definition is refused.
     """
 
     property: Property = "fcs/throttle-cmd-norm"
@@ -114,50 +111,7 @@ class ThrottleConfig(_Section):
         return self.map_levers is not None
 
 
-class MixtureConfig(_Section):
-    """``[mixture]``: ``fcs`` (the aircraft's FCS schedules it: the Bonanza's automatic mixture),
-    ``auto`` (the wrapper adds that schedule, ``fcs/mixture-pos-norm = min(1, p / p0)``: an
-    equivalence ratio held at the sea-level full-rich value; full rich at altitude is too rich
-    for JSBSim's piston engine to run) or ``held`` (``value`` written to ``property`` after
-    the engine start, which resets it)."""
-
-    mode: Literal["fcs", "auto", "held"]
-    property: Property | None = None
-    value: float | None = Field(default=None, ge=0.0, le=1.0)
-    source: str
-
-    @model_validator(mode="after")
-    def _held_has_a_value(self):
-        if (self.mode == "held") != (self.property is not None and self.value is not None):
-            raise ValueError("mode 'held' needs 'property' and 'value'; 'fcs' and 'auto' take neither")
-        return self
-
-
-class PropellerConfig(_Section):
-    """``[propeller]``: ``governor_rpm`` (``property`` holds the governor's set speed in rpm,
-    ``value`` optional: the FCS's own), ``advance`` (``property`` the advance lever 0..1,
-    governing to minrpm + (maxrpm - minrpm) x lever of the propeller file), or ``fixed_pitch``."""
-
-    mode: Literal["governor_rpm", "advance", "fixed_pitch"]
-    property: Property | None = None
-    value: float | None = None
-    source: str
-
-    @model_validator(mode="after")
-    def _property_for_governed(self):
-        if self.mode != "fixed_pitch" and self.property is None:
-            raise ValueError(f"mode '{self.mode}' needs 'property'")
-        if self.mode == "advance" and (self.value is None or not 0.0 <= self.value <= 1.0):
-            raise ValueError("mode 'advance' needs 'value' within 0..1 (the advance lever held)")
-        if self.mode == "governor_rpm" and self.value is not None and not 0.0 < self.value <= MAX_RPM:
-            raise ValueError(f"mode 'governor_rpm' takes a 'value' > 0 and <= {MAX_RPM:g} rpm (the governor's "
-                             f"set speed), got {self.value}")
-        if self.mode == "fixed_pitch" and (self.property is not None or self.value is not None):
-            raise ValueError("mode 'fixed_pitch' takes neither 'property' nor 'value'")
-        return self
-
-
-class ElevatorConfig(_Section):
+class ElevatorConfig(Section):
     """``[elevator]``: deflection (deg) of a command of -1 (``teu_per_command_deg``, trailing edge up) and +1
     (``ted_per_command_deg``), each side normalised by its own; ``min_deg`` / ``max_deg``: the travel."""
 
@@ -178,7 +132,7 @@ class ElevatorConfig(_Section):
         return self
 
 
-class AlphaConfig(_Section):
+class AlphaConfig(Section):
     """``[alpha]``: the trim's angle-of-attack limits (both written: JSBSim's alpha-min is 0 without
     ``<alphalimits>``) and the stall angle (the trim's upper limit, moved by an ``alpha_stall`` failure)."""
 
@@ -197,10 +151,9 @@ class AlphaConfig(_Section):
 #: The stock coefficient functions a multiplier scales: properties, each once (``_complete``).
 Terms = Annotated[list[Property], Field(min_length=1)]
 MAX_COEFFICIENT = 20.0  # bound of a lift coefficient and a lift slope per radian (an aircraft's: a few units)
-MAX_RPM = 10_000.0  # the highest governor set speed accepted (a piston engine's is 2,000-3,000 rpm)
 
 
-class FailureTermsConfig(_Section):
+class FailureTermsConfig(Section):
     """``[failures]``: ``aircraft_xml`` (the definition defines and uses every ``fault/*``) or
     ``wrapper``: each multiplier scales the stock coefficient functions listed (their sum ``F``
     gains ``(scale - 1) F``); ``cl_alpha`` scales its terms about their value at zero alpha
@@ -239,7 +192,7 @@ class FailureTermsConfig(_Section):
         return list(getattr(self, multiplier))
 
 
-class PlantConfig(_Section):
+class PlantConfig(Section):
     """One aircraft's ``plant.toml``; ``name`` and ``path`` are set by :func:`load_plant_config`."""
 
     name: str
