@@ -4,10 +4,13 @@ check that a command kept the contract."""
 from __future__ import annotations
 
 import json
+import re
+import shutil
 from pathlib import Path
 
 import pandas as pd
 
+from controller.assumed.params import aircraft_dir
 from fdm_bridge.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -110,3 +113,22 @@ def to_toml(data: dict, prefix: str = "") -> str:
             for item in v:
                 lines += ["", f"[[{name}]]", to_toml(item, name + ".")]
     return "\n".join(lines) + "\n"
+
+
+#: The name of a test's copy of the stock c182 (``copy_c182``).
+MINE = "my-c182"
+
+
+def copy_c182(tmp_path: Path, monkeypatch) -> Path:
+    """A copy of the stock c182's folder, ``MINE``, on ``$ACFC_AIRCRAFT_PATH``, to be broken by a test."""
+    folder = tmp_path / "aircraft" / MINE
+    shutil.copytree(aircraft_dir("c182"), folder)
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder
+
+
+def edit_once(path: Path, pattern: str, replacement: str) -> None:
+    """Replace the first match of ``pattern`` (multi-line) in the file ``path``; it must match."""
+    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.MULTILINE)
+    assert n == 1, pattern
+    path.write_text(text)

@@ -4,17 +4,20 @@ warning beside it, nothing left behind; a damaged result file is flown again."""
 
 from __future__ import annotations
 
-import re
-import shutil
 import warnings
 
 import numpy as np
 import pytest
-from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, write
-
-from controller.assumed.params import aircraft_dir
-
-MINE = "my-c182"
+from contract_helpers import (
+    CAMPAIGN,
+    MINE,
+    SHORT,
+    assert_bad_input,
+    cli,
+    copy_c182,
+    edit_once,
+    write,
+)
 
 
 def _quiet_cli(argv, capsys):
@@ -28,16 +31,7 @@ def _quiet_cli(argv, capsys):
 @pytest.fixture
 def mine(tmp_path, monkeypatch):
     """A copy of the stock c182's folder on ``$ACFC_AIRCRAFT_PATH``, to be broken by a test."""
-    folder = tmp_path / "aircraft" / MINE
-    shutil.copytree(aircraft_dir("c182"), folder)
-    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
-    return folder
-
-
-def _edit(path, pattern, replacement):
-    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.MULTILINE)
-    assert n == 1, pattern
-    path.write_text(text)
+    return copy_c182(tmp_path, monkeypatch)
 
 
 def _fly_mine(tmp_path, capsys):
@@ -127,14 +121,14 @@ def test_aircraft_numbers_that_admit_no_design_or_flight_are_bad_input(tmp_path,
                                                                        replacement, words):
     # each number passes its own check; together they leave no design band, no trim at a
     # design point, no damping for the ideal model, or no level flight at the scenario's altitude
-    _edit(mine / name, pattern, replacement)
+    edit_once(mine / name, pattern, replacement)
     code, err, out = _fly_mine(tmp_path, capsys)
     assert_bad_input(code, err, out, *words)
 
 
 def test_a_design_with_no_level_flight_says_so(tmp_path, capsys, mine):
     # a weight no engine lifts: no maximum level speed at the grid's first altitude (was "max nan ft/s")
-    _edit(mine / "assumed_model.toml", r"(^weight_lbf = \{ value = )[-0-9.e]+", r"\g<1>1e6")
+    edit_once(mine / "assumed_model.toml", r"(^weight_lbf = \{ value = )[-0-9.e]+", r"\g<1>1e6")
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", "no design band at h = 0.0 ft", "no level flight")
     assert "nan" not in err
@@ -143,7 +137,7 @@ def test_a_design_with_no_level_flight_says_so(tmp_path, capsys, mine):
 def test_a_design_whose_minimum_thrust_speed_is_in_the_stall_says_so(tmp_path, capsys, mine):
     # the stock dr1's drag polar (derived: CDk 0.0066, CD0 0.033): its minimum-thrust speed,
     # the thesis's lower edge, is below the stall speed; the message was "no level flight there"
-    _edit(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.01")
+    edit_once(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.01")
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", "no design band at h = 0.0 ft: its lower edge, the minimum-thrust "
                      "speed (eq 75)", "is below the stall speed", "has its minimum drag in the stall",
@@ -156,8 +150,8 @@ def test_a_stall_margin_puts_a_flat_polars_lower_edge_above_the_stall(tmp_path, 
     from controller.assumed.envelope import stall_speed_fps
     from controller.assumed.params import load_params
 
-    _edit(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.01")
-    _edit(mine / "design.toml", r"^upper_margin_fps = .*$", "upper_margin_fps = 20.0\nstall_margin = 1.3")
+    edit_once(mine / "assumed_model.toml", r"(^CDk = \{ value = )[-0-9.e]+", r"\g<1>0.01")
+    edit_once(mine / "design.toml", r"^upper_margin_fps = .*$", "upper_margin_fps = 20.0\nstall_margin = 1.3")
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", tmp_path / "out"], capsys)
     assert code == 0, err
     points = np.loadtxt(tmp_path / "out" / "operating_points.csv", delimiter=",", skiprows=1, usecols=(0, 1))
@@ -199,7 +193,7 @@ def test_a_damaged_run_file_is_flown_again_when_the_campaign_resumes(tmp_path, c
 def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsys, mine):
     # a lapse offset of 1e300 passed every check and left the envelope's root finder no sign change
     # (refused by its magnitude now; 1e6 by its own rule)
-    _edit(mine / "assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>1e6")
+    edit_once(mine / "assumed_model.toml", r"(^lapse_offset = \{ value = )[-0-9.e]+", r"\g<1>1e6")
     out = tmp_path / "design"
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "propulsion.lapse_offset", "< 1")
@@ -222,7 +216,7 @@ def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsy
      ("[elevator] command_property", "at most 200 characters")),
 ])
 def test_a_plant_file_jsbsim_cannot_load_is_bad_input(tmp_path, capsys, mine, pattern, replacement, words):
-    _edit(mine / "plant.toml", pattern, replacement)
+    edit_once(mine / "plant.toml", pattern, replacement)
     scenario = write(tmp_path / "in", "m.toml", SHORT.replace("211.74", "180.0") + f'\n[plant]\naircraft = "{MINE}"\n')
     code, err = _quiet_cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", "plant.toml", *words)
@@ -247,7 +241,7 @@ def test_an_empty_out_is_bad_input_and_writes_nothing_in_the_current_folder(tmp_
                                                ("gamma_rate_dps", "true", "valid number")])  # was 1 deg/s
 def test_a_command_rate_beyond_any_aircraft_or_not_a_number_is_bad_input(tmp_path, capsys, mine, key, value, limit):
     # a rate of 1e300 was accepted: a shaper that shapes nothing
-    _edit(mine / "design.toml", rf"^{key} = .*$", f"{key} = {value}")
+    edit_once(mine / "design.toml", rf"^{key} = .*$", f"{key} = {value}")
     out = tmp_path / "design"
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "design.toml"), f"command.{key}", limit)
@@ -259,7 +253,7 @@ def test_a_command_rate_beyond_any_aircraft_or_not_a_number_is_bad_input(tmp_pat
     ("alpha_stall_deg", "100.0", ("lift.alpha_stall_deg", "< 90")),
 ])
 def test_an_assumed_model_number_no_aircraft_has_is_bad_input(tmp_path, capsys, mine, key, value, words):
-    _edit(mine / "assumed_model.toml", rf"(^{key} = \{{ value = )[-0-9.e]+", rf"\g<1>{value}")
+    edit_once(mine / "assumed_model.toml", rf"(^{key} = \{{ value = )[-0-9.e]+", rf"\g<1>{value}")
     out = tmp_path / "design"
     code, err = _quiet_cli(["design", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), *words)

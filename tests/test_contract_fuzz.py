@@ -11,7 +11,16 @@ import subprocess
 import sys
 
 import pytest
-from contract_helpers import CAMPAIGN, ROOT, SHORT, assert_bad_input, cli, write
+from contract_helpers import (
+    CAMPAIGN,
+    ROOT,
+    SHORT,
+    assert_bad_input,
+    cli,
+    copy_c182,
+    edit_once,
+    write,
+)
 
 from controller.assumed.params import aircraft_dir
 
@@ -38,16 +47,7 @@ def test_a_campaign_with_such_a_design_aircraft_is_bad_input(tmp_path, capsys):
 @pytest.fixture
 def mine(tmp_path, monkeypatch):
     """A copy of the stock c182's folder on ``$ACFC_AIRCRAFT_PATH``, to be broken by a test."""
-    folder = tmp_path / "aircraft" / "my-c182"
-    shutil.copytree(aircraft_dir("c182"), folder)
-    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
-    return folder
-
-
-def _edit(path, pattern, replacement):
-    text, n = re.subn(pattern, replacement, path.read_text(), count=1, flags=re.MULTILINE)
-    assert n == 1, pattern
-    path.write_text(text)
+    return copy_c182(tmp_path, monkeypatch)
 
 
 def _fly_mine(tmp_path, capsys, plant="jsbsim"):
@@ -68,7 +68,7 @@ def _fly_mine(tmp_path, capsys, plant="jsbsim"):
 @pytest.mark.jsbsim
 def test_a_plant_file_whose_controls_cannot_mean_what_it_says_is_bad_input(tmp_path, capsys, mine, pattern,
                                                                           replacement, words):
-    _edit(mine / "plant.toml", pattern, replacement)
+    edit_once(mine / "plant.toml", pattern, replacement)
     code, err, out = _fly_mine(tmp_path, capsys)
     assert_bad_input(code, err, out, str(mine / "plant.toml"), *words)
 
@@ -90,7 +90,7 @@ def test_a_campaign_key_that_no_run_takes_is_bad_input(tmp_path, capsys, vary):
 
 def test_a_propeller_more_than_100_percent_efficient_is_bad_input(tmp_path, capsys, mine):
     # was designed and flown: thrust power above the shaft power
-    _edit(mine / "assumed_model.toml", r"(^prop_efficiency = \{ value = )[-0-9.e]+", r"\g<1>1.3")
+    edit_once(mine / "assumed_model.toml", r"(^prop_efficiency = \{ value = )[-0-9.e]+", r"\g<1>1.3")
     code, err, out = _fly_mine(tmp_path, capsys, plant="model")
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "'propulsion.prop_efficiency'", "<= 1")
 
@@ -127,7 +127,7 @@ def test_a_jsbsim_definition_that_is_broken_is_bad_input(tmp_path, capsys, my_bo
 @pytest.mark.jsbsim
 def test_a_propeller_file_with_a_word_for_a_number_is_bad_input(tmp_path, capsys, my_bonanza):
     prop = my_bonanza / "Engines" / "prop_84in2v.xml"  # was exit 1 (float('thirty'))
-    _edit(prop, r"<maxpitch>\s*[-0-9.]+", "<maxpitch> thirty")
+    edit_once(prop, r"<maxpitch>\s*[-0-9.]+", "<maxpitch> thirty")
     scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
     out = tmp_path / "out"
     code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
