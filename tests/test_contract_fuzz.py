@@ -227,3 +227,12 @@ def test_a_definition_loaded_fine_is_probed_once_until_one_of_its_files_changes(
     engine = my_bonanza / "Engines" / "IO520B.xml"
     engine.write_text(engine.read_text() + "\n<!-- changed -->\n")
     assert load_in_a_new_process() == 2  # another engine file: loaded in a child again
+
+
+def test_an_empty_jsbsim_model_name_is_bad_input(tmp_path, capsys, mine):
+    # was taken silently as the folder's name
+    edit_once(mine / "plant.toml", r'^model = "c182"', 'model = ""')
+    scenario = write(tmp_path / "in", "s.toml", SHORT.replace("211.74", "180.0") + '\n[plant]\naircraft = "my-c182"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine / "plant.toml"), "[jsbsim] model", "at least 1 character")

@@ -69,6 +69,7 @@ def test_the_written_file_is_the_schema_the_controller_loads(tmp_path):
     ["derive-model", "--aircraft", "no_such_aircraft"],
     ["derive-model", "--speeds", "150,fast"],
     ["derive-model", "--gammas", "45"],
+    ["derive-model", "--speeds", "150,180,150"],  # was derived: a trim twice weighs its point twice
 ])
 def test_bad_input_is_one_line_and_exit_2(argv, tmp_path, capsys):
     assert main(argv + ["--out", str(tmp_path / "m.toml")]) == 2

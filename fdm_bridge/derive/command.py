@@ -37,6 +37,8 @@ def number_list(option: str, text: str | None, default: tuple[float, ...] | None
         raise ParameterError(f"{option} {text!r}: must be comma-separated numbers, e.g. 0,4000,8000") from None
     if not all(map(math.isfinite, values)):
         raise ParameterError(f"{option} {text!r}: must be finite numbers")
+    if len(set(values)) != len(values):  # a trim twice weighs its point twice in the fits
+        raise ParameterError(f"{option} {text!r}: each value once")
     return values
 
 

@@ -61,7 +61,7 @@ class DefinitionConfig(Section):
     """``[jsbsim]``: where the JSBSim definition lives."""
 
     source: Literal["acfc", "jsbsim"]
-    model: str | None = None  # JSBSim model name (its NAME.xml); default: the folder's name
+    model: str | None = Field(default=None, min_length=1)  # JSBSim model name (its NAME.xml); default: the folder's
     reference: str = ""
     flightgear_properties: list[FlightGearProperty] = Field(default_factory=list)  # read by a stock system, never JSBSim's: declared at 0
 
