@@ -236,3 +236,15 @@ def test_an_empty_jsbsim_model_name_is_bad_input(tmp_path, capsys, mine):
     out = tmp_path / "out"
     code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "plant.toml"), "[jsbsim] model", "at least 1 character")
+
+
+@pytest.mark.parametrize("name", ["campaign.csv", "campaign_summary.csv"])
+def test_a_folder_where_a_campaign_writes_its_table_is_refused_before_any_flight(tmp_path, capsys, name):
+    # was found at the end, after every flight
+    write(tmp_path / "in", "short.toml", SHORT)
+    path = write(tmp_path / "in", "c.toml", CAMPAIGN)
+    out = tmp_path / "out"
+    (out / "camp" / name).mkdir(parents=True)
+    code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and "is a folder, where acfc writes a file" in err, err
+    assert sorted(p.name for p in (out / "camp").iterdir()) == [name]

@@ -59,7 +59,7 @@ from fdm_bridge.campaigns.campaign_engines import connect, dask_results, local_r
 from fdm_bridge.campaigns.campaign_file import Campaign
 from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER, Task, claim_folder, finished_stems
 from fdm_bridge.campaigns.campaign_tables import write_outputs
-from fdm_bridge.flight.logs import atomic_write_text, remove_stale_temporaries
+from fdm_bridge.flight.logs import atomic_write_text, check_file_name, remove_stale_temporaries
 from fdm_bridge.flight.output_folder import claimed_folder
 
 
@@ -121,6 +121,8 @@ def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, sche
     if scheduler is not None:
         connect(scheduler).close()  # bad address or no scheduler: refused before anything is written
     with claimed_folder(Path(out) / campaign.name) as folder:
+        for name in ("campaign.csv", "campaign_summary.csv"):
+            check_file_name(folder / name)  # before the flights, not after hours of them
         claim_folder(folder, campaign)
         remove_stale_temporaries(folder)
         done = finished_stems(folder)
