@@ -26,6 +26,7 @@ from pathlib import Path
 
 import jsbsim
 
+from controller.assumed.atmosphere import P0_PSF
 from fdm_bridge.errors import AircraftNotFoundError, PlantError, PlantTrimError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.definition_files import (
@@ -39,7 +40,6 @@ from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, TERRAIN_FT, quiet_stdout
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
 
-SEA_LEVEL_PRESSURE_PSF = 2116.22  # ISA (ICAO Doc 7488)
 ADVANCE_CMD = "fcs/advance-cmd-norm"
 RPM_TOLERANCE = 0.5  # rpm, as fdm_bridge.plants.jsbsim_trim
 _MAX_PITCH_ITERATIONS = 10
@@ -193,7 +193,7 @@ class StockJSBSim:
             self._set_each(ADVANCE_CMD, 1.0)
         s(jp.SET_RUNNING.name, -1.0)
         # an FCS that schedules its own mixture (the c310's) leans the command itself
-        mixture = 1.0 if self._own_mixture else min(1.0, self.get_property("atmosphere/P-psf") / SEA_LEVEL_PRESSURE_PSF)
+        mixture = 1.0 if self._own_mixture else min(1.0, self.get_property("atmosphere/P-psf") / P0_PSF)
         self._set_each("fcs/mixture-cmd-norm", mixture)
 
     def _full_trim(self, where: str) -> float:

@@ -6,7 +6,7 @@ logged step:
 
 * **non-finite** state or control, or a numpy floating-point error (trapped with
   ``np.errstate(all="raise")``), or a failure of the plant's own integration;
-* **ground**: altitude below 0 ft;
+* **ground**: altitude below ``GROUND_FT`` (an initial altitude at or below it is bad input);
 * **stalled past recovery**: the angle of attack above the stall angle in force (the
   assumed model's clean 14 deg, or an ``alpha_stall`` fault's angle once it acts) for more
   than ``STALL_PERSIST_S`` without interruption, or the airspeed below the 1-g stall speed
@@ -19,6 +19,7 @@ logged step:
 
 from __future__ import annotations
 
+GROUND_FT = 0.0  # the ground, at sea level (the JSBSim plant's terrain is lower: its gear is clear at 0 ft)
 GAMMA_LIMIT_DEG = 30.0  # far beyond any climb or descent of a light aircraft's normal flight
 THETA_LIMIT_DEG = 45.0  # well past an upset (the FAA's upset definition starts at 25 deg nose up)
 STALL_PERSIST_S = 1.0  # a stall held this long is past recovery for these laws (no stall-recovery logic)

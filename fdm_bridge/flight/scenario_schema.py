@@ -22,6 +22,7 @@ from controller.laws.registry import LAW_NAMES
 from controller.online.dhp import DHPConfig
 from controller.online.idhp import IDHPConfig
 from fdm_bridge.flight.commands import CHANNELS, SHAPES, ReferenceGenerator
+from fdm_bridge.flight.limits import GROUND_FT
 from fdm_bridge.plants.factory import PLANT_KINDS
 from fdm_bridge.plants.plant import CONTROL_DT_S
 from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
@@ -60,8 +61,9 @@ class Initial(_Strict):
     @field_validator("h_ft")
     @classmethod
     def _above_the_ground(cls, v: float) -> float:
-        if v <= 0.0:  # the stop rules' ground is 0 ft: the first step's sink would end the flight
-            raise ValueError(f"the flight would start on the ground (at 0 ft) or below it; allowed: above 0 ft, got {v}")
+        if v <= GROUND_FT:  # the stop rules' ground: the first step's sink would end the flight
+            raise ValueError(f"the flight would start on the ground (at {GROUND_FT:g} ft) or below it; allowed: above "
+                             f"{GROUND_FT:g} ft, got {v}")
         return v
 
 

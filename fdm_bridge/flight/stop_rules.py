@@ -103,7 +103,7 @@ class StopRules:
         past_alpha = self.alpha_watch.update(measured.alpha_rad > alpha_s, t_s)
         V_stall = float(stall_speed_fps(max(h_ft, 0.0), faults.params, self._cl_max(faults.params)))
         past_speed = self.speed_watch.update(x[IV] < V_stall, t_s)
-        if h_ft < 0.0:
+        if h_ft < limits.GROUND_FT:
             return f"hit the ground at t = {t_s:.2f} s"
         if past_alpha > limits.STALL_PERSIST_S - TIME_TOLERANCE_S:
             return (f"stalled past recovery: alpha above the stall angle {math.degrees(alpha_s):.1f} deg for "

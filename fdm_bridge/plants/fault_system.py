@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 
+from controller.assumed.atmosphere import P0_PSF
 from controller.assumed.failures import FAILURES, MULTIPLIERS
 from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import properties as jp
@@ -38,7 +39,6 @@ from fdm_bridge.plants.xml_elements import element as _el
 
 DEG_TO_RAD = 0.017453292519943295  # the constant of JSBSim's own conversions (FGJSBBase::degtorad)
 QBAR_S = ("aero/qbar-psf", "metrics/Sw-sqft")
-P0_PSF = 2116.22  # ISA sea-level pressure (the Bonanza's automatic mixture, bonanza.xml)
 
 
 def _prop(name: str) -> ET.Element:
