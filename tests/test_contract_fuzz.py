@@ -23,6 +23,7 @@ from contract_helpers import (
 )
 
 from controller.assumed.params import aircraft_dir
+from fdm_bridge.campaigns.campaign_file import load_campaign
 
 J3CUB = '\n[law]\ndesign_aircraft = "j3cub"\n'  # laws designed on a Cub, flown at a Bonanza's 211 ft/s
 
@@ -76,6 +77,10 @@ def test_a_plant_file_whose_controls_cannot_mean_what_it_says_is_bad_input(tmp_p
 @pytest.mark.parametrize("vary", [
     'key = "fault[0].deg"\ndistribution = "uniform"\nlow = 1.0\nhigh = 5.0',  # the base's fault is a thrust scale
     'key = "command[0].period_s"\ndistribution = "choice"\nvalues = [0.5, 1.0]',  # the base's command is a step
+    # the shape varied, but over shapes none of which has a period (a step, and a ramp with its duration)
+    'key = "command[0].shape"\ndistribution = "choice"\nvalues = ["step", "ramp"]\n\n[[vary]]\nkey = "command[0].duration_s"\n'
+    'distribution = "choice"\nvalues = [2.0]\n\n[[vary]]\n'
+    'key = "command[0].period_s"\ndistribution = "choice"\nvalues = [5.0, 10.0]',
 ])
 def test_a_campaign_key_that_no_run_takes_is_bad_input(tmp_path, capsys, vary):
     # was flown, with a column of values that changed nothing in campaign.csv and its plots
@@ -85,7 +90,20 @@ def test_a_campaign_key_that_no_run_takes_is_bad_input(tmp_path, capsys, vary):
     path = write(tmp_path / "in", "c.toml", text)
     out = tmp_path / "out"
     code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
-    assert_bad_input(code, err, out, str(path), "'vary[0].key'", "taken by no run")
+    assert_bad_input(code, err, out, str(path), f"'vary[{vary.count('[[vary]]')}].key'", "taken by no run")
+
+
+def test_a_period_beside_a_varied_shape_is_flown_when_no_run_drew_a_sine(tmp_path, capsys):
+    # a shipped benchmark file flown with few runs: the shape is drawn from step and sine, and
+    # with this seed both runs drew a step; was refused as a key no run takes
+    write(tmp_path / "in", "short.toml", SHORT)
+    text = CAMPAIGN.replace("seed = 3", "seed = 0") + (
+        '\n[[vary]]\nkey = "command[0].shape"\ndistribution = "choice"\nvalues = ["step", "sine"]\n'
+        '\n[[vary]]\nkey = "command[0].period_s"\ndistribution = "uniform"\nlow = 5.0\nhigh = 10.0\n')
+    path = write(tmp_path / "in", "c.toml", text)
+    assert [run.values["command[0].shape"] for run in load_campaign(path).runs] == ["step", "step"]
+    code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
+    assert code == 0, err
 
 
 def test_a_propeller_more_than_100_percent_efficient_is_bad_input(tmp_path, capsys, mine):

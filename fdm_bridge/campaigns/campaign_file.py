@@ -171,6 +171,20 @@ def _taken(data: dict, key: str) -> bool:
     return {"ramp": "duration_s", "doublet": "duration_s", "sine": "period_s"}.get(entry.get("shape")) == item[3]
 
 
+def _may_be_taken(spec: CampaignFile, base: dict, key: str) -> bool:
+    """Whether a run of the campaign could take ``key`` although none drawn did: its item's
+    fault kind or command shape is itself varied, over values one of which takes it (a
+    ``period_s`` beside a shape drawn from step, ramp and sine, in a campaign of few runs
+    that drew no sine). Values drawn from a continuous distribution cannot name a kind."""
+    item = ITEM_KEY.match(key)
+    if item is None:
+        return True
+    selector = "kind" if item[3] in ("scale", "deg") else "shape"
+    choices = next((v.values for v in spec.vary if v.key == f"{item[1]}[{item[2]}].{selector}"), None) or ()
+    entry = base[item[1]][int(item[2])]
+    return any(_taken({item[1]: [{**entry, selector: choice}]}, f"{item[1]}[0].{item[3]}") for choice in choices)
+
+
 def _missing_items(spec: CampaignFile, base: dict):
     """``(key, message)`` for each varied command or fault that the base scenario lacks."""
     for i, v in enumerate(spec.vary):
@@ -260,7 +274,7 @@ def parse_campaign(data: dict, source: Path, params: ModelParams | None = None, 
             raise CampaignError(str(exc)) from None
         runs.append(Run(i, run_values, scenario))
     for i, v in enumerate(spec.vary):
-        if v.key in unused:  # a column of values that changed nothing would be read as a result
+        if v.key in unused and not _may_be_taken(spec, base, v.key):  # a column that could change nothing
             raise CampaignError(f"{source}: 'vary[{i}].key': '{v.key}' is taken by no run (no run's fault kind or "
                                 f"command shape uses it); allowed: a key the varied item's kind or shape takes")
     return Campaign(source, spec, plant, runs, keys)
