@@ -52,6 +52,9 @@ def test_the_written_file_is_the_schema_the_controller_loads(tmp_path):
     entries = {(s, k): (1.0, "test") for s, keys in SECTIONS.items() for k in keys}
     entries[("controls", "elevator_min_deg")] = (-20.0, "test")
     entries[("propulsion", "lapse_offset")] = (0.5, "test")  # 1 would divide the lapse (sigma - c) / (1 - c) by 0
+    entries[("environment", "g_fps2")] = (32.174, "test")  # Earth's
+    for key in ("Cm_q_per_rad", "Cm_alphadot_per_rad", "Cm_de_per_rad"):  # pitch damping and a nose-down elevator
+        entries[("pitch", key)] = (-1.0, "test")
     write_model(tmp_path / "m.toml", ["a header"], entries)
     loaded = load_params(tmp_path / "m.toml")
     assert loaded.CL_alpha == 1.0 and loaded.alpha_stall_rad == pytest.approx(math.radians(1.0))

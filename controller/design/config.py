@@ -84,6 +84,14 @@ class LqrConfig(_Strict):
 #: this class flies either; a larger rate is no shaping at all).
 MAX_V_RATE_FPS2 = 322.0
 MAX_GAMMA_RATE_DPS = 90.0
+#: The longest flight a scenario holds (``fdm_bridge.flight.scenario_schema.MAX_DURATION_S``).
+LONGEST_FLIGHT_S = 3600.0
+#: The slowest rates: the shaper ramps a step of the command at its rate, so below these a
+#: command of 1 ft/s or 1 deg (the thesis's cases give 2-40) is still on its way when the
+#: longest flight ends, and the law is never given the pilot's command (at 1e-300 the shaped
+#: command never moves at all: its step per control step is lost in the command's rounding).
+MIN_V_RATE_FPS2 = 1.0 / LONGEST_FLIGHT_S
+MIN_GAMMA_RATE_DPS = 1.0 / LONGEST_FLIGHT_S
 
 
 class CommandConfig(_Strict):
@@ -91,6 +99,17 @@ class CommandConfig(_Strict):
 
     V_rate_fps2: float = Field(gt=0.0, le=MAX_V_RATE_FPS2)
     gamma_rate_dps: float = Field(gt=0.0, le=MAX_GAMMA_RATE_DPS)
+
+    @field_validator("V_rate_fps2", "gamma_rate_dps")
+    @classmethod
+    def _arrives(cls, v, info):
+        """A rate at which a 1 ft/s (1 deg) command arrives within the longest flight."""
+        speed = info.field_name == "V_rate_fps2"
+        unit, low = ("ft/s", MIN_V_RATE_FPS2) if speed else ("deg", MIN_GAMMA_RATE_DPS)
+        if v < low:
+            raise ValueError(f"{v!r} is too slow: a 1 {unit} command would not arrive within the longest flight "
+                             f"({LONGEST_FLIGHT_S:g} s); allowed: at least {low:.3g} {'ft/s^2' if speed else 'deg/s'}")
+        return v
 
 
 class DesignConfig(_Strict):

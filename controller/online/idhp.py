@@ -52,6 +52,13 @@ from controller.online.prediction import INCREMENTAL, kernel_model
 INCREMENT_SCALE = np.concatenate([STATE_SCALE, [0.1, 0.02]]) * 0.05
 
 
+#: The least forgetting factor: RLS weighs the sample j steps old by ``lam^j``, a memory of
+#: ``1 / (1 - lam)`` samples, and a least-squares estimate of each output's 6 parameters
+#: (``[dx; du]``) needs at least 6 of them; below, ``P / lam`` grows without a bound the data
+#: can hold (``forgetting = 1e-300`` overflowed it in the 10th step, a flight stopped at 0.5 s).
+MIN_FORGETTING = 1.0 - 1.0 / (N_STATE + N_CONTROL)
+
+
 @dataclass(frozen=True)
 class IDHPConfig:
     """Settings of the ``idhp`` law (scenario file ``[law.idhp]``).
@@ -59,7 +66,7 @@ class IDHPConfig:
     Attributes
     ----------
     forgetting : float
-        RLS forgetting factor ``lam`` (0 < lam <= 1; memory ~ 1 / (1 - lam) steps).
+        RLS forgetting factor ``lam`` (:data:`MIN_FORGETTING` <= lam <= 1; memory ~ 1 / (1 - lam) steps).
     covariance_init : float
         ``P(0) = covariance_init I`` (normalised units): the confidence in the prior.
     covariance_max : float
@@ -91,8 +98,9 @@ class IDHPConfig:
     target_tolerance: float = 1e-6
 
     def __post_init__(self):
-        if not 0.0 < self.forgetting <= 1.0:
-            raise ValueError("IDHPConfig: need 0 < forgetting <= 1")
+        if not MIN_FORGETTING <= self.forgetting <= 1.0:
+            raise ValueError(f"IDHPConfig: need {MIN_FORGETTING:.4g} <= forgetting <= 1 (a memory of at least the "
+                             f"{N_STATE + N_CONTROL} parameters each output's RLS estimates), got {self.forgetting!r}")
         if not (self.covariance_init > 0 and self.covariance_max >= 6 * self.covariance_init):
             raise ValueError("IDHPConfig: need covariance_init > 0 and covariance_max >= 6 covariance_init")
         if not self.model_bound > 0:

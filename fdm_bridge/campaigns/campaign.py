@@ -55,12 +55,14 @@ import sys
 import time
 from pathlib import Path
 
+from controller.design.aircraft import aircraft_design
 from fdm_bridge.campaigns.campaign_engines import connect, dask_results, local_results, worker_count
 from fdm_bridge.campaigns.campaign_file import Campaign
 from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER, Task, claim_folder, finished_stems
 from fdm_bridge.campaigns.campaign_tables import write_outputs
 from fdm_bridge.flight.logs import atomic_write_text, check_file_name, remove_stale_temporaries
 from fdm_bridge.flight.output_folder import claimed_folder
+from fdm_bridge.flight.setup import check_design_step
 
 
 class Progress:
@@ -90,6 +92,22 @@ class Progress:
         self.stream.flush()
 
 
+def check_designs(campaign: Campaign) -> None:
+    """Build the design of every aircraft a run flies or is designed on (the workers read it
+    back from the design cache), so that an aircraft's files that admit no design, or a
+    discrete design's step that is not the loop's, are bad input before the first flight
+    instead of the failed result of every task.
+
+    Raises
+    ------
+    ParameterError
+        One line naming the aircraft's file (``controller.design.aircraft.aircraft_design``).
+    """
+    names = {name for run in campaign.runs for name in (run.scenario.plant.aircraft, run.scenario.design_aircraft)}
+    for name in sorted(names):
+        check_design_step(aircraft_design(name), name)
+
+
 def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, scheduler: str | None = None,
                  progress: bool = True) -> dict:
     """Fly the campaign's unfinished tasks and write its outputs.
@@ -117,9 +135,12 @@ def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, sche
     ------
     CampaignError
         When ``out/<name>/`` holds another campaign's results.
+    ParameterError
+        When an aircraft of the runs admits no design (:func:`check_designs`), before any flight.
     """
     if scheduler is not None:
         connect(scheduler).close()  # bad address or no scheduler: refused before anything is written
+    check_designs(campaign)
     with claimed_folder(Path(out) / campaign.name) as folder:
         for name in ("campaign.csv", "campaign_summary.csv"):
             check_file_name(folder / name)  # before the flights, not after hours of them

@@ -18,6 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import FAILURES
 from controller.assumed.params import DEFAULT_AIRCRAFT, shipped_aircraft
+from controller.design.config import LONGEST_FLIGHT_S
 from controller.laws.registry import LAW_NAMES
 from controller.online.dhp import DHPConfig
 from controller.online.idhp import IDHPConfig
@@ -29,7 +30,7 @@ from fdm_bridge.plants.turbulence import TURBULENCE_NAMES
 
 _NAME_PATTERN = r"^[a-z0-9-]+$"
 MAX_NAME_LENGTH = 64
-MAX_DURATION_S = 3600.0  # an hour of flight: 72,000 control steps
+MAX_DURATION_S = LONGEST_FLIGHT_S  # an hour of flight: 72,000 control steps
 MAX_ITEMS = 100  # commands, and faults, per scenario
 
 

@@ -83,6 +83,15 @@ class FlightSetup:
                    FlightLog(n_steps + 1, list(faults.columns)), n_steps, plant.dt_s)
 
 
+def check_design_step(design: Design, aircraft: str) -> None:
+    """Raise ParameterError (one line naming ``aircraft``'s ``design.toml``) unless a discrete
+    design's ``[lqr] dt_s`` is the control loop's step."""
+    lqr = design.config.lqr
+    if lqr.time == "discrete" and not math.isclose(lqr.dt_s, CONTROL_DT_S, rel_tol=1e-9):
+        raise ParameterError(f"{aircraft_dir(aircraft) / 'design.toml'}: 'lqr.dt_s': {lqr.dt_s} s; a discrete "
+                             f"design's step must be the control loop's, {CONTROL_DT_S} s")
+
+
 def plant_model(scenario: Scenario, design: Design) -> ModelParams:
     """The assumed model of the scenario's plant aircraft: ``design``'s when the laws are
     designed on that aircraft, else the plant aircraft's own (envelope, stop rules, the
@@ -99,10 +108,7 @@ def set_up_flight(scenario: Scenario, law_name: str, plant_kind: str, design: De
     plant aircraft's design: ``design`` itself unless the laws are designed on another
     aircraft); ``stream``: send the flight to FlightGear (``jsbsim`` only)."""
     init = scenario.initial
-    lqr = design.config.lqr
-    if lqr.time == "discrete" and not math.isclose(lqr.dt_s, CONTROL_DT_S, rel_tol=1e-9):
-        raise ParameterError(f"{aircraft_dir(scenario.design_aircraft) / 'design.toml'}: 'lqr.dt_s': {lqr.dt_s} s; a "
-                             f"discrete design's step must be the control loop's, {CONTROL_DT_S} s")
+    check_design_step(design, scenario.design_aircraft)
     params = plant_model(scenario, design)
     plant = make_plant(plant_kind, params, stream, aircraft=scenario.plant.aircraft)
     plant.set_turbulence(scenario.plant.turbulence, scenario.plant.seed)
