@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from flying import fly_law
 
 from controller.assumed.vectors import State
 from controller.design.phase import design_at
@@ -226,3 +227,30 @@ def test_the_loops_floating_point_trap_does_not_leak(design):
     before = np.geterr()
     run_scenario(scenario(1.0), "lqr", "model", design)
     assert np.geterr() == before
+
+
+# --- the yardstick's command ([cost] command) ---------------------------------------------------
+def _with_cost(s, command):
+    return parse_scenario({**s.model_dump(), "cost": {"command": command}}, "<test>")
+
+
+def test_against_the_shaped_command_the_meters_integrals_are_the_pi_laws_own(design):
+    # a 10 ft/s speed step, faster than the 2 ft/s^2 the laws' command is shaped at: against the
+    # pilot's command the meter keeps the area between the two (a 5 s ramp's, -25 ft s)
+    s = scenario(15.0, [{"channel": "V_fps", "shape": "step", "t_s": 1.0, "delta": 10.0}])
+    xi = {}
+    for command in ("pilot", "shaped"):
+        flight, law, _ = fly_law(_with_cost(s, command), "pinn", design)
+        assert flight.completed
+        assert ((flight.log["throttle_norm"] > 0) & (flight.log["throttle_norm"] < 1)).all()  # integrated every step
+        xi[command] = flight.log[["xi_V_ft", "xi_gamma_deg_s"]].iloc[-1].to_numpy()
+        own = np.array([law.xi[0], math.degrees(law.xi[1])])
+    assert np.array_equal(xi["shaped"], own)  # the same sums: the meter integrates what the law integrates
+    assert xi["pilot"][0] - own[0] == pytest.approx(-25.0, abs=0.3)
+    assert xi["pilot"][1] == pytest.approx(own[1], abs=1e-9)  # no flight-path command: no area
+
+
+def test_a_command_within_the_rate_limits_costs_the_same_against_either(design):
+    s = scenario(8.0, [{"channel": "V_fps", "shape": "ramp", "t_s": 1.0, "delta": 4.0, "duration_s": 5.0}])
+    J = {c: run_scenario(_with_cost(s, c), "pinn", "model", design).log["cost"].iloc[-1] for c in ("pilot", "shaped")}
+    assert J["shaped"] == pytest.approx(J["pilot"], rel=1e-9) and J["pilot"] > 0

@@ -98,6 +98,8 @@ BAD = [
     ("ramp without duration", lambda t: t.replace("duration_s = 4.0\n", ""), "command[1].duration_s", "required"),
     ("step with a period", lambda t: t.replace("delta = 2.0", "delta = 2.0\nperiod_s = 3.0"), "command[0].period_s", "step"),
     ("unknown turbulence", lambda t: t.replace('kind = "model"', 'kind = "model"\nturbulence = "gale"'), "plant.turbulence", "'severe'"),
+    ("unknown cost command", lambda t: t + '\n[cost]\ncommand = "both"\n', "cost.command", "'shaped'"),
+    ("unknown cost key", lambda t: t + '\n[cost]\nshaper = true\n', "cost.shaper", "command"),
     ("negative turbulence seed", lambda t: t.replace('kind = "model"', 'kind = "model"\nseed = -1'), "plant.seed", "greater than or equal to 0"),
     ("command not a list", lambda t: t.replace("[[command]]", "[command]", 1).replace("[[command]]", "[command2]"), "command", "list"),
 ]

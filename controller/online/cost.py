@@ -8,18 +8,27 @@ integral of ``y - yc`` and ``xc, uc`` the equilibrium at the command of the airc
 is: the assumed model's trim with the failures in force at the time (the scenario knows
 them). Every law is scored on the same yardstick, whatever its own internal states, and a
 law that finds the failed aircraft's trim is not charged for leaving the nominal one.
+
+``yc`` is the pilot's command, or, with a command shaper, the command every PI law is given
+(``controller.laws.shaping``): the pilot's command rate-limited from the flown outputs at the
+first step. Against the pilot's command ``xi`` keeps the area between the two commands after
+a command faster than the rate limits, which a law tracking its shaped command never pays
+back; against the shaped one a PI law's own integral states are the meter's.
 """
 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from controller.assumed.vectors import OUTPUT_STATE_INDEX
 from controller.compiled import compiled
 from controller.design.phase import PointDesign
+
+if TYPE_CHECKING:
+    from controller.laws.shaping import CommandShaper
 
 
 @compiled
@@ -57,9 +66,11 @@ class CostMeter:
         onset time on), in time order.
     dt_s : float
         Control step.
+    shaper : CommandShaper, optional
+        Scores against the pilot's command shaped by it (module docstring); None: the pilot's.
     """
 
-    def __init__(self, point: PointDesign, set_points, dt_s: float):
+    def __init__(self, point: PointDesign, set_points, dt_s: float, shaper: CommandShaper | None = None):
         scale = 1.0 if point.dt_s is not None else dt_s
         self.Qa, self.Ma, self.Ra = point.Qa * scale, point.Ma * scale, point.Ra * scale
         self.Qa, self.Ma, self.Ra = (np.ascontiguousarray(m, dtype=float) for m in (self.Qa, self.Ma, self.Ra))
@@ -68,6 +79,7 @@ class CostMeter:
         self.xi = np.zeros(len(OUTPUT_STATE_INDEX))
         self._outputs = np.array(OUTPUT_STATE_INDEX)
         self.total = 0.0
+        self.shaper = shaper
         self._phase = (math.inf, math.inf, None)  # (from, until, set point) of the last step's phase; none yet
 
     def _set_point(self, t_s: float):
@@ -81,9 +93,11 @@ class CostMeter:
         return set_point
 
     def step(self, t_s: float, x, h_ft: float, yc, u) -> CostStep:
-        """Add the utility of the step at time ``t_s``; ``x, u`` flown, ``yc`` commanded."""
-        xc, uc = self._set_point(t_s)(yc, h_ft)
+        """Add the utility of the step at time ``t_s``; ``x, u`` flown, ``yc`` the pilot's command."""
         f = np.asarray
+        if self.shaper is not None:
+            yc = self.shaper(yc, f(x, float)[self._outputs])
+        xc, uc = self._set_point(t_s)(yc, h_ft)
         L, self.xi = _meter_step(f(x, float), f(xc, float), f(uc, float), f(u, float), self.xi, f(yc, float),
                                  self._outputs, self.dt_s, self.Qa, self.Ma, self.Ra)
         if not math.isfinite(L):  # what numpy's products raised under the loop's errstate

@@ -165,6 +165,20 @@ class LawSection(_Strict):
         return v if v is None else _one_of(v, shipped_aircraft(), "aircraft")
 
 
+#: What the cost scores the flight against (``[cost] command``): the pilot's command, or the
+#: command every PI law is given, the pilot's shaped by the design's rate limits
+#: (``controller.laws.shaping``).
+COST_COMMANDS = ("pilot", "shaped")
+
+
+class CostSection(_Strict):
+    """The yardstick's command (``controller.online.cost``): ``"pilot"`` (default) charges the
+    lag of the shaped command behind a faster pilot's command, and its integral at every later
+    step, to every law alike; ``"shaped"`` scores each law against the command it is given."""
+
+    command: Literal[COST_COMMANDS] = "pilot"
+
+
 class Command(_Strict):
     """One pilot command; adds its profile to the trim value of its channel."""
 
@@ -204,6 +218,7 @@ class Scenario(_Strict):
     initial: Initial
     plant: PlantSection = PlantSection()
     law: LawSection | None = None
+    cost: CostSection = CostSection()
     command: Annotated[list[Command], Field(max_length=MAX_ITEMS)] = []
     fault: Annotated[list[Fault], Field(max_length=MAX_ITEMS)] = []
 
@@ -243,6 +258,7 @@ _SECTIONS: dict[tuple, type[BaseModel]] = {
     ("law",): LawSection,
     ("law", "dhp"): DHPSettings,
     ("law", "idhp"): IDHPSettings,
+    ("cost",): CostSection,
     ("command", "#"): Command,
     ("fault", "#"): Fault,
 }

@@ -19,6 +19,7 @@ from controller.assumed.params import ModelParams, aircraft_dir, load_params
 from controller.design.aircraft import aircraft_design
 from controller.design.phase import Design
 from controller.errors import ParameterError
+from controller.laws.pi import control_limits
 from controller.laws.registry import ControlLaw, build_law
 from controller.online.cost import CostMeter
 from fdm_bridge.flight.commands import ReferenceGenerator
@@ -118,5 +119,5 @@ def set_up_flight(scenario: Scenario, law_name: str, plant_kind: str, design: De
     law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp, known_failures(scenario), idhp)
     if yardstick is None:
         yardstick = design if params is design.params else aircraft_design(scenario.plant.aircraft)
-    meter = cost_meter(scenario, params, yardstick, plant_kind, plant.dt_s)
+    meter = cost_meter(scenario, params, yardstick, plant_kind, plant.dt_s, control_limits(design, plant.dt_s)[3])
     return FlightSetup.assemble(scenario, law, plant, meter, params)

@@ -12,6 +12,7 @@ from controller.assumed.params import ModelParams
 from controller.design.phase import Design, design_at
 from controller.laws.oracle import KnownFailure
 from controller.laws.setpoint import TrimSetPoint
+from controller.laws.shaping import CommandShaper
 from controller.laws.trim_map import TrimMapSetPoint
 from controller.online.cost import CostMeter
 from fdm_bridge.flight.scenario_schema import Scenario
@@ -58,10 +59,13 @@ def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) ->
     return phases
 
 
-def cost_meter(scenario: Scenario, params: ModelParams, yardstick: Design, plant_kind: str, dt_s: float) -> CostMeter:
+def cost_meter(scenario: Scenario, params: ModelParams, yardstick: Design, plant_kind: str, dt_s: float,
+               shaper: CommandShaper) -> CostMeter:
     """The meter of a flight: ``yardstick``'s weights at the initial condition (the plant
     aircraft's design, or another design's, to compare laws designed with other weights on
     one scale) and the true set points of the plant aircraft (assumed model ``params``) on
-    ``plant_kind``."""
+    ``plant_kind``; scored against the pilot's command, or with ``[cost] command = "shaped"``
+    against it shaped by ``shaper`` (the laws' own, ``controller.laws.pi.control_limits``)."""
     init = scenario.initial
-    return CostMeter(design_at(yardstick, init.V_fps, init.h_ft), true_set_points(scenario, params, plant_kind), dt_s)
+    return CostMeter(design_at(yardstick, init.V_fps, init.h_ft), true_set_points(scenario, params, plant_kind), dt_s,
+                     shaper if scenario.cost.command == "shaped" else None)
