@@ -19,16 +19,14 @@ back; against the shaped one a PI law's own integral states are the meter's.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, NamedTuple
+from collections.abc import Callable
+from typing import NamedTuple
 
 import numpy as np
 
 from controller.assumed.vectors import OUTPUT_STATE_INDEX
 from controller.compiled import compiled
 from controller.design.phase import PointDesign
-
-if TYPE_CHECKING:
-    from controller.laws.shaping import CommandShaper
 
 
 @compiled
@@ -66,11 +64,12 @@ class CostMeter:
         onset time on), in time order.
     dt_s : float
         Control step.
-    shaper : CommandShaper, optional
-        Scores against the pilot's command shaped by it (module docstring); None: the pilot's.
+    shaper : callable, optional
+        ``(yc, y) -> shaped yc`` (a ``controller.laws.shaping.CommandShaper``): scores against
+        the pilot's command shaped by it (module docstring); None: the pilot's.
     """
 
-    def __init__(self, point: PointDesign, set_points, dt_s: float, shaper: CommandShaper | None = None):
+    def __init__(self, point: PointDesign, set_points, dt_s: float, shaper: Callable | None = None):
         scale = 1.0 if point.dt_s is not None else dt_s
         self.Qa, self.Ma, self.Ra = point.Qa * scale, point.Ma * scale, point.Ra * scale
         self.Qa, self.Ma, self.Ra = (np.ascontiguousarray(m, dtype=float) for m in (self.Qa, self.Ma, self.Ra))
