@@ -24,6 +24,7 @@ import math
 import numpy as np
 
 from controller.compiled import compiled
+from controller.networks.sigmoid import node_slopes
 from controller.online.rprop import irprop_minus_step
 
 
@@ -109,18 +110,19 @@ def critic_target(Qa, xa, Ma, u, Phi, lam_next, K_a, Ra, Gam):
 
 
 @compiled
-def train_layers(V, Wp, output, target, s, s0, slope, pn, tolerance, floor,
+def train_layers(V, Wp, output, target, s, s0, pn, tolerance, floor,
                  V_w0, V_step, V_sign, Wp_w0, Wp_step, Wp_sign, step_min, step_max, bound):
     """One modified-Rprop step of ``E = 1/2 |z - target|^2`` on the output weights ``V`` and
     deviation-input weights ``Wp`` (in place, with their Rprop states), unless
-    ``|z - target| <= tolerance max(|z|, floor)`` (the dead band).
+    ``|z - target| <= tolerance max(|z|, floor)`` (the dead band); the node slopes are formed
+    from ``s`` only past the dead band.
 
     Returns ``(moved, distance of V, distance of Wp)`` (``controller.online.rprop``; -1: no step).
     """
     err = output - target
     if norm(err) <= tolerance * max(norm(output), floor):
         return False, -1.0, -1.0
-    back = np.dot(V.T, err) * slope  # error at the node inputs (before V moves)
+    back = np.dot(V.T, err) * node_slopes(s)  # error at the node inputs (before V moves)
     dV = irprop_minus_step(V, err, s - s0, V_w0, V_step, V_sign, step_min, step_max, bound)
     dWp = irprop_minus_step(Wp, back, pn, Wp_w0, Wp_step, Wp_sign, step_min, step_max, bound)
     return True, dV, dWp

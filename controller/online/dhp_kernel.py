@@ -104,12 +104,19 @@ def action_target(model, critic, x, xi, xc, uc, yc, a, u0, Ma, Ra, xa, newton_it
     Returns ``(status, u~D, xa(k+1), Phi, Gam, |g0|, |g|)`` with ``xa(k+1), Phi, Gam`` at the
     network's output ``u0``.
     """
+    n0, s0 = _zero(critic, a)
+    return _action_target(model, critic, n0, s0, np.empty(n0.shape[0]), np.empty(N_AUGMENTED), x, xi, xc, uc, yc,
+                          u0, Ma, Ra, xa, newton_iterations, tolerance)
+
+
+@compiled
+def _action_target(model, critic, n0, s0, s, pn, x, xi, xc, uc, yc, u0, Ma, Ra, xa, newton_iterations, tolerance):
+    """:func:`action_target` with the critic's zero-deviation layer ``(n0, s0)`` given and its
+    layer evaluated into the buffers ``s, pn``."""
     z, jac = np.empty(N_AUGMENTED), np.empty((N_AUGMENTED, N_AUGMENTED + N_CONTROL))
     predict(model, x, xi, uc + u0, yc, z, jac)
     Phi, Gam = np.ascontiguousarray(jac[:, :N_AUGMENTED]), np.ascontiguousarray(jac[:, N_AUGMENTED:])
     xa_next = dhp_algebra.augmented(z[:N_STATE], xc, z[N_STATE:])
-    n0, s0 = _zero(critic, a)
-    s, pn = np.empty(n0.shape[0]), np.empty(N_AUGMENTED)
     lam = _layer(critic, s0, n0, xa_next, s, pn)
     JG = layer_jacobian_times(critic[3], node_slopes(s), critic[0], Gam, critic[4])
     dL_du_fixed, g, g0, H, converged = dhp_algebra.newton_start(Ma, xa, Ra, u0, Gam, lam, JG, tolerance)
@@ -134,8 +141,8 @@ def _train(net, rprop, s, s0, pn, output, target, tolerance, floor, steps):
     """One modified-Rprop step of the network at its evaluated layer (``dhp_algebra.train_layers``);
     ``steps = [step_min, step_max, bound]``. Returns ``(moved, distance of V, of Wp)``."""
     V_w0, V_step, V_sign, Wp_w0, Wp_step, Wp_sign = rprop
-    return dhp_algebra.train_layers(net[3], net[0], output, target, s, s0, node_slopes(s), pn, tolerance, floor, V_w0,
-                                    V_step, V_sign, Wp_w0, Wp_step, Wp_sign, steps[0], steps[1], steps[2])
+    return dhp_algebra.train_layers(net[3], net[0], output, target, s, s0, pn, tolerance, floor, V_w0, V_step, V_sign,
+                                    Wp_w0, Wp_step, Wp_sign, steps[0], steps[1], steps[2])
 
 
 @compiled
@@ -157,8 +164,10 @@ def dhp_step(model, action, critic, action_rprop, critic_rprop, action_steps, cr
     saturated = False
     for j in range(u_min.shape[0]):
         saturated = saturated or uc[j] + u0[j] > u_max[j] or uc[j] + u0[j] < u_min[j]
-    status, uD, xa_next, Phi, Gam, g0, g = action_target(
-        model, critic, x, xi, xc, uc, yc, a, u0, Ma, Ra, xa, newton_iterations, newton_tolerance)
+    cn0, cs0 = _zero(critic, a)  # once a step: the action target's and the critic update's
+    cs, cpn = np.empty(cn0.shape[0]), np.empty(N_AUGMENTED)
+    status, uD, xa_next, Phi, Gam, g0, g = _action_target(
+        model, critic, cn0, cs0, cs, cpn, x, xi, xc, uc, yc, u0, Ma, Ra, xa, newton_iterations, newton_tolerance)
     if status != OK:
         return status, u0
     action_moved, d_action_V, d_action_Wp = False, -1.0, -1.0
@@ -167,8 +176,6 @@ def dhp_step(model, action, critic, action_rprop, critic_rprop, action_steps, cr
                                                        floors[0], action_steps)
     u_new = _layer(action, s0, n0, xa, s, pn) if action_moved else u0
     K_a = layer_jacobian(action[3], node_slopes(s), action[0], action[4])
-    cn0, cs0 = _zero(critic, a)
-    cs, cpn = np.empty(cn0.shape[0]), np.empty(N_AUGMENTED)
     lam_next = _layer(critic, cs0, cn0, xa_next + np.dot(Gam, u_new - u0), cs, cpn)
     lamD = dhp_algebra.critic_target(Qa, xa, Ma, u_new, Phi, lam_next, K_a, Ra, Gam)
     lam = _layer(critic, cs0, cn0, xa, cs, cpn)
