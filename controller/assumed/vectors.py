@@ -8,6 +8,7 @@ package comes from these tuples, never from literal slices.
 from __future__ import annotations
 
 import functools
+import operator
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -43,16 +44,17 @@ def output_matrix() -> np.ndarray:
 
 
 @functools.cache
-def _field_names(cls) -> tuple[str, ...]:
-    """A dataclass's field names in order (``dataclasses.fields`` costs more than the array)."""
-    return tuple(f.name for f in fields(cls))
+def _field_values(cls) -> operator.attrgetter:
+    """The getter of a dataclass's field values in order, as a tuple (``dataclasses.fields``
+    costs more than the array; every packed class has several fields)."""
+    return operator.attrgetter(*(f.name for f in fields(cls)))
 
 
 class _Packed:
     """Mixin: round-trip a frozen dataclass to and from a numpy array in field order."""
 
     def to_array(self) -> np.ndarray:
-        return np.array([getattr(self, name) for name in _field_names(type(self))], dtype=float)
+        return np.array(_field_values(type(self))(self), dtype=float)
 
     @classmethod
     def from_array(cls, values):

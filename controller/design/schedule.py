@@ -10,11 +10,22 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import Delaunay
 
+from controller.compiled import compiled
 from controller.design.phase import Design
 
 #: Barycentric weights this far below zero still count as inside a triangle (rounding), as
 #: in ``scipy.spatial.Delaunay.find_simplex``.
 _INSIDE_TOLERANCE = 100 * np.finfo(float).eps
+
+
+@compiled
+def _blend(table, i, j, k, wi, wj, wk):
+    """``wi table[i] + wj table[j] + wk table[k]``, summed left to right (numpy's values for
+    the expression, in one call instead of five on ~70-element rows)."""
+    row = np.empty(table.shape[1])
+    for c in range(table.shape[1]):
+        row[c] = wi * table[i, c] + wj * table[j, c] + wk * table[k, c]
+    return row
 
 
 class MatrixSchedule:
@@ -64,8 +75,7 @@ class MatrixSchedule:
             self._simplex = int(self._tri.find_simplex(np.array(a)))
             weights = self._barycentric(self._simplex, a) if self._simplex >= 0 else None
         if weights is not None:
-            i, j, k = self._corners[self._simplex]
-            row = weights[0] * self._table[i] + weights[1] * self._table[j] + weights[2] * self._table[k]
+            row = _blend(self._table, *self._corners[self._simplex], *weights)
         else:
             row = self._table[int(np.argmin(np.sum((self._points - np.array(a)) ** 2, axis=1)))]
         self._cache = ((V_fps, h_ft), tuple(row[part].reshape(shape) for part, shape in zip(self._parts, self.shapes)))

@@ -157,7 +157,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
                                     self.estimator.noise_level, self.estimator.locked):
                 self.estimator.restart()
             in_use = self.supervisor.weight * self.estimator.model_z
-            if np.max(np.abs(in_use - self._model_z)) > MODEL_UPDATE_THRESHOLD:
+            if np.abs(in_use - self._model_z).max() > MODEL_UPDATE_THRESHOLD:
                 self._use()
             self._stuck.observe(elevator_prev, self._elevator_rad)
         u = super().step(t_s, x, h_ft, yc)

@@ -225,7 +225,7 @@ class DHPAdapter:
 
 def _floats(*vectors) -> tuple:
     """The vectors as float arrays (the compiled step's arguments)."""
-    return tuple(np.asarray(v, float) for v in vectors)
+    return tuple([np.asarray(v, float) for v in vectors])
 
 
 def _check(status: int) -> None:

@@ -160,7 +160,7 @@ class ParameterEstimator:
         bound, not put there by the data). One alone may be a failure beyond its bound (a
         CDk x2.5 against the bound 2)."""
         theta = self.theta
-        return int(np.sum((theta <= self.config.lower + 1e-9) | (theta >= self.config.upper - 1e-9))) >= 2
+        return np.count_nonzero((theta <= self.config.lower + 1e-9) | (theta >= self.config.upper - 1e-9)) >= 2
 
     @property
     def model_z(self) -> np.ndarray:
@@ -182,7 +182,7 @@ class ParameterEstimator:
     def noise_level(self) -> float:
         """The residual variance over the still-air one, largest row with the last gust level's
         floor (``controller.online.residual_noise``; 1 in still air)."""
-        return float(np.max(self._level))
+        return float(self._level.max())
 
     def params(self, weight: float = 1.0) -> ModelParams:
         """The assumed model with ``weight`` times the estimated change (1: the learned model)."""

@@ -43,7 +43,8 @@ class FlightLog:
     def __init__(self, n_rows: int, fault_columns: Sequence[str]):
         self._recorded = (*LogRow._fields, *fault_columns)
         self._table = np.empty((n_rows, len(self._recorded)))
-        self._diagnostics: dict[str, np.ndarray] | None = None
+        self._diagnostic_names: tuple[str, ...] | None = None
+        self._diagnostics = np.empty((n_rows, 0))
         self.rows = 0
 
     def record(self, row: LogRow, fault_values: Sequence[float], diagnostics: Mapping[str, float]) -> None:
@@ -58,18 +59,19 @@ class FlightLog:
         if len(row) + len(fault_values) != len(self._recorded):
             raise ValueError(f"a log row needs exactly the columns {self._recorded}, "
                              f"got {len(fault_values)} fault values")
-        if self._diagnostics is None:
-            self._diagnostics = {name: np.empty(len(self._table)) for name in diagnostics}
+        if self._diagnostic_names is None:
+            self._diagnostic_names = tuple(diagnostics)
+            self._diagnostics = np.empty((len(self._table), len(self._diagnostic_names)))
         k = self.rows
         line = self._table[k]
         line[: len(row)] = row
         line[len(row):] = fault_values
-        for name, column in self._diagnostics.items():
-            column[k] = diagnostics.get(name, math.nan)
+        get = diagnostics.get
+        self._diagnostics[k] = [get(name, math.nan) for name in self._diagnostic_names]
         self.rows += 1
 
     def frame(self) -> pd.DataFrame:
         """The rows recorded so far, as a table with the columns in log order."""
         columns = {name: self._table[: self.rows, i].copy() for i, name in enumerate(self._recorded)}
-        columns.update({name: column[: self.rows] for name, column in (self._diagnostics or {}).items()})
+        columns.update({name: self._diagnostics[: self.rows, i].copy() for i, name in enumerate(self._diagnostic_names or ())})
         return pd.DataFrame(columns)

@@ -59,14 +59,14 @@ class Flight:
     stalled: bool
 
 
-def _step(s: FlightSetup, k: int, t: float) -> str | None:
-    """Step ``k`` at time ``t`` (module docstring); the reason the flight stops there, or None."""
+def _step(s: FlightSetup, k: int, t: float, observe) -> str | None:
+    """Step ``k`` at time ``t`` (module docstring); the reason the flight stops there, or None.
+    ``observe``: the law's ``observe_sensors``, None for a law without."""
     s.faults.apply_due(s.plant, t)
     m = Measured.read(s.plant)
     if not m.finite:
         return f"non-finite state at t = {t:.2f} s"
     yc = s.reference(t)
-    observe = getattr(s.law, "observe_sensors", None)
     if observe is not None:  # a law that learns from the deflection applied, the air and inertial data (adaptive-id)
         observe(s.plant.elevator_rad, m.alpha_rad, s.plant.inertial_speed_fps, s.plant.air_path_angle_rad)
     u = np.asarray(s.law.step(t, m.x, m.h_ft, yc), dtype=float)
@@ -91,11 +91,12 @@ def _step(s: FlightSetup, k: int, t: float) -> str | None:
 def fly(setup: FlightSetup) -> Flight:
     """Fly a set-up from its first step to the scenario's end or a stop rule (module docstring)."""
     reason = None
+    observe = getattr(setup.law, "observe_sensors", None)
     with np.errstate(all="raise"):
         for k in range(setup.n_steps + 1):
             t = k * setup.dt_s
             try:
-                reason = _step(setup, k, t)
+                reason = _step(setup, k, t, observe)
             except FloatingPointError as exc:
                 reason = f"floating-point error at t = {t:.2f} s: {exc}"
             except PlantError as exc:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -17,9 +18,8 @@ from fdm_bridge.flight.failure_schedule import FaultSchedule
 from fdm_bridge.plants.plant import Plant
 
 
-@dataclass(frozen=True)
-class Measured:
-    """What the loop measures on the plant at the start of a step.
+class Measured(NamedTuple):
+    """What the loop measures on the plant at the start of a step (made every step: a tuple).
 
     Attributes
     ----------
