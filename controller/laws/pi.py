@@ -20,6 +20,7 @@ import numpy as np
 
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, ITHROTTLE, IV, N_CONTROL, N_OUTPUT, OUTPUT_STATE_INDEX
+from controller.compiled import compiled
 from controller.design.phase import Design, PointDesign, design_at
 from controller.design.schedule import GainSchedule
 from controller.laws.setpoint import LinearSetPoint
@@ -86,16 +87,26 @@ class PILaw:
     def _apply(self, x, x_tilde, yc, uc, a, u_tilde) -> np.ndarray:
         """Saturate ``uc + u~`` and integrate, unless that would push a saturated control
         further into its limit (conditional integration)."""
-        u_raw = uc + u_tilde
-        u = np.minimum(np.maximum(u_raw, self.u_min), self.u_max)  # np.clip's values, at less cost
-        xi_next = self.xi + self.dt_s * (x[_OUTPUTS] - yc)
-        above, below = u_raw > self.u_max, u_raw < self.u_min
-        if (above | below).any():
+        u_raw, u, xi_next, beyond = saturated(uc, u_tilde, self.u_min, self.u_max, self.xi, self.dt_s, x, _OUTPUTS, yc)
+        if beyond:
+            above, below = u_raw > self.u_max, u_raw < self.u_min
             push = self.action(x_tilde, xi_next, a) - u_tilde
             if ((above & (push > 0)) | (below & (push < 0))).any():
                 return u
         self.xi = xi_next
         return u
+
+
+@compiled
+def saturated(uc, u_tilde, u_min, u_max, xi, dt, x, outputs, yc):
+    """``(u_raw, u, xi_next, beyond)`` of :meth:`PILaw._apply` in one call: ``u_raw = uc + u~``,
+    ``u`` it saturated (``np.minimum(np.maximum(u_raw, u_min), u_max)``, np.clip's values),
+    the next integrals ``xi + dt (x[outputs] - yc)`` and whether a control is beyond a limit
+    (numba's elementwise operations are numpy's, to the bit)."""
+    u_raw = uc + u_tilde
+    xi_next = xi + dt * (x[outputs] - yc)
+    beyond = np.any(u_raw > u_max) or np.any(u_raw < u_min)
+    return u_raw, np.minimum(np.maximum(u_raw, u_min), u_max), xi_next, beyond
 
 
 def control_limits(design: Design, dt_s: float):

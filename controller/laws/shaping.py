@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from controller.compiled import compiled
+
 
 class CommandShaper:
     """Rate-limited copy of a command ``[V_fps, gamma_rad]``."""
@@ -29,6 +31,13 @@ class CommandShaper:
         """Next shaped command toward ``yc``; starts from the flown outputs ``y``."""
         if self.value is None:
             self.value = np.asarray(y, float).copy()
-        change = np.asarray(yc, float) - self.value
-        self.value = self.value + np.minimum(np.maximum(change, self._min_step), self.max_step)  # np.clip's values
+        self.value = rate_limited(self.value, np.asarray(yc, float), self._min_step, self.max_step)
         return self.value.copy()
+
+
+@compiled
+def rate_limited(value, target, min_step, max_step):
+    """``value`` moved toward ``target`` by at most the steps: ``value + np.minimum(np.maximum(
+    target - value, min_step), max_step)`` (np.clip's values; numba's elementwise operations
+    are numpy's, to the bit) in one call."""
+    return value + np.minimum(np.maximum(target - value, min_step), max_step)
