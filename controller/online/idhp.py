@@ -141,6 +141,7 @@ class IncrementalModel:
         self.P = config.covariance_init * np.eye(N_STATE + N_CONTROL)
         self.residual = 0.0  # |a-priori error| of the last update, normalised
         self.updates = 0
+        self._physical_of = (None, None)  # (theta_n, its physical parameters): F and G read them several times a step
 
     @property
     def F(self) -> np.ndarray:
@@ -153,7 +154,13 @@ class IncrementalModel:
         return self._physical()[N_STATE:].T
 
     def _physical(self) -> np.ndarray:
-        return self.theta_n * self._s_out[None, :] / self._s_in[:, None]
+        """``[F G]'`` in physical units (read-only), computed once per estimate: :meth:`update`
+        replaces ``theta_n``, never changes it in place."""
+        if self._physical_of[0] is not self.theta_n:
+            physical = self.theta_n * self._s_out[None, :] / self._s_in[:, None]
+            physical.setflags(write=False)
+            self._physical_of = (self.theta_n, physical)
+        return self._physical_of[1]
 
     def update(self, dx, du, dx_next) -> None:
         """One RLS step (module docstring) on the regressor ``[dx(k); du(k)]`` and the

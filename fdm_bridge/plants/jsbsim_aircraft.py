@@ -256,5 +256,7 @@ class JSBSimAircraft:
         self.set_property(prop.name, value)
 
     def get(self, prop: jp.JSBSimProperty) -> float:
-        """:meth:`get_property` of a catalogue entry."""
-        return self.node(prop.name).get_double_value()
+        """:meth:`get_property` of a catalogue entry (the plant reads a dozen a step: a node
+        already looked up is read at once)."""
+        node = self._nodes.get(prop.name)
+        return (self.node(prop.name) if node is None else node).get_double_value()
