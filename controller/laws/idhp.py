@@ -121,13 +121,15 @@ class IDHPLaw(PILaw):
     def diagnostics(self) -> dict[str, float]:
         """The DHP step's diagnostics, the RLS residual (normalised a-priori error), the trace of
         its covariance and the identified control effectiveness ``G`` (``idhp_G_<state>_<control>``)."""
-        out = {k: float(v) for k, v in self.adapter.diagnostics.items()} if self._learns else {}
+        out = dict(self.adapter.diagnostics) if self._learns else {}  # floats already (DHPAdapter.diagnostics)
         out["idhp_elevator_stuck"] = float(self._stuck.stuck)
         out["idhp_throttle_only"] = float(self._stuck.loop is not None)
         out["idhp_rls_residual"] = self.model.residual
         out["idhp_cov_trace"] = float(np.trace(self.model.P))
-        G = self.model.G
-        for i, s in enumerate(STATE_FIELDS):
-            for j, c in enumerate(CONTROL_FIELDS):
-                out[f"idhp_G_{s}_{c}"] = float(G[i, j])
+        out.update(zip(G_COLUMNS, self.model.G.ravel().tolist()))
         return out
+
+
+#: The log columns of the identified control effectiveness, ``idhp_G_<state>_<control>`` in
+#: ``G``'s row-major order.
+G_COLUMNS = tuple(f"idhp_G_{s}_{c}" for s in STATE_FIELDS for c in CONTROL_FIELDS)

@@ -38,11 +38,13 @@ critic are updated through the identified ``F`` and ``G``, not through a model).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 
 import numpy as np
 
 from controller.assumed.vectors import N_AUGMENTED, N_CONTROL, N_OUTPUT, N_STATE, STATE_SCALE, output_matrix
+from controller.compiled import compiled
 from controller.online.dhp import DHPConfig
 from controller.online.prediction import INCREMENTAL, kernel_model
 
@@ -165,21 +167,43 @@ class IncrementalModel:
     def update(self, dx, du, dx_next) -> None:
         """One RLS step (module docstring) on the regressor ``[dx(k); du(k)]`` and the
         observed ``dx(k+1)``; then the covariance cap and the projection on the model bound."""
-        phi = np.concatenate([dx, du]) / self._s_in
-        target = np.asarray(dx_next, float) / self._s_out
-        lam = self.config.forgetting
-        e = target - phi @ self.theta_n
-        Pphi = self.P @ phi
-        gain = Pphi / (lam + phi @ Pphi)
-        self.theta_n = np.clip(self.theta_n + np.outer(gain, e), self._lo, self._hi)
-        P = (self.P - np.outer(gain, Pphi)) / lam
-        P = 0.5 * (P + P.T)
-        trace = float(np.trace(P))
+        self.theta_n, P, self.residual = rls_step(
+            self.theta_n, self.P, *(np.asarray(v, float) for v in (dx, du, dx_next)), self._s_in, self._s_out,
+            self.config.forgetting, self._lo, self._hi)
+        trace = float(np.trace(P))  # numpy's, whose order of summation a compiled loop need not keep
         if trace > self.config.covariance_max:
             P *= self.config.covariance_max / trace
         self.P = P
-        self.residual = float(np.sqrt(e @ e))
         self.updates += 1
+
+
+@compiled
+def rls_step(theta_n, P, dx, du, dx_next, s_in, s_out, lam, lo, hi):
+    """The RLS step of :meth:`IncrementalModel.update` before the covariance cap, in one call:
+    ``(Theta clipped to [lo, hi], the symmetrised P, |e|)``. The same values as numpy's
+    ``phi = np.concatenate([dx, du]) / s_in``, ``e = dx_next / s_out - phi @ Theta``,
+    ``Pphi = P @ phi``, ``gain = Pphi / (lam + phi @ Pphi)``, ``np.clip(Theta + np.outer(gain,
+    e), lo, hi)``, ``P' = (P - np.outer(gain, Pphi)) / lam``, ``0.5 (P' + P'.T)`` and
+    ``sqrt(e @ e)`` (numba's products call the same BLAS routines)."""
+    phi = np.concatenate((dx, du)) / s_in
+    e = dx_next / s_out - np.dot(phi, theta_n)
+    Pphi = np.dot(P, phi)
+    gain = Pphi / (lam + np.dot(phi, Pphi))
+    theta = theta_n + np.outer(gain, e)
+    for r in range(theta.shape[0]):
+        for c in range(theta.shape[1]):
+            theta[r, c] = _clip(theta[r, c], lo[r, c], hi[r, c])
+    P_next = (P - np.outer(gain, Pphi)) / lam
+    return theta, 0.5 * (P_next + P_next.T), math.sqrt(np.dot(e, e))
+
+
+@compiled
+def _clip(x: float, lo: float, hi: float) -> float:
+    """numpy's ``clip`` of one float: NaN kept, a value equal to a bound gives the bound."""
+    if x != x:
+        return x
+    above = x if x > lo else lo
+    return above if above < hi else hi
 
 
 class IncrementalPrediction:
