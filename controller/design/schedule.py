@@ -78,7 +78,8 @@ class MatrixSchedule:
             row = _blend(self._table, *self._corners[self._simplex], *weights)
         else:
             row = self._table[int(np.argmin(np.sum((self._points - np.array(a)) ** 2, axis=1)))]
-        self._cache = ((V_fps, h_ft), tuple(row[part].reshape(shape) for part, shape in zip(self._parts, self.shapes)))
+        matrices = tuple([row[part].reshape(shape) for part, shape in zip(self._parts, self.shapes)])
+        self._cache = ((V_fps, h_ft), matrices)
         return self._cache[1]
 
 

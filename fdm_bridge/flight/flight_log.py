@@ -73,5 +73,6 @@ class FlightLog:
     def frame(self) -> pd.DataFrame:
         """The rows recorded so far, as a table with the columns in log order."""
         columns = {name: self._table[: self.rows, i].copy() for i, name in enumerate(self._recorded)}
-        columns.update({name: self._diagnostics[: self.rows, i].copy() for i, name in enumerate(self._diagnostic_names or ())})
+        names = self._diagnostic_names or ()
+        columns.update({name: self._diagnostics[: self.rows, i].copy() for i, name in enumerate(names)})
         return pd.DataFrame(columns)
