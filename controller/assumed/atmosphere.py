@@ -23,11 +23,11 @@ _EXPONENT = G0_FPS2 / (GAS_CONSTANT_FTLBF_PER_SLUG_R * LAPSE_R_PER_FT)  # 5.2559
 def geopotential_ft(h_ft):
     """Geopotential altitude (ft) of the geometric altitude ``h_ft``.
 
-    A float stays a float, and so do the functions of it below (the same IEEE operations and
-    the C library's ``pow`` as numpy's scalars, without a 0-d array's cost: the closed loop
-    evaluates the atmosphere a few times a step); anything else is taken as an array.
+    A float is taken as a numpy scalar (the values and floating-point errors of a 0-d array's
+    arithmetic, at a fifth of the cost: the closed loop evaluates the atmosphere a few times a
+    step), anything else as an array.
     """
-    h = h_ft if isinstance(h_ft, float) else np.asarray(h_ft, dtype=float)
+    h = np.float64(h_ft) if isinstance(h_ft, float) else np.asarray(h_ft, dtype=float)
     return EARTH_RADIUS_FT * h / (EARTH_RADIUS_FT + h)
 
 
