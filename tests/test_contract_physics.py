@@ -1,4 +1,4 @@
-"""Bad input that each check of its own let through although no aircraft has it (stop 23's
+"""Bad input that each check of its own let through although no aircraft has it (stop 22's
 fuzzing pass): a gravity other than Earth's, pitch derivatives of the wrong sign, an elevator
 turned past 90 deg, command rates at which no command ever arrives, a forgetting factor
 shorter than the identified parameters, and a campaign whose aircraft admits no design (found

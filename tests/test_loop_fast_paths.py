@@ -1,4 +1,4 @@
-"""The closed loop's fast paths of stop 23 give numpy's values to the bit (issue 13).
+"""The closed loop's fast paths of stop 22 give numpy's values to the bit (issue 13).
 
 Each compiled or scalar path is compared, for exact equality, with the numpy statement it
 replaced (as ``tests/test_lean_step.py`` does for the DHP step's): the flown numbers must not
@@ -57,7 +57,7 @@ def test_schedule_blend_equals_the_numpy_expression():
 
 
 def _numpy_rls_update(model, dx, du, dx_next):
-    """The RLS update as numpy statements (``IncrementalModel.update`` before stop 23)."""
+    """The RLS update as numpy statements (``IncrementalModel.update`` before stop 22)."""
     phi = np.concatenate([dx, du]) / model._s_in
     target = np.asarray(dx_next, float) / model._s_out
     lam = model.config.forgetting
