@@ -77,7 +77,7 @@ from controller.assumed.params import DEFAULT_AIRCRAFT, ModelParams, load_params
 from controller.errors import ParameterError
 from controller.toml_input import read_toml
 from fdm_bridge.campaigns.campaign_schema import ITEM_KEY, NO_FAULT, SECTION_KEY, CampaignFile, allowed_keys
-from fdm_bridge.flight.commands import SHAPES
+from fdm_bridge.flight.commands import SHAPE_PARAMETER, SHAPES
 from fdm_bridge.flight.scenario import ScenarioError, load_scenario, parse_scenario
 from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.flight.tomlio import pydantic_message
@@ -163,12 +163,16 @@ def _taken(data: dict, key: str) -> bool:
     a fault's ``scale`` or ``deg`` where its kind takes that unit, a command's ``duration_s``
     or ``period_s`` where its shape does; every other key always."""
     item = ITEM_KEY.match(key)
-    if item is None or item[3] not in ("scale", "deg", "duration_s", "period_s"):
-        return True
-    entry = data[item[1]][int(item[2])]
-    if item[3] in ("scale", "deg"):
-        return entry.get("kind") in FAILURES and FAILURES[entry["kind"]].unit == item[3]
-    return {"ramp": "duration_s", "doublet": "duration_s", "sine": "period_s"}.get(entry.get("shape")) == item[3]
+    return item is None or _entry_takes(data[item[1]][int(item[2])], item[3])
+
+
+def _entry_takes(entry: dict, leaf: str) -> bool:
+    """Whether a fault or command entry takes ``leaf`` (:func:`_taken`)."""
+    if leaf in ("scale", "deg"):
+        return entry.get("kind") in FAILURES and FAILURES[entry["kind"]].unit == leaf
+    if leaf in ("duration_s", "period_s"):
+        return SHAPE_PARAMETER.get(entry.get("shape")) == leaf
+    return True
 
 
 def _may_be_taken(spec: CampaignFile, base: dict, key: str) -> bool:
@@ -182,7 +186,7 @@ def _may_be_taken(spec: CampaignFile, base: dict, key: str) -> bool:
     selector = "kind" if item[3] in ("scale", "deg") else "shape"
     choices = next((v.values for v in spec.vary if v.key == f"{item[1]}[{item[2]}].{selector}"), None) or ()
     entry = base[item[1]][int(item[2])]
-    return any(_taken({item[1]: [{**entry, selector: choice}]}, f"{item[1]}[0].{item[3]}") for choice in choices)
+    return any(_entry_takes({**entry, selector: choice}, item[3]) for choice in choices)
 
 
 def _missing_items(spec: CampaignFile, base: dict):

@@ -24,6 +24,8 @@ import numpy as np
 
 TIME_TOLERANCE_S = 1e-9
 SHAPES = ("step", "ramp", "doublet", "sine")
+#: The duration or period each shape takes beside ``t_s`` and ``delta`` (a step: none).
+SHAPE_PARAMETER = {"ramp": "duration_s", "doublet": "duration_s", "sine": "period_s"}
 CHANNELS = ("V_fps", "gamma_deg")
 
 

@@ -15,6 +15,7 @@ from controller.assumed.failures import FAILURES
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import trim
 from controller.errors import ParameterError, TrimError
+from fdm_bridge.flight.commands import SHAPE_PARAMETER
 from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
 from fdm_bridge.flight.scenario_schema import Initial, Scenario
 from fdm_bridge.plants.plant import CONTROL_DT_S
@@ -68,7 +69,7 @@ def _rules(s: Scenario, params: ModelParams):
             if item.t_s >= s.duration_s:
                 yield f"{section}[{i}].t_s", f"{item.t_s} s must be before duration_s = {s.duration_s} s"
     for i, c in enumerate(s.command):
-        needs = {"ramp": "duration_s", "doublet": "duration_s", "sine": "period_s"}.get(c.shape)
+        needs = SHAPE_PARAMETER.get(c.shape)
         for key in ("duration_s", "period_s"):
             given = getattr(c, key) is not None
             if key == needs and not given:
