@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from typing import Annotated, Literal
 
 import numpy as np
@@ -101,9 +102,13 @@ class Vary(_Strict):
             bad = [v for v in self.values if not isinstance(v, want) or isinstance(v, bool)]
             if names is not None:
                 bad += [v for v in self.values if isinstance(v, str) and v not in names]
+            elif want != int:  # a TOML integer has no size limit; a float does
+                bad += [v for v in self.values if isinstance(v, int) and abs(v) > sys.float_info.max]
             if bad:
-                allowed = ", ".join(names) if names is not None else ("integers" if self.key == "plant.seed" else "numbers")
-                raise ValueError(f"value {bad[0]!r} is not allowed for '{self.key}'; allowed: {allowed}")
+                allowed = ", ".join(names) if names is not None else (
+                    "integers" if self.key == "plant.seed" else f"numbers within +-{sys.float_info.max:.4g}")
+                shown = repr(bad[0]) if len(repr(bad[0])) <= 60 else repr(bad[0])[:57] + "..."
+                raise ValueError(f"value {shown} is not allowed for '{self.key}'; allowed: {allowed}")
         return self
 
     @property
