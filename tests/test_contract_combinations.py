@@ -20,3 +20,13 @@ def test_an_integer_no_float_holds_in_a_campaigns_values_is_bad_input(tmp_path, 
     code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", str(path), "'vary[0]'", "command[0].delta", "numbers within")
     assert len(err) < 400, err
+
+
+def test_an_index_with_a_leading_zero_is_bad_input(tmp_path, capsys):
+    """``command[00].delta`` beside ``command[0].delta`` would vary one value under two names
+    (the second draw silently replacing the first)."""
+    write(tmp_path / "in", "short.toml", SHORT)
+    second = '\n[[vary]]\nkey = "command[00].delta"\ndistribution = "uniform"\nlow = 0.0\nhigh = 2.0\n'
+    path = write(tmp_path / "in", "c.toml", CAMPAIGN + second)
+    code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", str(path), "'vary[1].key'", "command[00].delta", "leading zero")

@@ -27,7 +27,8 @@ MAX_RUNS = 10_000
 MAX_VARY = 20
 
 SECTION_KEY = re.compile(r"^(initial|plant)\.(\w+)$", re.ASCII)
-ITEM_KEY = re.compile(r"^(command|fault)\[(\d+)\]\.(\w+)$", re.ASCII)
+ITEM_KEY = re.compile(r"^(command|fault)\[(0|[1-9]\d*)\]\.(\w+)$", re.ASCII)  # one spelling per index
+_PADDED_INDEX = re.compile(r"^(command|fault)\[0\d", re.ASCII)
 _NUMERIC_LEAVES = {"initial": ("V_fps", "h_ft", "gamma_deg"), "command": ("delta", "t_s", "duration_s", "period_s"),
                    "fault": ("scale", "deg", "t_s")}
 #: A varied fault kind ``none`` removes that fault from the run (singles and pairs in one campaign).
@@ -71,6 +72,8 @@ class Vary(_Strict):
         item = ITEM_KEY.match(v)
         ok = section is not None and section[2] in _NUMERIC_LEAVES.get(section[1], ())
         ok = ok or (item is not None and item[3] in _NUMERIC_LEAVES[item[1]]) or _leaf(v) in _TEXT_LEAVES
+        if _PADDED_INDEX.match(v):  # fault[00] would vary fault[0] under a second name
+            raise ValueError(f"'{v}': an index with a leading zero; allowed: the index written as 0, 1, 2, ...")
         if not ok:
             raise ValueError(f"'{v}' cannot vary; allowed: {', '.join(ALLOWED_KEYS)}")
         return v
