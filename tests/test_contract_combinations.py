@@ -3,8 +3,12 @@
 
 from __future__ import annotations
 
+import shutil
+
 import pytest
-from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, write
+from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, edit_once, write
+
+from controller.assumed.params import aircraft_dir
 
 _HUGE = "9" * 400  # a TOML integer has no size limit; no float holds it
 
@@ -30,3 +34,33 @@ def test_an_index_with_a_leading_zero_is_bad_input(tmp_path, capsys):
     path = write(tmp_path / "in", "c.toml", CAMPAIGN + second)
     code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", str(path), "'vary[1].key'", "command[00].delta", "leading zero")
+
+
+@pytest.fixture
+def my_bonanza(tmp_path, monkeypatch):
+    """A copy of the Bonanza's folder (its own JSBSim definition), ``my-bonanza``, to be broken."""
+    folder = tmp_path / "aircraft" / "my-bonanza"
+    shutil.copytree(aircraft_dir("bonanza"), folder)
+    (folder / "bonanza.xml").rename(folder / "my-bonanza.xml")
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder
+
+
+@pytest.mark.parametrize("pattern, replacement, words", [
+    # each was flown (exit 0): JSBSim takes a negative inertia or weight as it is given
+    (r"<iyy unit=\"SLUG\*FT2\"> 3000.0", '<iyy unit="SLUG*FT2"> -3000.0', ("<mass_balance><iyy> -3000.0", "> 0")),
+    (r"<emptywt unit=\"LBS\"> 3100.0", '<emptywt unit="LBS"> -3100.0', ("<mass_balance><emptywt> -3100.0", "> 0")),
+    # no trim anywhere, blamed on the scenario's initial condition
+    (r"<iyy unit=\"SLUG\*FT2\"> 3000.0", '<iyy unit="SLUG*FT2"> 0.0', ("<mass_balance><iyy> 0.0", "> 0")),
+    # the engine's start blamed for it
+    (r"<contents unit=\"LBS\"> 300.0", '<contents unit="LBS"> -300.0', ("<propulsion/tank><contents> -300.0", ">= 0")),
+])
+@pytest.mark.jsbsim
+def test_a_definition_with_an_impossible_mass_or_inertia_is_bad_input(tmp_path, capsys, my_bonanza, pattern,
+                                                                      replacement, words):
+    xml = my_bonanza / "my-bonanza.xml"
+    edit_once(xml, pattern, replacement)
+    scenario = write(tmp_path / "in", "s.toml", SHORT + '\n[plant]\naircraft = "my-bonanza"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(xml), *words)

@@ -162,3 +162,30 @@ def lever_writers(root: ET.Element) -> list[str]:
     controller, ``Systems/propulsion.xml``, whose loop reads FlightGear's
     ``/engines/engine/mp-inhg``, never set by JSBSim alone: its butterfly stays open)."""
     return _outputs_to(root, jp.THROTTLE_LEVER.name)
+
+
+#: ``(element path, tag, what it is, whether 0 is allowed)`` of the masses and inertias of a
+#: definition: none can be negative, and an aircraft's empty weight and moments of inertia are > 0.
+_MASSES = (("mass_balance", "ixx", "moment of inertia", False), ("mass_balance", "iyy", "moment of inertia", False),
+           ("mass_balance", "izz", "moment of inertia", False), ("mass_balance", "emptywt", "empty weight", False),
+           ("mass_balance/pointmass", "weight", "point mass's weight", True),
+           ("propulsion/tank", "capacity", "tank's capacity", True), ("propulsion/tank", "contents", "tank's fuel", True))
+
+
+def check_masses(root: ET.Element, path: Path) -> None:
+    """The masses and inertias the parsed definition ``root`` (read from ``path``) states are
+    possible: JSBSim flies a negative ``<iyy>`` or ``<emptywt>`` as it is given. Elements
+    left out are not checked (JSBSim's defaults apply).
+
+    Raises
+    ------
+    AircraftDefinitionError
+        Naming the file, the element and what is allowed.
+    """
+    for parent, tag, what, zero in _MASSES:
+        for element in root.findall(parent):
+            value = xml_number(element, tag, path)
+            if value < 0.0 or (value == 0.0 and not zero):  # NaN: the element is not there
+                allowed = f"a number >= 0 (a {what} is never negative)" if zero else f"a number > 0 (an aircraft's {what})"
+                raise AircraftDefinitionError(f"{path}: <{parent}><{tag}> {element.findtext(tag).strip()}; allowed: "
+                                              f"{allowed}")

@@ -33,6 +33,7 @@ from fdm_bridge.errors import (
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.definition_files import (
     check_engine_numbers,
+    check_masses,
     has_retractable_gear,
     parse_xml,
     thruster_file,
@@ -142,6 +143,7 @@ class JSBSimAircraft:
         check_engine_numbers(self.paths.xml, self.paths.engine_dir)
         self.propeller = propeller_limits(self.paths)
         definition = parse_xml(self.paths.xml)
+        check_masses(definition, self.paths.xml)
         self.engines = engine_count(definition)
         self.retractable_gear = has_retractable_gear(definition)
         self.fdm = None
