@@ -3,10 +3,13 @@
 
 from __future__ import annotations
 
+import os
 import shutil
+import subprocess
+import sys
 
 import pytest
-from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, edit_once, write
+from contract_helpers import CAMPAIGN, ROOT, SHORT, assert_bad_input, cli, edit_once, write
 
 from controller.assumed.params import aircraft_dir
 
@@ -64,3 +67,48 @@ def test_a_definition_with_an_impossible_mass_or_inertia_is_bad_input(tmp_path, 
     out = tmp_path / "out"
     code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
     assert_bad_input(code, err, out, str(xml), *words)
+
+
+def _campaign_into(tmp_path, make):
+    """A two-run campaign file and its output folder ``out/camp/``, given what ``make(folder)``
+    puts there first; returns ``(campaign file, out)``."""
+    write(tmp_path / "in", "short.toml", SHORT)
+    path = write(tmp_path / "in", "c.toml", CAMPAIGN)
+    (tmp_path / "out" / "camp").mkdir(parents=True)
+    make(tmp_path / "out" / "camp")
+    return path, tmp_path / "out"
+
+
+@pytest.mark.parametrize("plan", [b"[]", b'"a plan"', b"3", b'{"fingerprint": "caf\xe9"}'])
+def test_a_campaign_folder_whose_plan_is_no_json_object_is_another_campaigns(tmp_path, capsys, plan):
+    # was exit 1 (AttributeError: 'list' object has no attribute 'get'; UnicodeDecodeError)
+    path, out = _campaign_into(tmp_path, lambda folder: (folder / "campaign.json").write_bytes(plan))
+    code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and "holds the results of a different campaign" in err, err
+    assert sorted(p.name for p in (out / "camp").iterdir()) == ["campaign.json"]
+
+
+@pytest.mark.parametrize("make, words", [
+    # was exit 1 after the first flight (FileExistsError making runs/)
+    (lambda folder: (folder / "runs").write_text(""), ("runs: is a file", "run files")),
+    # was exit 2 after the first flight, with campaign.json written
+    (lambda folder: (folder / "runs" / "00001-lqr.json").mkdir(parents=True), ("00001-lqr.json: is a folder",)),
+])
+def test_a_campaigns_run_files_that_cannot_be_written_are_refused_before_any_flight(tmp_path, capsys, make, words):
+    path, out = _campaign_into(tmp_path, make)
+    before = sorted(out.rglob("*"))
+    code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1, err
+    for word in words:
+        assert word in err, err
+    assert sorted(out.rglob("*")) == before
+
+
+def test_a_named_pipe_among_a_campaigns_run_files_is_not_waited_for(tmp_path):
+    # was a campaign blocked forever reading it (is it a finished task's result?)
+    path, out = _campaign_into(tmp_path, lambda folder: ((folder / "runs").mkdir(), os.mkfifo(folder / "runs" / "x.json")))
+    argv = [sys.executable, "-m", "fdm_bridge.cli", "campaign", path, "--workers", "1", "--out", out]
+    done = subprocess.run(list(map(str, argv)), check=False, env={**os.environ, "PYTHONPATH": str(ROOT)},
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert (out / "camp" / "runs" / "00001-lqr.json").is_file()

@@ -58,7 +58,7 @@ from pathlib import Path
 from controller.design.aircraft import aircraft_design
 from fdm_bridge.campaigns.campaign_engines import connect, dask_results, local_results, worker_count
 from fdm_bridge.campaigns.campaign_file import Campaign
-from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER, Task, claim_folder, finished_stems
+from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER, Task, check_run_files, claim_folder, finished_stems
 from fdm_bridge.campaigns.campaign_tables import write_outputs
 from fdm_bridge.flight.logs import atomic_write_text, check_file_name, remove_stale_temporaries
 from fdm_bridge.flight.output_folder import claimed_folder
@@ -141,13 +141,14 @@ def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, sche
     if scheduler is not None:
         connect(scheduler).close()  # bad address or no scheduler: refused before anything is written
     check_designs(campaign)
+    tasks = [Task(r.index, law) for r in campaign.runs for law in campaign.laws]
     with claimed_folder(Path(out) / campaign.name) as folder:
         for name in ("campaign.csv", "campaign_summary.csv"):
             check_file_name(folder / name)  # before the flights, not after hours of them
+        check_run_files(folder, tasks)
         claim_folder(folder, campaign)
         remove_stale_temporaries(folder)
         done = finished_stems(folder)
-        tasks = [Task(r.index, law) for r in campaign.runs for law in campaign.laws]
         todo = [(t, campaign.runs[t.index].scenario) for t in tasks if t.stem not in done]
         start = time.perf_counter()
         if todo:

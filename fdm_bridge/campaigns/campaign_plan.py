@@ -13,7 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fdm_bridge.campaigns.campaign_file import Campaign, CampaignError
-from fdm_bridge.flight.logs import atomic_write_text, remove_stale_temporaries
+from fdm_bridge.flight.logs import atomic_write_text, check_file_name, remove_stale_temporaries
+from fdm_bridge.flight.output_folder import OutputError
 
 RUN_FOLDER = "runs"
 PLAN_FILE = "campaign.json"
@@ -87,11 +88,7 @@ def claim_folder(folder: Path, campaign: Campaign) -> None:
     drawn = plan(campaign)
     path = folder / PLAN_FILE
     if path.is_file():
-        try:
-            existing = json.loads(path.read_text()).get("fingerprint")
-        except json.JSONDecodeError:
-            existing = None
-        if existing != drawn["fingerprint"]:
+        if _json_object(path).get("fingerprint") != drawn["fingerprint"]:
             raise CampaignError(f"{campaign.source}: 'name': {folder} holds the results of a different campaign "
                                 f"(or another version of this one, or of acfc); use another --out or remove that folder")
         return
@@ -106,10 +103,36 @@ def finished_stems(folder: Path) -> set[str]:
     return {p.stem for p in (folder / RUN_FOLDER).glob("*.json") if _is_result(p)}
 
 
-def _is_result(path: Path) -> bool:
-    """Whether ``path`` holds a task's result (a JSON object with its ``status``)."""
+def check_run_files(folder: Path, tasks: list[Task]) -> None:
+    """Before the plan is written and anything flown: the run files' folder is a folder (or
+    not there yet), and no task's run file has its name taken by a folder, a device or a pipe
+    (each would be found only when that task's result is written, after its flight).
+
+    Raises
+    ------
+    OutputError
+        Naming the path and what is allowed.
+    """
+    runs = folder / RUN_FOLDER
+    if runs.exists() and not runs.is_dir():
+        raise OutputError(f"--out {runs}: is a file, where acfc keeps a campaign's run files; allowed: remove or "
+                          f"rename it")
+    for task in tasks:
+        check_file_name(runs / f"{task.stem}.json")
+
+
+def _json_object(path: Path) -> dict:
+    """The JSON object the regular file ``path`` holds; empty when it holds none (not a
+    regular file, unreadable, not UTF-8, not JSON, or a JSON value that is not an object)."""
+    if not path.is_file():  # a pipe would block the read
+        return {}
     try:
         record = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, ValueError):
-        return False
-    return isinstance(record, dict) and "status" in record
+    except (OSError, ValueError):  # UnicodeDecodeError and JSONDecodeError are ValueErrors
+        return {}
+    return record if isinstance(record, dict) else {}
+
+
+def _is_result(path: Path) -> bool:
+    """Whether ``path`` holds a task's result (a JSON object with its ``status``)."""
+    return "status" in _json_object(path)
