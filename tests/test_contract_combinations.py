@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import subprocess
@@ -112,3 +113,18 @@ def test_a_named_pipe_among_a_campaigns_run_files_is_not_waited_for(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert (out / "camp" / "runs" / "00001-lqr.json").is_file()
+
+
+@pytest.mark.parametrize("damaged", ['{"status": "ok", "summary": 5}', '{"status": "ok"}', '{"status": ["ok"]}',
+                                     '{"status": "failed"}'])
+def test_a_run_file_with_a_status_but_no_result_is_flown_again(tmp_path, capsys, damaged):
+    # the first was exit 1 (AttributeError building campaign.csv), the others a row of no flight taken as finished
+    path, out = _campaign_into(tmp_path, lambda folder: None)
+    assert cli(["campaign", path, "--workers", "1", "--out", out], capsys)[0] == 0
+    run_file = out / "camp" / "runs" / "00001-lqr.json"
+    good = run_file.read_text()
+    run_file.write_text(damaged)
+    code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
+    assert code == 0, err
+    assert json.loads(run_file.read_text())["summary"] == json.loads(good)["summary"]
+

@@ -134,5 +134,9 @@ def _json_object(path: Path) -> dict:
 
 
 def _is_result(path: Path) -> bool:
-    """Whether ``path`` holds a task's result (a JSON object with its ``status``)."""
-    return "status" in _json_object(path)
+    """Whether ``path`` holds a task's result: a JSON object with the status ``ok`` and the
+    flight's summary (an object), or the status ``failed`` and the error (a text)."""
+    record = _json_object(path)
+    status = record.get("status")
+    return ((status == "ok" and isinstance(record.get("summary"), dict))
+            or (status == "failed" and isinstance(record.get("error"), str)))
