@@ -128,3 +128,10 @@ def test_a_run_file_with_a_status_but_no_result_is_flown_again(tmp_path, capsys,
     assert code == 0, err
     assert json.loads(run_file.read_text())["summary"] == json.loads(good)["summary"]
 
+
+def test_a_folder_where_a_campaign_writes_a_figure_is_refused_before_any_flight(tmp_path, capsys):
+    # was found at the end, after every flight, with the tables written
+    path, out = _campaign_into(tmp_path, lambda folder: (folder / "vary-command-0-delta.png").mkdir())
+    code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and "vary-command-0-delta.png: is a folder" in err, err
+    assert sorted(p.name for p in (out / "camp").iterdir()) == ["vary-command-0-delta.png"]

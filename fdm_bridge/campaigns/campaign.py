@@ -59,6 +59,7 @@ from controller.design.aircraft import aircraft_design
 from fdm_bridge.campaigns.campaign_engines import connect, dask_results, local_results, worker_count
 from fdm_bridge.campaigns.campaign_file import Campaign
 from fdm_bridge.campaigns.campaign_plan import RUN_FOLDER, Task, check_run_files, claim_folder, finished_stems
+from fdm_bridge.campaigns.campaign_plots import figure_names
 from fdm_bridge.campaigns.campaign_tables import write_outputs
 from fdm_bridge.flight.logs import atomic_write_text, check_file_name, remove_stale_temporaries
 from fdm_bridge.flight.output_folder import claimed_folder
@@ -143,7 +144,7 @@ def run_campaign(campaign: Campaign, out: Path, workers: int | None = None, sche
     check_designs(campaign)
     tasks = [Task(r.index, law) for r in campaign.runs for law in campaign.laws]
     with claimed_folder(Path(out) / campaign.name) as folder:
-        for name in ("campaign.csv", "campaign_summary.csv"):
+        for name in ("campaign.csv", "campaign_summary.csv", *figure_names(campaign.keys)):
             check_file_name(folder / name)  # before the flights, not after hours of them
         check_run_files(folder, tasks)
         claim_folder(folder, campaign)

@@ -24,6 +24,17 @@ def _figure_name(key: str) -> str:
     return "vary-" + re.sub(r"[^a-z0-9]+", "-", key.lower()).strip("-") + ".png"
 
 
+def _plotted(keys: list[str]) -> list[str]:
+    """The varied keys that get a figure: all but a derived seed per run beside others (nothing
+    to read off it)."""
+    return [key for key in keys if key != "plant.seed" or len(keys) == 1]
+
+
+def figure_names(keys: list[str]) -> list[str]:
+    """The file names of the figures :func:`write_campaign_figures` writes for the varied ``keys``."""
+    return [_figure_name(key) for key in _plotted(keys)]
+
+
 def _bins(values: pd.Series) -> tuple[pd.Series, list]:
     """Each value's bin label (its centre) and the labels in order."""
     distinct = np.sort(values.dropna().unique())
@@ -44,9 +55,7 @@ def write_campaign_figures(table: pd.DataFrame, keys: list[str], laws: list[str]
 
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     paths = []
-    for key in keys:
-        if key == "plant.seed" and len(keys) > 1:
-            continue  # a derived seed per run: nothing to read off it
+    for key in _plotted(keys):
         numeric = pd.api.types.is_float_dtype(table[key])
         fig, (ax_cost, ax_ok) = plt.subplots(2, 1, figsize=(7, 6), sharex=numeric)
         for i, law in enumerate(laws):
