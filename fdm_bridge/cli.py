@@ -27,10 +27,9 @@ EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 
 def _cmd_design(args: argparse.Namespace) -> int:
     from controller.assumed.envelope import flight_envelope
     from controller.design.aircraft import aircraft_design, numbers_of
-    from fdm_bridge.flight.output_folder import claimed_folder
-    from fdm_bridge.reports.design_report import write_design_outputs
+    from fdm_bridge.reports.design_report import design_folder, write_design_outputs
 
-    with claimed_folder(Path(args.out)) as out:  # checked before the design: bad input leaves no folder
+    with design_folder(Path(args.out)) as out:  # checked before the design: bad input leaves no folder
         start = time.perf_counter()
         design = aircraft_design(args.aircraft)
         elapsed = time.perf_counter() - start

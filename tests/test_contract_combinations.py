@@ -135,3 +135,18 @@ def test_a_folder_where_a_campaign_writes_a_figure_is_refused_before_any_flight(
     code, err = cli(["campaign", path, "--workers", "1", "--out", out], capsys)
     assert code == 2 and err.count("\n") == 1 and "vary-command-0-delta.png: is a folder" in err, err
     assert sorted(p.name for p in (out / "camp").iterdir()) == ["vary-command-0-delta.png"]
+
+
+@pytest.mark.parametrize("command, name", [("design", "operating_points.csv"), ("design", "design.json"),
+                                           ("design", "envelope.png"), ("plant-vs-model", "plant_vs_model.csv"),
+                                           ("plant-vs-model", "plant_vs_model.json"),
+                                           ("plant-vs-model", "response_doublet_181fps_3000ft.png")])
+@pytest.mark.jsbsim
+def test_a_folder_where_design_or_plant_vs_model_writes_a_file_is_refused_before_the_work(tmp_path, capsys, command,
+                                                                                         name):
+    # was exit 1 at the end (IsADirectoryError), with the files before it written
+    out = tmp_path / "out"
+    (out / name).mkdir(parents=True)
+    code, err = cli([command, "--out", out], capsys)
+    assert code == 2 and err.count("\n") == 1 and f"{name}: is a folder, where acfc writes a file" in err, err
+    assert sorted(p.name for p in out.iterdir()) == [name]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 from pathlib import Path
 
@@ -11,6 +12,8 @@ import pandas as pd
 from controller.assumed.envelope import Envelope
 from controller.assumed.vectors import IELEVATOR, ITHROTTLE
 from controller.design.phase import Design
+from fdm_bridge.flight.logs import atomic_write, atomic_write_text, check_file_name
+from fdm_bridge.flight.output_folder import claimed_folder
 
 OPERATING_POINT_COLUMNS = (
     "V_fps", "h_ft", "region", "alpha_trim_deg", "throttle_trim_norm", "elevator_trim_deg",
@@ -112,15 +115,30 @@ def plot_envelope(envelope: Envelope, design: Design, path: Path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, format="png")  # path: a temporary name (atomic_write)
     plt.close(fig)
 
 
+#: The files ``acfc design`` writes into its output folder.
+DESIGN_FILES = ("operating_points.csv", "design.json", "envelope.png")
+
+
+@contextlib.contextmanager
+def design_folder(out_dir: Path):
+    """``fdm_bridge.flight.output_folder.claimed_folder(out_dir)``, with no folder, device or
+    pipe under the name of one of ``DESIGN_FILES`` (checked before the design: OutputError, one
+    line, ``fdm_bridge.flight.logs.check_file_name``; a folder made for it is removed)."""
+    with claimed_folder(Path(out_dir)) as folder:
+        for name in DESIGN_FILES:
+            check_file_name(folder / name)
+        yield folder
+
+
 def write_design_outputs(design: Design, envelope: Envelope, out_dir: Path) -> pd.DataFrame:
-    """Write ``operating_points.csv``, ``design.json`` and ``envelope.png`` into ``out_dir``."""
+    """Write ``DESIGN_FILES`` into ``out_dir``, each through a temporary file and a rename."""
     out_dir.mkdir(parents=True, exist_ok=True)
     table = operating_points_table(design)
-    table.to_csv(out_dir / "operating_points.csv", index=False, float_format="%.10g")
-    (out_dir / "design.json").write_text(json.dumps(design_document(design), indent=1))
-    plot_envelope(envelope, design, out_dir / "envelope.png")
+    atomic_write_text(out_dir / "operating_points.csv", table.to_csv(index=False, float_format="%.10g"))
+    atomic_write_text(out_dir / "design.json", json.dumps(design_document(design), indent=1))
+    atomic_write(out_dir / "envelope.png", lambda tmp: plot_envelope(envelope, design, tmp))
     return table

@@ -41,6 +41,7 @@ from controller.assumed.vectors import (
 from controller.design.config import load_design_config
 from controller.errors import TrimError
 from fdm_bridge.errors import PlantTrimError
+from fdm_bridge.flight.logs import atomic_write, atomic_write_text, check_file_name
 from fdm_bridge.plants.jsbsim_linearize import METHOD, linearize_jsbsim
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 from fdm_bridge.plants.model_plant import ModelPlant
@@ -202,7 +203,7 @@ def plot_responses(logs: dict[str, pd.DataFrame], title: str, path: Path) -> Non
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=100, format="png")  # path: a temporary name (atomic_write)
     plt.close(fig)
 
 
@@ -213,14 +214,18 @@ def write_outputs(out_dir: Path, aircraft: str = DEFAULT_AIRCRAFT, points=None, 
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    params = load_params(aircraft_dir(aircraft) / "assumed_model.toml")
+    responses = response_points(aircraft, params)
+    manoeuvres = (("doublet", f"elevator doublet +-{DOUBLET_DEG:g} deg"), ("throttle", f"throttle step +{THROTTLE_STEP:g}"))
+    figures = [_response_name(manoeuvre, V, h) for V, h in responses for manoeuvre, _ in manoeuvres]
+    for name in ("plant_vs_model.csv", "plant_vs_model.json", *figures):  # before the comparisons, not after
+        check_file_name(out_dir / name)
     comparisons = compare_all(design_points(aircraft) if points is None else points, aircraft, progress)
     df = table(comparisons)
-    df.to_csv(out_dir / "plant_vs_model.csv", index=False)
-    (out_dir / "plant_vs_model.json").write_text(json.dumps(matrices_document(comparisons), indent=1))
-    params = load_params(aircraft_dir(aircraft) / "assumed_model.toml")
-    for V, h in response_points(aircraft, params):
-        for manoeuvre, what in (("doublet", f"elevator doublet +-{DOUBLET_DEG:g} deg"),
-                                ("throttle", f"throttle step +{THROTTLE_STEP:g}")):
+    atomic_write_text(out_dir / "plant_vs_model.csv", df.to_csv(index=False))
+    atomic_write_text(out_dir / "plant_vs_model.json", json.dumps(matrices_document(comparisons), indent=1))
+    for V, h in responses:
+        for manoeuvre, what in manoeuvres:
             try:
                 logs = {"assumed model": fly_open_loop(ModelPlant(params), V, h, manoeuvre),
                         "JSBSim": fly_open_loop(JSBSimPlant(aircraft), V, h, manoeuvre)}
@@ -228,9 +233,15 @@ def write_outputs(out_dir: Path, aircraft: str = DEFAULT_AIRCRAFT, points=None, 
                 if progress is not None:
                     print(f"no {manoeuvre} response at V = {V} ft/s, h = {h:.0f} ft: {exc}", file=progress)
                 continue
-            name = f"response_{manoeuvre}_{V:.0f}fps_{h:.0f}ft.png"
-            plot_responses(logs, f"Open loop, {what}, V = {V} ft/s, h = {h:.0f} ft", out_dir / name)
+            title = f"Open loop, {what}, V = {V} ft/s, h = {h:.0f} ft"
+            atomic_write(out_dir / _response_name(manoeuvre, V, h),
+                         lambda tmp, logs=logs, title=title: plot_responses(logs, title, tmp))
     return df
+
+
+def _response_name(manoeuvre: str, V: float, h: float) -> str:
+    """File name of the open-loop response figure of ``manoeuvre`` at ``V`` ft/s, ``h`` ft."""
+    return f"response_{manoeuvre}_{V:.0f}fps_{h:.0f}ft.png"
 
 
 def response_points(aircraft: str, params: ModelParams) -> tuple[tuple[float, float], ...]:
