@@ -150,3 +150,14 @@ def test_a_folder_where_design_or_plant_vs_model_writes_a_file_is_refused_before
     code, err = cli([command, "--out", out], capsys)
     assert code == 2 and err.count("\n") == 1 and f"{name}: is a folder, where acfc writes a file" in err, err
     assert sorted(p.name for p in out.iterdir()) == [name]
+
+
+@pytest.mark.parametrize("values", ["[nan]", "[0.5, inf]", "[true]"])
+def test_a_campaign_value_that_is_no_number_is_named_by_its_key(tmp_path, capsys, values):
+    # the key was 'vary[0].values[0].float': the union member pydantic tried, not a key of the file
+    write(tmp_path / "in", "short.toml", SHORT)
+    text = CAMPAIGN.replace('distribution = "uniform"\nlow = -1.0\nhigh = 1.0', f'distribution = "choice"\nvalues = {values}')
+    path = write(tmp_path / "in", "c.toml", text)
+    code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
+    index = values.count(",")
+    assert_bad_input(code, err, tmp_path / "out", str(path), f"'vary[0].values[{index}]':")

@@ -5,11 +5,17 @@ pydantic's message with what is allowed. The files are read by ``controller.toml
 from __future__ import annotations
 
 
+#: The member types a union's errors add to their location (``values[0].float``: a number
+#: of ``list[float | int | str]`` that is not finite); no key of a file is named so.
+_UNION_MEMBERS = frozenset({"float", "int", "str"})
+
+
 def key_path(loc) -> str:
-    """``('fault', 1, 'scale') -> 'fault[1].scale'``."""
+    """``('fault', 1, 'scale') -> 'fault[1].scale'``; a union's member types left out."""
     out = ""
     for part in loc:
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+        if part not in _UNION_MEMBERS:
+            out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
     return out
 
 
