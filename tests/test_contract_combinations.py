@@ -10,7 +10,7 @@ import subprocess
 import sys
 
 import pytest
-from contract_helpers import CAMPAIGN, ROOT, SHORT, assert_bad_input, cli, edit_once, write
+from contract_helpers import CAMPAIGN, MINE, ROOT, SHORT, assert_bad_input, cli, copy_c182, edit_once, write
 
 from controller.assumed.params import aircraft_dir
 
@@ -161,3 +161,14 @@ def test_a_campaign_value_that_is_no_number_is_named_by_its_key(tmp_path, capsys
     code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
     index = values.count(",")
     assert_bad_input(code, err, tmp_path / "out", str(path), f"'vary[0].values[{index}]':")
+
+
+@pytest.mark.parametrize("value", [_HUGE, f"-{_HUGE}"])
+def test_an_assumed_model_integer_no_float_holds_is_bad_input(tmp_path, capsys, monkeypatch, value):
+    # was exit 1 (OverflowError in math.isfinite)
+    mine = copy_c182(tmp_path, monkeypatch)
+    edit_once(mine / "assumed_model.toml", r"(^CD0 = \{ value = )[-0-9.e]+", rf"\g<1>{value}")
+    out = tmp_path / "design"
+    code, err = cli(["design", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "drag.CD0", "1e+06")
+    assert len(err) < 400, err

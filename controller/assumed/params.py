@@ -221,11 +221,13 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
         if not isinstance(entry, dict) or set(entry) != {"value", "source"}:
             raise ParameterError(f"{where} must be a table {{value = <number>, source = \"<text>\"}}")
         value, source = entry["value"], entry["source"]
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or (
+                isinstance(value, float) and not math.isfinite(value)):  # an integer is finite, however long
             raise ParameterError(f"{where}.value must be a finite number, got {value!r}")
-        if abs(value) > MAX_MAGNITUDE:
+        if abs(value) > MAX_MAGNITUDE:  # before any float(): no float holds a TOML integer of 400 digits
+            shown = repr(value) if len(repr(value)) <= 40 else f"{repr(value)[:37]}..."
             raise ParameterError(f"{where}.value must be within +-{MAX_MAGNITUDE:g} (no number of an aircraft of "
-                                 f"this class is larger in the file's units), got {value!r}")
+                                 f"this class is larger in the file's units), got {shown}")
         if not isinstance(source, str) or not source.strip():
             raise ParameterError(f"{where}.source must name where the number comes from")
         values[name] = convert(float(value))
