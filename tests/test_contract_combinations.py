@@ -172,3 +172,20 @@ def test_an_assumed_model_integer_no_float_holds_is_bad_input(tmp_path, capsys, 
     code, err = cli(["design", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "drag.CD0", "1e+06")
     assert len(err) < 400, err
+
+
+@pytest.mark.parametrize("breakage, words", [
+    (lambda text: "[jsbsim\n", ("not valid TOML",)),  # exit 1 (TOMLDecodeError), read before the plant's reader
+    (lambda text: text.encode() + b"# caf\xe9\n", ("not a UTF-8 text file",)),  # exit 1 (UnicodeDecodeError)
+    (lambda text: "throttle = 'x'\n" + text.replace("[throttle]", "[throttle_]"), ("throttle",)),  # AttributeError
+])
+@pytest.mark.jsbsim
+def test_derive_model_reads_a_plant_file_with_the_plants_reader(tmp_path, capsys, monkeypatch, breakage, words):
+    mine = copy_c182(tmp_path, monkeypatch)
+    path = mine / "plant.toml"
+    broken = breakage(path.read_text())
+    path.write_bytes(broken if isinstance(broken, bytes) else broken.encode())
+    out = tmp_path / "out" / "model.toml"
+    code, err = cli(["derive-model", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, tmp_path / "out", str(path), *words)
+

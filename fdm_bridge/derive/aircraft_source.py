@@ -13,7 +13,6 @@ the mass and geometry JSBSim read from the definition's ``<metrics>`` and ``<mas
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,6 +30,7 @@ from fdm_bridge.plants.definition_files import (
     xml_number,
 )
 from fdm_bridge.plants.plant import TrimInfo
+from fdm_bridge.plants.plant_config import PLANT_FILE, load_plant_config
 
 ELEVATOR_HOLD_S = 1.5  # long enough for a 60 deg/s actuator to cross the whole travel
 _FAR_RAD = 10.0  # an elevator command beyond any travel: the plant clips it to its limit
@@ -81,16 +81,16 @@ def _adapted(name: str) -> tuple[Path, str] | None:
         folder = aircraft_dir(name)
     except ParameterError:
         return None
-    adapter = folder / "plant.toml"
-    config = tomllib.loads(adapter.read_text()) if adapter.is_file() else {}
-    meaning = config.get("throttle", {}).get("meaning", "power_fraction")
-    if meaning == "power_fraction":
-        meaning = "the fraction of full-throttle shaft power"
-    meaning = f"fcs/throttle-cmd-norm, {meaning} ({'plant.toml' if config else 'the aircraft FCS map'})"
-    jsb = config.get("jsbsim", {})
-    if jsb.get("source") == "jsbsim":
-        return stock_definition(jsb.get("model") or name), meaning
-    own = folder / f"{jsb.get('model') or name}.xml"
+    if not (folder / PLANT_FILE).exists():
+        own = folder / f"{name}.xml"
+        return (own, "fcs/throttle-cmd-norm, the fraction of full-throttle shaft power (the aircraft FCS map)"
+                ) if own.is_file() else None
+    config = load_plant_config(name)  # the plant's own reader: a malformed file is one line naming it
+    meaning = "the fraction of full-throttle shaft power" if config.throttle.meaning == "power_fraction" else "lever"
+    meaning = f"fcs/throttle-cmd-norm, {meaning} (plant.toml)"
+    if config.jsbsim.source == "jsbsim":
+        return stock_definition(config.model), meaning
+    own = folder / f"{config.model}.xml"
     return (own, meaning) if own.is_file() else None
 
 
