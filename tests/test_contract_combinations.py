@@ -189,3 +189,21 @@ def test_derive_model_reads_a_plant_file_with_the_plants_reader(tmp_path, capsys
     code, err = cli(["derive-model", "--aircraft", MINE, "--out", out], capsys)
     assert_bad_input(code, err, tmp_path / "out", str(path), *words)
 
+
+@pytest.mark.jsbsim
+def test_derive_model_refuses_a_path_for_a_stock_aircrafts_name(tmp_path, capsys):
+    # ./c172p was derived (exit 0): the jsbsim package's aircraft/./c172p/./c172p.xml
+    out = tmp_path / "out" / "model.toml"
+    code, err = cli(["derive-model", "--aircraft", "./c172p", "--out", out], capsys)
+    assert_bad_input(code, err, tmp_path / "out", "'./c172p'", "a path, not an aircraft's name")
+
+
+@pytest.mark.parametrize("model", ["./c182", "c182/../c182"])
+@pytest.mark.jsbsim
+def test_a_plant_file_naming_its_jsbsim_model_by_a_path_is_bad_input(tmp_path, capsys, monkeypatch, model):
+    mine = copy_c182(tmp_path, monkeypatch)
+    edit_once(mine / "plant.toml", r'^model = "c182"', f'model = "{model}"')
+    scenario = write(tmp_path / "in", "s.toml", SHORT.replace("211.74", "180.0") + f'\n[plant]\naircraft = "{MINE}"\n')
+    out = tmp_path / "out"
+    code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
+    assert_bad_input(code, err, out, str(mine / "plant.toml"), "[jsbsim] model", "pattern")

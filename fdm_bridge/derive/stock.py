@@ -62,7 +62,11 @@ def stock_root() -> Path:
 
 
 def stock_definition(name: str) -> Path:
-    """``aircraft/NAME/NAME.xml`` of the jsbsim package; AircraftNotFoundError when absent."""
+    """``aircraft/NAME/NAME.xml`` of the jsbsim package; AircraftNotFoundError when absent, or
+    when ``name`` is a path (``./c172p``: a name of acfc's is a folder name, never a path)."""
+    if name in ("", ".", "..") or Path(name).name != name:
+        raise AircraftNotFoundError(f"aircraft '{name}': a path, not an aircraft's name; allowed: the name of a "
+                                    f"folder of {stock_root() / 'aircraft'} (c172p, c182, ...) or of an acfc aircraft")
     path = stock_root() / "aircraft" / name / f"{name}.xml"
     if not path.is_file():
         raise AircraftNotFoundError(f"aircraft '{name}': no {path} in the jsbsim package")
