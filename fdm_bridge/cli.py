@@ -29,6 +29,7 @@ def _cmd_design(args: argparse.Namespace) -> int:
     from controller.design.aircraft import aircraft_design, numbers_of
     from fdm_bridge.reports.design_report import design_folder, write_design_outputs
 
+    _check_aircraft(args)
     with design_folder(Path(args.out)) as out:  # checked before the design: bad input leaves no folder
         start = time.perf_counter()
         design = aircraft_design(args.aircraft)
@@ -76,11 +77,11 @@ def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
 
 
 def _check_aircraft(args: argparse.Namespace) -> None:
-    """``--aircraft`` and ``--design-aircraft`` name shipped aircraft (one line, exit 2)."""
+    """``--aircraft`` and ``--design-aircraft`` (where the command has it) name shipped aircraft (one line, exit 2)."""
     from controller.assumed.params import shipped_aircraft
     from fdm_bridge.flight.flights import check_choice
 
-    for option, value in (("--aircraft", args.aircraft), ("--design-aircraft", args.design_aircraft)):
+    for option, value in (("--aircraft", args.aircraft), ("--design-aircraft", getattr(args, "design_aircraft", None))):
         if value is not None:
             check_choice(option, value, shipped_aircraft())
 
@@ -153,12 +154,11 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_plant_vs_model(args: argparse.Namespace) -> int:
-    from controller.assumed.params import aircraft_dir
     from fdm_bridge.flight.output_folder import claimed_folder
     from fdm_bridge.plants.jsbsim_linearize import METHOD
     from fdm_bridge.reports.plant_vs_model import summary, write_outputs
 
-    aircraft_dir(args.aircraft)  # unknown aircraft: ParameterError, exit 2
+    _check_aircraft(args)
     with claimed_folder(Path(args.out)) as out:  # a malformed aircraft file found inside leaves no folder
         start = time.perf_counter()
         df = write_outputs(out, args.aircraft)

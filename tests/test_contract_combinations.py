@@ -207,3 +207,11 @@ def test_a_plant_file_naming_its_jsbsim_model_by_a_path_is_bad_input(tmp_path, c
     out = tmp_path / "out"
     code, err = cli(["run", scenario, "--plant", "jsbsim", "--law", "lqr", "--out", out], capsys)
     assert_bad_input(code, err, out, str(mine / "plant.toml"), "[jsbsim] model", "pattern")
+
+
+@pytest.mark.parametrize("command", ["design", "plant-vs-model"])
+@pytest.mark.parametrize("name", ["../aircraft/bonanza", "__pycache__", ""])
+def test_an_unknown_aircraft_of_design_or_plant_vs_model_names_the_option(tmp_path, capsys, command, name):
+    # the line was "aircraft '...' not found in ...": the option unnamed, as run's and compare's name it
+    code, err = cli([command, "--aircraft", name, "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", f"--aircraft '{name}': unknown; allowed: ", "bonanza, c172p")
