@@ -107,7 +107,8 @@ def test_a_campaigns_run_files_that_cannot_be_written_are_refused_before_any_fli
 
 def test_a_named_pipe_among_a_campaigns_run_files_is_not_waited_for(tmp_path):
     # was a campaign blocked forever reading it (is it a finished task's result?)
-    path, out = _campaign_into(tmp_path, lambda folder: ((folder / "runs").mkdir(), os.mkfifo(folder / "runs" / "x.json")))
+    path, out = _campaign_into(tmp_path, lambda folder: ((folder / "runs").mkdir(),
+                                                         os.mkfifo(folder / "runs" / "x.json")))
     argv = [sys.executable, "-m", "fdm_bridge.cli", "campaign", path, "--workers", "1", "--out", out]
     done = subprocess.run(list(map(str, argv)), check=False, env={**os.environ, "PYTHONPATH": str(ROOT)},
                           capture_output=True, text=True, timeout=120)
@@ -156,7 +157,8 @@ def test_a_folder_where_design_or_plant_vs_model_writes_a_file_is_refused_before
 def test_a_campaign_value_that_is_no_number_is_named_by_its_key(tmp_path, capsys, values):
     # the key was 'vary[0].values[0].float': the union member pydantic tried, not a key of the file
     write(tmp_path / "in", "short.toml", SHORT)
-    text = CAMPAIGN.replace('distribution = "uniform"\nlow = -1.0\nhigh = 1.0', f'distribution = "choice"\nvalues = {values}')
+    text = CAMPAIGN.replace('distribution = "uniform"\nlow = -1.0\nhigh = 1.0',
+                            f'distribution = "choice"\nvalues = {values}')
     path = write(tmp_path / "in", "c.toml", text)
     code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
     index = values.count(",")

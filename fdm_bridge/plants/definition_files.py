@@ -169,7 +169,8 @@ def lever_writers(root: ET.Element) -> list[str]:
 _MASSES = (("mass_balance", "ixx", "moment of inertia", False), ("mass_balance", "iyy", "moment of inertia", False),
            ("mass_balance", "izz", "moment of inertia", False), ("mass_balance", "emptywt", "empty weight", False),
            ("mass_balance/pointmass", "weight", "point mass's weight", True),
-           ("propulsion/tank", "capacity", "tank's capacity", True), ("propulsion/tank", "contents", "tank's fuel", True))
+           ("propulsion/tank", "capacity", "tank's capacity", True),
+           ("propulsion/tank", "contents", "tank's fuel", True))
 
 
 def check_masses(root: ET.Element, path: Path) -> None:
@@ -186,6 +187,7 @@ def check_masses(root: ET.Element, path: Path) -> None:
         for element in root.findall(parent):
             value = xml_number(element, tag, path)
             if value < 0.0 or (value == 0.0 and not zero):  # NaN: the element is not there
-                allowed = f"a number >= 0 (a {what} is never negative)" if zero else f"a number > 0 (an aircraft's {what})"
+                allowed = (f"a number >= 0 (a {what} is never negative)" if zero
+                           else f"a number > 0 (an aircraft's {what})")
                 raise AircraftDefinitionError(f"{path}: <{parent}><{tag}> {element.findtext(tag).strip()}; allowed: "
                                               f"{allowed}")

@@ -61,7 +61,7 @@ class DefinitionConfig(Section):
     """``[jsbsim]``: where the JSBSim definition lives."""
 
     source: Literal["acfc", "jsbsim"]
-    # JSBSim model name (its NAME.xml; a name, never a path: ./c182 or ../x would be read from elsewhere); default: the folder's
+    # JSBSim model name (its NAME.xml; a name, never a path: ./c182 would be read from elsewhere); default: the folder's
     model: str | None = Field(default=None, min_length=1, pattern=r"^[A-Za-z0-9][A-Za-z0-9_-]*$")
     reference: str = ""
     flightgear_properties: list[FlightGearProperty] = Field(default_factory=list)  # read by a stock system, never JSBSim's: declared at 0

@@ -216,7 +216,8 @@ def write_outputs(out_dir: Path, aircraft: str = DEFAULT_AIRCRAFT, points=None, 
     out_dir.mkdir(parents=True, exist_ok=True)
     params = load_params(aircraft_dir(aircraft) / "assumed_model.toml")
     responses = response_points(aircraft, params)
-    manoeuvres = (("doublet", f"elevator doublet +-{DOUBLET_DEG:g} deg"), ("throttle", f"throttle step +{THROTTLE_STEP:g}"))
+    manoeuvres = (("doublet", f"elevator doublet +-{DOUBLET_DEG:g} deg"),
+                  ("throttle", f"throttle step +{THROTTLE_STEP:g}"))
     figures = [_response_name(manoeuvre, V, h) for V, h in responses for manoeuvre, _ in manoeuvres]
     for name in ("plant_vs_model.csv", "plant_vs_model.json", *figures):  # before the comparisons, not after
         check_file_name(out_dir / name)
