@@ -11,6 +11,7 @@ JSBSim is given (the jsbsim package's ``engine/``, ``systems/``), as JSBSim's
 
 from __future__ import annotations
 
+import functools
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -29,12 +30,42 @@ def parse_xml(path: Path) -> ET.Element:
     AircraftDefinitionError
         When it cannot be read or is not well-formed XML (naming the file and where; exit 2).
     """
+    return _parsed(path, _read(path))
+
+
+def read_xml(path: Path) -> ET.Element:
+    """:func:`parse_xml` of ``path``, parsed once a process while the file's bytes stay the
+    same (a plant reads its definition and propeller files several times). The tree is shared:
+    read it only (a caller that edits one parses its own with :func:`parse_xml`).
+
+    Raises
+    ------
+    AircraftDefinitionError
+        As :func:`parse_xml`.
+    """
+    return _shared_tree(str(path), _read(path))
+
+
+def _read(path: Path) -> bytes:
     try:
-        return ET.parse(path).getroot()
+        return Path(path).read_bytes()
+    except OSError as exc:
+        raise AircraftDefinitionError(f"{path}: cannot be read ({type(exc).__name__}: {exc})") from None
+
+
+def _parsed(path: Path, data: bytes) -> ET.Element:
+    try:
+        return ET.fromstring(data)
     except ET.ParseError as exc:
         raise AircraftDefinitionError(f"{path}: not well-formed XML ({exc}); allowed: a JSBSim XML file") from None
-    except (OSError, UnicodeError) as exc:
+    except UnicodeError as exc:
         raise AircraftDefinitionError(f"{path}: cannot be read ({type(exc).__name__}: {exc})") from None
+
+
+@functools.lru_cache(maxsize=64)
+def _shared_tree(path: str, data: bytes) -> ET.Element:
+    """The tree of ``data`` read from ``path``, keyed by both (a changed file is parsed again)."""
+    return _parsed(Path(path), data)
 
 
 def xml_number(root: ET.Element, tag: str, path: Path) -> float:
@@ -79,7 +110,7 @@ def find_file(definition: Path, name: str, kind: str, fallback: Path) -> Path:
 
 def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
     """Every engine and thruster file of ``definition`` (engines first, in their order)."""
-    root = parse_xml(definition)
+    root = read_xml(definition)
     names = [e.get("file") for e in root.findall("propulsion/engine")]
     names += [t.get("file") for t in root.findall("propulsion/engine/thruster")]
     return [find_file(definition, n, "engine", engine_dir) for n in names if n]
@@ -101,7 +132,7 @@ def check_engine_numbers(definition: Path, engine_dir: Path) -> None:
         Naming the file, the element and its text.
     """
     for path in engine_files(definition, engine_dir):
-        for element in parse_xml(path).iter():
+        for element in read_xml(path).iter():
             text = (element.text or "").strip()
             if len(element) or not text or element.tag in TEXT_LEAVES:
                 continue
@@ -122,7 +153,7 @@ def thruster_file(definition: Path, engine_dir: Path) -> Path:
         When it has no ``propulsion/engine/thruster`` element, the engines' propellers differ,
         or the file is not found.
     """
-    files = [t.get("file", "").strip() for t in parse_xml(definition).findall("propulsion/engine/thruster")]
+    files = [t.get("file", "").strip() for t in read_xml(definition).findall("propulsion/engine/thruster")]
     if not files or not all(files):
         raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element with a file")
     names = set(map(file_name, files))

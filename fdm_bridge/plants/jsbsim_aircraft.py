@@ -34,7 +34,7 @@ from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.definition_files import (
     check_engine_numbers,
     has_retractable_gear,
-    parse_xml,
+    read_xml,
     thruster_file,
     xml_number,
 )
@@ -91,7 +91,7 @@ class PropellerLimits:
 def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
     """The first engine's propeller limits, read from the aircraft's JSBSim files."""
     path = thruster_file(paths.xml, paths.engine_dir)
-    prop = parse_xml(path)
+    prop = read_xml(path)
     for tag in ("diameter", "ixx"):  # JSBSim takes a missing one for 0: a propeller without thrust or inertia
         if not xml_number(prop, tag, path) > 0.0:
             raise AircraftDefinitionError(f"{path}: <{tag}> {prop.findtext(tag, 'missing').strip()}; allowed: a "
@@ -141,7 +141,7 @@ class JSBSimAircraft:
         self.name = name
         check_engine_numbers(self.paths.xml, self.paths.engine_dir)
         self.propeller = propeller_limits(self.paths)
-        definition = parse_xml(self.paths.xml)
+        definition = read_xml(self.paths.xml)
         self.engines = engine_count(definition)
         self.retractable_gear = has_retractable_gear(definition)
         self.fdm = None
