@@ -8,3 +8,15 @@ rules, metrics, logs, figures) -> ``campaigns`` (many flights, locally or on Das
 Depends on ``controller``, never the other way round. Units are converted here, once;
 inside, everything is ft, s, slug, lbf, rad.
 """
+
+import os
+
+#: OpenBLAS (numpy's and scipy's) on one thread unless the environment says otherwise, set
+#: before either is loaded (by the ``acfc`` command, which imports this package first; a
+#: campaign's workers inherit it). The matrices here are small (the model's 4 x 4 and 6 x 6,
+#: triangulations of some 40 points): OpenBLAS's worker threads give nothing there, and on a
+#: busy machine each LAPACK call waits for them (up to ~5 ms a call on two shared cores; a
+#: gain schedule's triangle transforms took ~0.4 s). Flights are the same to the bit
+#: (``tools/behaviour_check.py``: every shipped scenario, law and plant). A process that
+#: loaded numpy before importing the bridge keeps its thread count.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
