@@ -6,9 +6,17 @@ pytest's temporary root (``ACFC_CACHE_DIR``, inherited by the CLI run in subproc
 And a guard: a test that creates a JSBSim ``FGFDMExec`` (in its set-up, its body or a fixture
 it is the first to use) without ``@pytest.mark.jsbsim`` fails, so that ``pytest -m "not
 jsbsim"`` never flies JSBSim. JSBSim flown in a subprocess (the CLI) is not seen by it.
+
+OpenBLAS runs on one thread, as under the ``acfc`` command (``fdm_bridge/__init__.py``): set
+here, before numpy is loaded, and inherited by the xdist workers and the CLI's subprocesses
+(two workers, each with OpenBLAS threads of its own, wait on each other's on two cores).
 """
 
 from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import shutil
 
