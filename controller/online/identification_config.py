@@ -60,7 +60,7 @@ class IdentificationConfig:
     forgetting: float = 0.99
     engine_forgetting: float = 0.999
     prior_std: float = 0.3
-    multiplier_prior_std: float = 0.1
+    multiplier_prior_std: float = 0.15
     noise: tuple = (1e-2, 1e-4, 1e-3)
     offset_unit: tuple = (4.0, 0.02, 0.3)
     offset_bound: float = 2.0
