@@ -90,3 +90,14 @@ def design_config():
 @pytest.fixture(scope="session")
 def design():
     return aircraft_design()
+
+
+@pytest.fixture
+def my_bonanza(tmp_path, monkeypatch):
+    """A copy of the Bonanza's folder (an ``acfc`` definition, ``my-bonanza.xml``) on
+    ``$ACFC_AIRCRAFT_PATH``, to be broken."""
+    folder = tmp_path / "aircraft" / "my-bonanza"
+    shutil.copytree(aircraft_dir("bonanza"), folder)
+    (folder / "bonanza.xml").rename(folder / "my-bonanza.xml")
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    return folder

@@ -5,14 +5,12 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 
 import pytest
 from contract_helpers import CAMPAIGN, MINE, ROOT, SHORT, assert_bad_input, cli, copy_c182, edit_once, write
 
-from controller.assumed.params import aircraft_dir
 
 _HUGE = "9" * 400  # a TOML integer has no size limit; no float holds it
 
@@ -39,15 +37,6 @@ def test_an_index_with_a_leading_zero_is_bad_input(tmp_path, capsys):
     code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", str(path), "'vary[1].key'", "command[00].delta", "leading zero")
 
-
-@pytest.fixture
-def my_bonanza(tmp_path, monkeypatch):
-    """A copy of the Bonanza's folder (its own JSBSim definition), ``my-bonanza``, to be broken."""
-    folder = tmp_path / "aircraft" / "my-bonanza"
-    shutil.copytree(aircraft_dir("bonanza"), folder)
-    (folder / "bonanza.xml").rename(folder / "my-bonanza.xml")
-    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
-    return folder
 
 
 @pytest.mark.parametrize("pattern, replacement, words", [

@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 
@@ -22,7 +21,6 @@ from contract_helpers import (
     write,
 )
 
-from controller.assumed.params import aircraft_dir
 from fdm_bridge.campaigns.campaign_file import load_campaign
 
 J3CUB = '\n[law]\ndesign_aircraft = "j3cub"\n'  # laws designed on a Cub, flown at a Bonanza's 211 ft/s
@@ -112,15 +110,6 @@ def test_a_propeller_more_than_100_percent_efficient_is_bad_input(tmp_path, caps
     code, err, out = _fly_mine(tmp_path, capsys, plant="model")
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), "'propulsion.prop_efficiency'", "<= 1")
 
-
-@pytest.fixture
-def my_bonanza(tmp_path, monkeypatch):
-    """A copy of the Bonanza (an ``acfc`` definition, ``my-bonanza.xml``) on ``$ACFC_AIRCRAFT_PATH``."""
-    folder = tmp_path / "aircraft" / "my-bonanza"
-    shutil.copytree(aircraft_dir("bonanza"), folder)
-    (folder / "bonanza.xml").rename(folder / "my-bonanza.xml")
-    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
-    return folder
 
 
 @pytest.mark.parametrize("breakage, words", [
