@@ -86,7 +86,7 @@ def write_figures(flights: dict[str, pd.DataFrame], out_dir: Path, prefix: str, 
             fig, axes = figures[len(panels)]
             _clear(axes)
         else:
-            fig, axes = figures.setdefault(len(panels), _new_figure(len(panels), title))
+            fig, axes = figures[len(panels)] = _new_figure(len(panels), title)
         for ax, (column, label, command) in zip(axes, panels):
             for law, log in flights.items():
                 ax.plot(log["time_s"], log[column], label=law, linewidth=1.4)
