@@ -1,5 +1,5 @@
 """Bad input found by fuzzing combinations of otherwise valid keys and TOML's own edge cases
-(session 24): exit 2 with one line naming the file and the key, nothing written."""
+(stop 23): exit 2 with one line naming the file and the key, nothing written."""
 
 from __future__ import annotations
 
@@ -36,7 +36,6 @@ def test_an_index_with_a_leading_zero_is_bad_input(tmp_path, capsys):
     path = write(tmp_path / "in", "c.toml", CAMPAIGN + second)
     code, err = cli(["campaign", path, "--workers", "1", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", str(path), "'vary[1].key'", "command[00].delta", "leading zero")
-
 
 
 @pytest.mark.parametrize("pattern, replacement, words", [
