@@ -9,7 +9,9 @@ from flying import fly_law
 
 from controller.assumed.model import derivatives
 from controller.laws.adaptive import OFFSET_UNITS
-from controller.online.identification import ID_PARAMETERS
+from controller.assumed.trim import trim
+from controller.online.identification import ID_PARAMETERS, IdentificationConfig, ParameterEstimator
+from controller.online.prediction import AssumedModelPrediction
 from controller.online.identification_kernel import ID_OFFSETS
 from controller.online.residual_noise import ResidualNoise
 from fdm_bridge.flight.loop import run_scenario
@@ -92,23 +94,11 @@ def test_a_midflight_thrust_loss_is_seen_within_1_s(flown, design, plant):
     assert np.all(after >= 0.5 * LOSS_SCALE), (before, after.min(), after.max())
 
 
-THRUST_FINDING = pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "finding (issue 15 items 1-2 built): the estimate no longer freezes, but the loss is split between "
-        "the thrust scale and the speed offset (measured from 6 s to the end: thrust 0.666..0.680, offset "
-        "-0.37 ft/s^2 on the model plant; thrust 0.697..0.721, offset -0.41 ft/s^2 on JSBSim): the throttle "
-        "sits on its stop 92-98 % of the time after the loss, and at one throttle a thrust scale and an "
-        "additive speed offset are the same regressor, so the data cannot split them; the learned model "
-        "predicts the flown aircraft (the split is set by the priors), the thrust number is not identified"
-    ),
-)
-
-
-@pytest.mark.parametrize("plant", [pytest.param("model", marks=THRUST_FINDING),
-                                   pytest.param("jsbsim", marks=[pytest.mark.jsbsim, THRUST_FINDING])])
+@pytest.mark.parametrize("plant", PLANTS)
 def test_a_midflight_thrust_loss_is_identified_within_10_percent_in_1_s(flown, design, plant):
     # the issue's criterion: within 10 % of 0.6 within 1 s of the loss, and there to the end
+    # (a strict xfail until stop 23: the loss was split between the thrust scale and the speed
+    # offset while the multipliers' prior was as loose as the offsets')
     t, thrust = _thrust_estimate(flown, design, plant)
     after = thrust[t >= LOSS_T_S + 1.0]
     assert np.all(np.abs(after - LOSS_SCALE) <= 0.1 * LOSS_SCALE), (after.min(), after.max())
@@ -167,3 +157,38 @@ def test_the_residual_noise_level_is_the_mean_square_then_the_clipped_spread_abo
     assert noise.known and 4.0 < level.mean() < 16.0  # ~ the variance 9, the outlier clipped
     np.testing.assert_array_equal(noise.floored(100.0), [level[0], 100.0, 100.0])
     np.testing.assert_array_equal(noise.floored(0.0), level)
+
+
+def test_the_multipliers_prior_is_tighter_until_a_change_of_the_plant_releases_it(design):
+    # controller.online.identification: the failure multipliers start at multiplier_prior_std,
+    # the offsets and engine fractions at prior_std; a change of the plant (here the speed
+    # falling 1 ft/s a step faster than the model predicts, 20 steps) is detected and gives the
+    # multipliers prior_std's information back, so their variance rises above the tight prior's
+    config = IdentificationConfig()
+    estimator = ParameterEstimator(design.params, 0.05, config)
+    n = len(ID_PARAMETERS)
+    variance = np.diag(estimator.P)
+    np.testing.assert_allclose(variance[:n], config.multiplier_prior_std**2)
+    np.testing.assert_allclose(variance[n:], config.prior_std**2)
+    op = trim(211.74, 5000.0, design.params)
+    x, u = op.x0.copy(), op.u0.copy()
+    for _ in range(40):
+        x_next = AssumedModelPrediction(design.params, 0.05).step(x, np.zeros(2), u, x[[0, 1]], 5000.0)[0]
+        estimator.update(x, u, u, 5000.0, x_next)
+        x = x_next
+    assert estimator.changes == 0
+    assert np.all(np.diag(estimator.P)[:n] <= config.multiplier_prior_std**2 * (1 + 1e-9))
+    for _ in range(20):
+        x_next = AssumedModelPrediction(design.params, 0.05).step(x, np.zeros(2), u, x[[0, 1]], 5000.0)[0]
+        x_next[0] -= 1.0
+        estimator.update(x, u, u, 5000.0, x_next)
+        x = x_next
+    assert estimator.changes >= 1
+    assert np.max(np.diag(estimator.P)[:n]) > 2.0 * config.multiplier_prior_std**2
+    assert np.max(np.diag(estimator.P)) <= config.prior_std**2 * (1 + 1e-9)
+
+
+@pytest.mark.parametrize("stds", [(0.3, 0.0), (0.3, 0.31), (0.3, -0.1)])
+def test_a_multiplier_prior_looser_than_the_offsets_or_not_positive_is_refused(stds):
+    with pytest.raises(ValueError, match="multiplier_prior_std"):
+        IdentificationConfig(prior_std=stds[0], multiplier_prior_std=stds[1])

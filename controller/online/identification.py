@@ -52,9 +52,19 @@ units of ``offset_unit``) so that one prior covers them all. What keeps it from 
   way to its lagged value, one fraction for a throttle moving up and one for down, estimated
   with the other parameters (prior 0: at once; forgotten slowly, ``engine_forgetting``); what
   the lag's shape leaves counts as residual noise in proportion to the change not yet followed;
+* failures as rare events: while no change of the plant is detected, the multipliers' prior
+  is ``multiplier_prior_std``, tighter than the offsets' ``prior_std``, so that what the data
+  leave undetermined (thrust against induced drag and a speed offset at one throttle, a
+  gust's share) stays near nominal or goes to the offsets, which describe a plant's
+  mismatch everywhere, instead of running along the collinear direction (measured on JSBSim:
+  a 0.79 thrust loss that the change test does not see moved thrust 1.16 -> 1.74 and the
+  speed offset to -2 ft/s^2 in 0.5 s; in light turbulence, no failure, the stock c172p's
+  thrust went to 0.54 in 4 s);
 * a way back from a stale memory: a change of the plant (the residual, normalised by its
   expected spread including the gusts', persistently beyond ``change_sigma``) resets the
-  failure multipliers' information to the prior's, not the offsets' or the engine fractions':
+  failure multipliers' information to ``prior_std``'s (the stabilised forgetting then
+  tightens it back towards ``multiplier_prior_std``'s over its memory), not the offsets' or
+  the engine fractions':
   a failure changes what the multipliers describe, not what the aircraft differs by
   everywhere or how its engine follows the throttle, and an offset or a fraction free again
   would absorb part of the failure (a thrust loss with the throttle on its stop reads the
@@ -129,7 +139,8 @@ class ParameterEstimator:
         self._rate[IELEVATOR] = nominal.elevator_rate_radps
         n = self._D.shape[1]
         self.z = np.zeros(n)
-        self._J0 = np.eye(n) / config.prior_std**2  # the prior's information
+        # the prior's information, and what a detected change leaves the multipliers' (module docstring)
+        self._J0, self._J_release = _prior_information(config, n, len(ID_PARAMETERS))
         self._J = self._J0.copy()
         # per-step forgetting of each pair of parameters (sqrt(lam_i lam_j): the engine's slower)
         lam = np.full(n, config.forgetting)
@@ -222,7 +233,7 @@ class ParameterEstimator:
             x_prev, u_prev, u_now, np.asarray(x_now, float), self._rate, self._pv, self._pv_nominal, self._D_model,
             half_rho_S, eta_p_full, self.dt_s, _DELTA, (engine_index, lag_gap, ENGINE_FRACTION_UNIT, throttle_lead),
             _ROWS, self._noise, (noise.level, noise.mean, noise.n, noise.mean_time_s, noise.time_s, GUST_FLOORED_ROWS),
-            float(gust_level), self._J, self._J0, self._keep, self.z, self._z_bounds, self._tests, self._change,
+            float(gust_level), self._J, self._J0, self._J_release, self._keep, self.z, self._z_bounds, self._tests, self._change,
             len(ID_PARAMETERS), self._level)
         self.changes += int(changed)
 
@@ -244,6 +255,15 @@ class ParameterEstimator:
         fraction = ENGINE_FRACTION_PRIOR + ENGINE_FRACTION_UNIT * self.z[index]
         u_prev[ITHROTTLE] = u_now[ITHROTTLE] = throttle + fraction * gap
         return u_prev, u_now, index, gap, throttle - lagged_end
+
+
+def _prior_information(config: IdentificationConfig, n: int, n_multipliers: int):
+    """``(J0, J_release)``: the prior's information (the multipliers' ``multiplier_prior_std``, the
+    others' ``prior_std``), and the same with the multipliers' at ``prior_std`` (a detected change)."""
+    J_release = np.eye(n) / config.prior_std**2
+    J0 = J_release.copy()
+    J0[:n_multipliers, :n_multipliers] = np.eye(n_multipliers) / config.multiplier_prior_std**2
+    return J0, J_release
 
 
 def _parameter_bounds(config: IdentificationConfig, theta_nominal: np.ndarray, n_engine: int):

@@ -18,7 +18,14 @@ class IdentificationConfig:
         The same for the engine fractions (0.999: ~50 s), a property of the engine that the
         throttle's transients reveal only now and then.
     prior_std : float
-        Initial and largest standard deviation of each normalised parameter.
+        Initial and largest standard deviation of each normalised offset and engine fraction,
+        and of each failure multiplier for a while after a detected change of the plant.
+    multiplier_prior_std : float
+        Standard deviation of each failure multiplier's prior while no change of the plant is
+        detected (at most ``prior_std``): a failure is a rare event, so in steady operation
+        the multipliers are held near their nominal values and the offsets carry what a plant
+        differs by everywhere; a detected change gives them ``prior_std``, and the stabilised
+        forgetting tightens it back over the memory ``1 / (1 - forgetting)``.
     noise : tuple of float
         Residual scale of ``[V (ft/s), gamma (rad), q (rad/s)]`` per step in still air:
         model mismatch and unmodelled motion (the states are measured exactly). A plant's
@@ -53,6 +60,7 @@ class IdentificationConfig:
     forgetting: float = 0.99
     engine_forgetting: float = 0.999
     prior_std: float = 0.3
+    multiplier_prior_std: float = 0.15
     noise: tuple = (1e-2, 1e-4, 1e-3)
     offset_unit: tuple = (4.0, 0.02, 0.3)
     offset_bound: float = 2.0
@@ -64,3 +72,7 @@ class IdentificationConfig:
     outlier_sigma: float = 30.0
     lower: float = 0.1
     upper: float = 2.0
+
+    def __post_init__(self):
+        if not 0.0 < self.multiplier_prior_std <= self.prior_std:
+            raise ValueError("IdentificationConfig: need 0 < multiplier_prior_std <= prior_std")

@@ -147,7 +147,7 @@ def forgotten(J, J0, n):
 
 @compiled
 def estimation_step(x_prev, u_prev, u_now, x_now, rate, pv, pv_nominal, D_model, half_rho_S, eta_p_full, dt, delta,
-                    engine, rows, noise, noise_state, gust_level, J, J0, keep, z, z_bounds, tests, change,
+                    engine, rows, noise, noise_state, gust_level, J, J0, J_release, keep, z, z_bounds, tests, change,
                     n_multipliers, out):
     """One estimation step (``controller.online.identification``, ``ParameterEstimator.update``)
     from the predictions to the new estimate, as one compiled call.
@@ -158,8 +158,9 @@ def estimation_step(x_prev, u_prev, u_now, x_now, rate, pv, pv_nominal, D_model,
     mean less the throttle, the fractions' unit, the throttle's lead over its lagged value)``; ``noise_state`` the
     residual level's ``(level, mean, n, mean_time_s, time_s, floored_rows)``
     (``controller.online.residual_noise``, level and mean updated in place); ``tests`` is
-    ``(outlier_sigma, change_sigma, change gain a step)``. ``out`` receives the floored level.
-    Returns ``(z, J, n, innovation, innovation_nominal, residual sigma, used, change, changed)``.
+    ``(outlier_sigma, change_sigma, change gain a step)``; ``J0`` the prior's information (the
+    forgetting's target) and ``J_release`` the multipliers' after a detected change. ``out``
+    receives the floored level. Returns ``(z, J, n, innovation, innovation_nominal, residual sigma, used, change, changed)``.
     """
     n_state, n_par = x_prev.shape[0], J.shape[0]
     pred, pred_nominal = np.empty(n_state), np.empty(n_state)
@@ -188,8 +189,8 @@ def estimation_step(x_prev, u_prev, u_now, x_now, rate, pv, pv_nominal, D_model,
     used = known and sigma <= outlier_sigma
     change += change_gain * (sigma**2 - change)
     changed = change > change_sigma**2 and known
-    if changed:  # the multipliers' information back to the prior's
-        J = forgotten(J, J0, n_multipliers)
+    if changed:  # the multipliers' information back to the released prior's (J_release)
+        J = forgotten(J, J_release, n_multipliers)
         change = 0.0
     z_new, J_new = information_step(J, J0, keep, z, H, R, e, used, z_bounds[0], z_bounds[1])
     return z_new, J_new, count, np.dot(e, e), np.dot(e_nominal, e_nominal), sigma, used, change, changed
