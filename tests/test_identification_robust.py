@@ -179,6 +179,25 @@ def test_supervisor_turns_back_while_the_law_works_the_controls_far_harder_than_
     assert s.weight == 1.0 and not s.too_active
 
 
+@pytest.mark.parametrize(("held", "wrong"), [((1, 0, 3.0), True), ((-1, 0, -3.0), True), ((1, 0, -3.0), False),
+                                             ((-1, 0, 3.0), False), ((1, 1, 3.0), False), ((0, 0, 3.0), False)])
+def test_a_throttle_held_on_a_stop_the_wrong_way_turns_the_supervisor_back(held, wrong):
+    # the learned model predicts better all along and the controls are steady; the throttle
+    # is on a stop (+1 upper, -1 lower) with the speed error V - V_cmd (ft/s): on the stop
+    # that drives the speed further from the command, with the reference law off it, the
+    # model is turned from (weight 0, a restart) within a window; on the stop that drives it
+    # back (a thrust loss: full throttle while slower), or with the reference on the same
+    # stop (the aircraft can do no better), or off the stops, it is kept
+    s = ModelSupervisor(0.05)
+    quiet = (0.001, 0.0)
+    for _ in range(40):
+        s.step(0.2, 1.0, quiet, quiet)
+    assert s.weight == 1.0
+    restarted = [s.step(0.2, 1.0, quiet, quiet, throttle_held=held) for _ in range(40)]
+    assert s.wrong_way == wrong and not s.too_active
+    assert (s.weight, any(restarted)) == ((0.0, True) if wrong else (1.0, False))
+
+
 def test_a_model_the_law_keeps_working_hard_with_is_held_off_longer_each_time():
     # learning, fallback, relearning: each new chatter burst doubles the time the weight is
     # held at 0 after it, so the cycle cannot repeat every few seconds
@@ -205,11 +224,12 @@ def test_a_model_the_law_keeps_working_hard_with_is_held_off_longer_each_time():
 def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used(design):
     # the sabotage the prediction test cannot see: the estimator reports a perfect one-step
     # prediction, while its model's control effectiveness is wrong (elevator 0.1 and thrust
-    # 0.1 on an unfailed aircraft: the bounds, whose own test is off here, see below); once
-    # the law drives the controls back and forth far
-    # harder than the shadow PINN, the activity test must go back to the nominal model (the
-    # sabotage returns with every update), and the flight cost under half the same sabotage's
-    # with the test switched off
+    # 0.1 on an unfailed aircraft: the bounds, whose own test is off here, see below); the
+    # speed offset compensates the thrust, so the law holds the throttle on its upper stop
+    # while the aircraft flies faster than the command (the wrong-way test), then drives the
+    # controls back and forth far harder than the shadow PINN (the activity test): the
+    # supervisor must go back to the nominal model (the sabotage returns with every update),
+    # and the flight cost under half the same sabotage's with both tests switched off
     s = _scenario(200.0, 5000.0, [("gamma_deg", 1.0, 2.0), ("V_fps", 6.0, 4.0)], duration_s=12.0)
 
     def sabotaged(guarded):
@@ -219,7 +239,7 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
         law.supervisor.config = replace(law.supervisor.config, reject_locked=False)  # the activity test alone
         law.supervisor.weight = 1.0  # in use from the start
         if not guarded:
-            law.supervisor.config = replace(law.supervisor.config, activity_ratio=1e12)
+            law.supervisor.config = replace(law.supervisor.config, activity_ratio=1e12, wrong_way_fraction=2.0)
 
         def wrong(*args):
             type(estimator).update(estimator, *args)
@@ -230,7 +250,8 @@ def test_a_model_with_wrong_control_effectiveness_that_predicts_well_is_not_used
         return fly(setup).log
 
     log, unguarded = sabotaged(True), sabotaged(False)
-    assert log["id_too_active"].any() and not unguarded["id_too_active"].any()
+    assert log["id_wrong_way"].any() and log["id_too_active"].any()
+    assert not unguarded["id_wrong_way"].any() and not unguarded["id_too_active"].any()
     assert log["id_restarts"].iloc[-1] >= 1 and unguarded["id_weight"].min() == 1.0
     assert log["cost"].iloc[-1] < 0.5 * unguarded["cost"].iloc[-1]
 

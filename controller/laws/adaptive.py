@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV, IY_GAMMA
+from controller.assumed.vectors import IGAMMA, ITHETA, ITHROTTLE, IV, IY_GAMMA, IY_V
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule
 from controller.laws.pi import PILaw, control_limits, pinn_law
@@ -110,6 +110,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._elevator_rad = self._alpha_rad = self._inertial_speed_fps = self._air_path_rad = None
         self._gusts = GustMeter(self._identification.noise[0], self.dt_s, self._identification.noise_time_s)
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
+        self._held = (0, 0, 0.0)  # the last throttles' stops (law, reference) and speed error V - V_cmd
         self._u_reference = None
         self._model_z = np.zeros_like(self.estimator.model_z)
         self._stuck = StuckElevatorMode(self.dt_s, self.u_min, self.u_max)
@@ -154,7 +155,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
                                   applied_control(u_prev, self._elevator_rad), h_prev, x_still, gust_step,
                                   self._gusts.update(wind_fps - wind_prev))
             if self.supervisor.step(self.estimator.innovation, self.estimator.innovation_nominal, *self._changes,
-                                    self.estimator.noise_level, self.estimator.locked):
+                                    self.estimator.noise_level, self.estimator.locked, self._held):
                 self.estimator.restart()
             in_use = self.supervisor.weight * self.estimator.model_z
             if np.abs(in_use - self._model_z).max() > MODEL_UPDATE_THRESHOLD:
@@ -164,9 +165,15 @@ class AdaptiveIdLaw(AdaptiveLaw):
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
+        self._held = (self._throttle_stop(u), self._throttle_stop(u_reference), float(x[IV] - yc[IY_V]))
         self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad, wind_fps, turn_rad)
         self._u_reference = u_reference
         return u
+
+    def _throttle_stop(self, u) -> int:
+        """+1 with the throttle of ``u`` on its upper stop, -1 on its lower, 0 between."""
+        throttle = u[ITHROTTLE]
+        return int(throttle >= self.u_max[ITHROTTLE]) - int(throttle <= self.u_min[ITHROTTLE])
 
     def _control(self, x, h_ft, yc, xc, uc, a) -> np.ndarray:
         """The adaptive critic's control, or the throttle-only loop's while the elevator is
@@ -185,7 +192,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
                    id_gust_level=self._gusts.level,
                    id_weight=s.weight, id_error_learned=s.error_learned, id_error_nominal=s.error_nominal,
                    id_decision=float(s.decision), id_restarts=float(s.restarts),
-                   id_changes=float(e.changes), id_too_active=float(s.too_active),
+                   id_changes=float(e.changes), id_too_active=float(s.too_active), id_wrong_way=float(s.wrong_way),
                    id_elevator_stuck=float(self._stuck.stuck),
                    id_throttle_only=float(self._stuck.loop is not None))
         return out

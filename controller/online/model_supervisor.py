@@ -29,6 +29,17 @@ model that the law keeps working hard with is trusted for less each time, so tha
 fallback and relearning cannot settle into a cycle that shakes the aircraft (measured on the
 stock c172p in nominal flight: every ~5 s with a fixed hold).
 
+A model can also be wrong without back-and-forth: one whose thrust is too small (a thrust
+loss that the data left to a speed offset, or a lock) makes the law hold the throttle on
+its upper stop while the aircraft flies ever faster than the command, and the steady
+throttle passes the activity test. The throttle's effect on the speed has one sign on every
+aircraft, so a throttle held on a stop that drives the speed further from its command (the
+upper stop while faster than the command, the lower while slower), while the reference law
+on the same states is off that stop, is used the wrong way: while it is so for more than
+``wrong_way_fraction`` of the recent window, the test fails as the activity test does (with
+the same growing hold). The elevator has no such test: its effect on the flight path passes
+through the angle of attack and the speed, and its misuse shows as activity.
+
 Learned multipliers on their bounds together are where the bounds stopped a lock, not where
 the data put them (gusts on the stock c182 ran elevator effectiveness to 2 and thrust to 0.1
 together, predicting 30 % better than the nominal model and saturating the throttle); while
@@ -63,6 +74,7 @@ class SupervisorConfig:
     activity_hold_s: float = 2.0
     activity_hold_growth: float = 2.0
     activity_hold_max_s: float = 60.0
+    wrong_way_fraction: float = 0.5
     evidence_noise: float = 20.0
     reject_locked: bool = True
     initial_weight: float = 0.0
@@ -85,6 +97,13 @@ def activity_step(moves, a, change, reference_change, activity, activity_referen
     return over
 
 
+def held_wrong_way(stop: int, reference_stop: int, speed_error_fps: float) -> bool:
+    """Whether the throttle is held on a stop (``stop`` +1 upper, -1 lower, 0 neither) that
+    drives the speed error ``V - V_cmd`` further from 0 while the reference law's throttle
+    (``reference_stop``) is off that stop (module docstring)."""
+    return stop != 0 and reference_stop != stop and stop * speed_error_fps > 0.0
+
+
 class ModelSupervisor:
     """The learned model's weight from the two models' recent errors (module docstring).
 
@@ -103,8 +122,11 @@ class ModelSupervisor:
         their travel) of the law and of the reference law (module docstring).
     too_active : bool
         Whether the last step's activity failed the test.
+    wrong_way : bool
+        Whether the throttle has been held on a stop the wrong way for more than
+        ``wrong_way_fraction`` of the recent window (module docstring).
     trips : int
-        How many times the activity test has started failing in this flight.
+        How many times the activity or the wrong-way test has started failing in this flight.
     """
 
     def __init__(self, dt_s: float, config: SupervisorConfig = SupervisorConfig()):
@@ -115,7 +137,8 @@ class ModelSupervisor:
         self._evidence = np.zeros(2)  # the errors averaged over the evidence window: learned, nominal
         self.activity, self.activity_reference = np.zeros(2), np.zeros(2)
         self._moves = np.zeros((4, 2))  # recent mean change and mean |change|: law, reference
-        self.too_active = False
+        self.too_active = self.wrong_way = False
+        self._held = 0.0  # the recent fraction of steps with the throttle held on a stop the wrong way
         self.trips = 0
         self._hold = 0
         self.decision = 0
@@ -125,10 +148,11 @@ class ModelSupervisor:
 
     def step(self, innovation_learned: float, innovation_nominal: float,
              control_change=(0.0, 0.0), reference_change=(0.0, 0.0), noise_level: float = 1.0,
-             locked: bool = False) -> bool:
+             locked: bool = False, throttle_held=(0, 0, 0.0)) -> bool:
         """Take one step's errors, the last normalised control changes of the law and of the
         reference law, the residual noise level (variance over the still-air one, the
-        estimator's) and whether learned multipliers are on their bounds together (module
+        estimator's), whether learned multipliers are on their bounds together, and the last
+        throttle's stops with the speed error (:func:`held_wrong_way`'s arguments) (module
         docstring); whether the estimator should restart."""
         c = self.config
         a = min(1.0, self.dt_s / c.window_s)
@@ -139,11 +163,14 @@ class ModelSupervisor:
         self._evidence[1] += a_evidence * (innovation_nominal - self._evidence[1])
         over = activity_step(self._moves, a, np.asarray(control_change, float), np.asarray(reference_change, float),
                              self.activity, self.activity_reference, c.activity_ratio, c.activity_floor)
+        self._held += a * (held_wrong_way(*throttle_held) - self._held)
         judged = self._steps * self.dt_s >= c.window_s  # enough changes averaged to judge
-        was_active = self.too_active
+        was_failing = self.too_active or self.wrong_way
         self.too_active = judged and over
-        if self.too_active:
-            self.trips += not was_active
+        self.wrong_way = judged and self._held > c.wrong_way_fraction
+        failing = self.too_active or self.wrong_way
+        if failing:
+            self.trips += not was_failing
             hold_s = min(c.activity_hold_s * c.activity_hold_growth ** (self.trips - 1), c.activity_hold_max_s)
             self._hold = round(hold_s / self.dt_s)
         elif self._hold > 0:
@@ -159,9 +186,9 @@ class ModelSupervisor:
             self.decision = -1
         else:
             self.decision = 0
-        if self.too_active or (locked and c.reject_locked):
-            self.decision = -1  # the law works the controls far harder than the reference with this model,
-            # or the estimates are where the bounds stopped a lock, not where the data put them
+        if failing or (locked and c.reject_locked):
+            self.decision = -1  # the law works the controls far harder than the reference with this model
+            # or holds the throttle the wrong way, or the estimates are where the bounds stopped a lock
         elif self._hold > 0:
             self.decision = min(self.decision, 0)
         self.weight = min(1.0, max(0.0, self.weight + self.decision * rate))
