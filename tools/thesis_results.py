@@ -11,6 +11,7 @@ README's tables comes from these commands. A few minutes each.
 
 from __future__ import annotations
 
+import argparse
 import sys
 from pathlib import Path
 
@@ -78,7 +79,8 @@ def main(out: Path) -> None:
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    job = failures if args[:1] == ["--failures"] else main
-    rest = [a for a in args if a != "--failures"]
-    job(Path(rest[0]) if rest else Path("acfc-out/thesis"))
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", nargs="?", type=Path, default=Path("acfc-out/thesis"), help="output folder")
+    parser.add_argument("--failures", action="store_true", help="the failure cases' table instead of the thesis table")
+    args = parser.parse_args()
+    (failures if args.failures else main)(args.out)
