@@ -15,6 +15,7 @@ from controller.online.identification import ID_PARAMETERS, ParameterEstimator, 
 from controller.online.model_supervisor import ModelSupervisor
 from controller.online.prediction import AssumedModelPrediction
 from fdm_bridge.flight.loop import fly
+from fdm_bridge.flight.scenario import parse_scenario
 from fdm_bridge.flight.setup import set_up_flight
 
 
@@ -196,6 +197,27 @@ def test_a_throttle_held_on_a_stop_the_wrong_way_turns_the_supervisor_back(held,
     restarted = [s.step(0.2, 1.0, quiet, quiet, throttle_held=held) for _ in range(40)]
     assert s.wrong_way == wrong and not s.too_active
     assert (s.weight, any(restarted)) == ((0.0, True) if wrong else (1.0, False))
+
+
+@pytest.mark.parametrize(("dV_fps", "dgamma_deg", "stop"), [(-15.0, 4.0, 1.0), (15.0, -3.0, 0.0)])
+def test_the_wrong_way_test_is_off_while_the_throttle_flies_a_stuck_elevators_flight_path(design, dV_fps, dgamma_deg,
+                                                                                         stop):
+    # stuck at 1 s, then a slower climb (or a faster descent): the held elevator sets the speed
+    # and the throttle-only loop flies the flight path, on its upper stop while faster than
+    # the command (its lower while slower); the throttle answers the path there, not the speed,
+    # so the supervisor must not read it as a wrong-way throttle
+    s = parse_scenario(
+        {"name": "stuck-then-turn", "duration_s": 20.0, "initial": {"V_fps": 200.0, "h_ft": 5000.0},
+         "command": [{"channel": "gamma_deg", "shape": "step", "t_s": 2.0, "delta": dgamma_deg},
+                     {"channel": "V_fps", "shape": "step", "t_s": 2.0, "delta": dV_fps}],
+         "fault": [{"kind": "elevator_stuck", "t_s": 1.0}]}, "<test>")
+    log = fly(set_up_flight(s, "adaptive-id", "model", design)).log
+    engaged = log["id_throttle_only"] == 1.0
+    on_stop = (log["throttle_norm"] - stop).abs() < 1e-9
+    away = np.sign(log["V_fps"] - log["V_cmd_fps"]) == (1.0 if stop == 1.0 else -1.0)
+    assert (engaged & on_stop & away).sum() >= 20  # the case the test must not judge
+    assert not log.loc[engaged, "id_wrong_way"].any()
+    assert np.all(np.diff(log.loc[engaged, "id_weight"].to_numpy()) >= 0.0)  # never turned from the learned model
 
 
 def test_a_model_the_law_keeps_working_hard_with_is_held_off_longer_each_time():

@@ -165,7 +165,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
-        self._held = (self._throttle_stop(u), self._throttle_stop(u_reference), float(x[IV] - yc[IY_V]))
+        self._held = ((0, 0, 0.0) if self._stuck.loop is not None  # the throttle flies the path, not the speed
+                      else (self._throttle_stop(u), self._throttle_stop(u_reference), float(x[IV] - yc[IY_V])))
         self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad, wind_fps, turn_rad)
         self._u_reference = u_reference
         return u
