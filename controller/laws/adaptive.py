@@ -159,7 +159,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
             in_use = self.supervisor.weight * self.estimator.model_z
             if np.abs(in_use - self._model_z).max() > MODEL_UPDATE_THRESHOLD:
                 self._use()
-            self._stuck.observe(elevator_prev, self._elevator_rad)
+            self._stuck.observe(elevator_prev, self._elevator_rad, self._alpha_rad)
         u = super().step(t_s, x, h_ft, yc)
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:

@@ -75,7 +75,7 @@ class IDHPLaw(PILaw):
     def _start(self) -> None:
         self._history: list[tuple[np.ndarray, np.ndarray]] = []  # (x, u applied) of the last two steps
         self._stuck = StuckElevatorMode(self.dt_s, self.u_min, self.u_max)
-        self._elevator_rad = self._elevator_before_rad = None
+        self._elevator_rad = self._elevator_before_rad = self._alpha_rad = None
 
     def reset(self) -> None:
         super().reset()
@@ -86,8 +86,9 @@ class IDHPLaw(PILaw):
     def observe_sensors(self, elevator_rad: float, alpha_rad: float, inertial_speed_fps: float | None = None,
                         air_path_angle_rad: float | None = None) -> None:
         """What the plant measures before this step's :meth:`step` (the loop calls it); the
-        elevator's deflection is read, for the stuck-elevator mode."""
+        elevator's deflection and the angle of attack are read, for the stuck-elevator mode."""
         self._elevator_before_rad, self._elevator_rad = self._elevator_rad, float(elevator_rad)
+        self._alpha_rad = float(alpha_rad)
 
     def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
         """Identify (one RLS step on the last increment), then the PI law with one DHP step
@@ -96,7 +97,7 @@ class IDHPLaw(PILaw):
         if len(self._history) == 2:
             (x_pp, u_pp), (x_p, u_p) = self._history
             self.model.update(x_p - x_pp, u_p - u_pp, x - x_p)
-        self._stuck.observe(self._elevator_before_rad, self._elevator_rad)
+        self._stuck.observe(self._elevator_before_rad, self._elevator_rad, self._alpha_rad)
         u = super().step(t_s, x, h_ft, yc)
         self._history = (self._history + [(x, u.copy())])[-2:]
         return u

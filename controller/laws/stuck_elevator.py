@@ -5,9 +5,17 @@ flying both channels with the elevator dead, so their speed loop pulls the throt
 speed the stuck surface, not the throttle, sets: slowing down by cutting power steepens the
 descent, and the aircraft can dive away (a c182 development run: -19 deg and 272 ft/s at the
 end of a 30 s flight, from 198 ft/s level). This law flies the flight path with the throttle
-instead: its set point is the assumed model's equilibrium with the elevator held where it is
-stuck at the commanded flight path (``controller.assumed.trim.solve_fixed_elevator_trim``: the
-speed is what the held elevator trims at), its gains the throttle-only PI-LQR designed there
+instead: its set point is the assumed model's equilibrium at the commanded flight path
+(``controller.assumed.trim.solve_fixed_elevator_trim``: the speed is what the held elevator
+trims at) with the elevator at the deflection that balances the model's pitching moment at the
+angle of attack the plant has settled at under the held one, measured (low-passed) at the
+engagement (``controller.design.throttle_only.balancing_elevator``; the held deflection where
+no angle of attack is measured or none balances). The plant's moment balance is not the
+model's (the stock j3cub, with its thrust line and slipstream, flies 119-124 ft/s at alpha
+-2.8 deg with the elevator at +2.7 deg, the model's equilibrium there is 107 ft/s at -1.8
+deg): a set point at the model's own speed has the loop pull the throttle against a speed
+error the throttle cannot remove (on that run, cut to 0, the speed 14-19 ft/s low, flight-path
+errors of -8 deg, 6x the PINN's cost), its gains the throttle-only PI-LQR designed there
 at engagement (``controller.design.throttle_only``), its integral the flight-path error's, with the PI
 laws' conditional anti-windup. The equilibrium is solved again when the command or the altitude
 band (``controller.laws.setpoint.H_QUANTUM_FT``, as ``TrimSetPoint``'s) changes. The flight-path
@@ -18,6 +26,8 @@ against 0.30, 0.93, 0.32, 0.52, 0.22 from 0, the larger tail from a wound integr
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from controller.assumed.linearize import jacobians
@@ -25,7 +35,7 @@ from controller.assumed.params import ModelParams
 from controller.assumed.trim import solve_fixed_elevator_trim
 from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.design.config import DesignConfig
-from controller.design.throttle_only import throttle_only_gains
+from controller.design.throttle_only import balancing_elevator, throttle_only_gains
 from controller.errors import DesignError
 from controller.laws.setpoint import H_QUANTUM_FT
 from controller.online.stuck_surface import StuckSurface
@@ -39,7 +49,9 @@ class ThrottleOnlyLoop:
     params : ModelParams
         The model the equilibria are solved on (the model in use at engagement).
     elevator_rad : float
-        The held (stuck) deflection.
+        The deflection the model's equilibria are solved at: the held (stuck) one, or the one
+        that balances the model where the plant's angle of attack has settled
+        (``controller.design.throttle_only.balancing_elevator``).
     gains : ndarray, shape (N_STATE + 1,)
         ``throttle~ = -gains @ [x~, xi_gamma]``.
     equilibrium : tuple of ndarray
@@ -60,11 +72,18 @@ class ThrottleOnlyLoop:
 
     @classmethod
     def engage(cls, params: ModelParams, config: DesignConfig, Fm: np.ndarray, elevator_rad: float, x, h_ft: float,
-               gamma_c_rad: float, throttle_now: float, throttle_limits: tuple[float, float], dt_s: float):
+               gamma_c_rad: float, throttle_now: float, throttle_limits: tuple[float, float], dt_s: float,
+               alpha_rad: float | None = None):
         """The loop at the flown state ``x`` (``x`` and ``throttle_now`` start the equilibrium's
         search), or None where the held elevator has no equilibrium at the command (then the
-        caller keeps its own law) or the design fails. The flight-path integral starts at 0."""
+        caller keeps its own law) or the design fails. The flight-path integral starts at 0.
+        With the plant's settled angle of attack ``alpha_rad`` measured, the equilibria are
+        the model's at the deflection that balances it there (``balancing_elevator``)."""
         key = (gamma_c_rad, round(h_ft / H_QUANTUM_FT))
+        if alpha_rad is not None:
+            balancing = balancing_elevator(gamma_c_rad, key[1] * H_QUANTUM_FT, params, alpha_rad,
+                                           (x[IV], throttle_now, elevator_rad))
+            elevator_rad = elevator_rad if balancing is None else balancing
         guess = (x[IV], x[ITHETA] - x[IGAMMA], throttle_now)
         equilibrium = solve_fixed_elevator_trim(gamma_c_rad, key[1] * H_QUANTUM_FT, params, elevator_rad, guess)
         if equilibrium is None:
@@ -96,6 +115,21 @@ class ThrottleOnlyLoop:
         return throttle
 
 
+@dataclass(frozen=True)
+class StuckElevatorConfig:
+    """Settings of :class:`StuckElevatorMode`.
+
+    Attributes
+    ----------
+    alpha_time_s : float
+        Time constant of the low pass on the measured angle of attack whose value at the
+        engagement the loop's equilibria balance at: longer than the short period (which
+        settles it under a held elevator), shorter than the phugoid (in which it hardly moves).
+    """
+
+    alpha_time_s: float = 1.0
+
+
 class StuckElevatorMode:
     """A learning law's stuck-elevator mode: the detection (``controller.online.stuck_surface``)
     from the deflection the law wanted and the one the plant measures, and the throttle-only
@@ -110,8 +144,9 @@ class StuckElevatorMode:
         The law's control limits ``[throttle, elevator]``.
     """
 
-    def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray):
-        self.dt_s = dt_s
+    def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray, config: StuckElevatorConfig = StuckElevatorConfig()):
+        self.dt_s, self.config = dt_s, config
+        self.alpha_rad: float | None = None  # the measured angle of attack, low-passed
         self.surface = StuckSurface(dt_s, (u_min[IELEVATOR], u_max[IELEVATOR]))
         self._throttle_limits = (float(u_min[ITHROTTLE]), float(u_max[ITHROTTLE]))
         self.wanted_rad = None  # the law's elevator before it is held at a stuck surface
@@ -121,8 +156,13 @@ class StuckElevatorMode:
     def stuck(self) -> bool:
         return self.surface.stuck
 
-    def observe(self, measured_before_rad: float | None, measured_rad: float | None) -> None:
-        """The deflections measured at the last step and now (None: not measured)."""
+    def observe(self, measured_before_rad: float | None, measured_rad: float | None,
+                alpha_rad: float | None = None) -> None:
+        """The deflections measured at the last step and now, and the angle of attack now
+        (None: not measured)."""
+        if alpha_rad is not None:
+            gain = min(1.0, self.dt_s / self.config.alpha_time_s)
+            self.alpha_rad = alpha_rad if self.alpha_rad is None else self.alpha_rad + gain * (alpha_rad - self.alpha_rad)
         if measured_before_rad is not None and measured_rad is not None:
             self.surface.update(self.wanted_rad, measured_before_rad, measured_rad)
 
@@ -134,7 +174,8 @@ class StuckElevatorMode:
         if self.stuck:
             if self.loop is None:
                 self.loop = ThrottleOnlyLoop.engage(params(), design.config, design.Fm, elevator_rad, x, h_ft,
-                                                    gamma_c_rad, throttle_before, self._throttle_limits, self.dt_s)
+                                                    gamma_c_rad, throttle_before, self._throttle_limits, self.dt_s,
+                                                    self.alpha_rad)
             if self.loop is not None:
                 self.wanted_rad = elevator_rad
                 return np.array([self.loop.throttle(x, h_ft, gamma_c_rad), elevator_rad])
