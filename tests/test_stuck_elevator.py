@@ -6,6 +6,7 @@ with the throttle and cost less than holding the elevator alone."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -19,6 +20,7 @@ from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHROTTLE, IV, N_STATE
 from controller.design.phase import discretize, model_following_weights
 from controller.design.throttle_only import throttle_only_gains
 from controller.laws import stuck_elevator
+from fdm_bridge.flight import setup
 from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.scenario import parse_scenario
 from fdm_bridge.flight.setup import set_up_flight
@@ -93,3 +95,34 @@ def test_a_learning_law_flies_a_stuck_elevators_flight_path_on_the_throttle(desi
     held = fly(set_up_flight(scenario, law, plant, design)).log
     assert not held[f"{prefix}_throttle_only"].any()
     assert log["cost"].iloc[-1] < 0.8 * held["cost"].iloc[-1]
+
+
+def _moment_biased(params, alpha_shift_deg):
+    # a plant whose pitching moment balances alpha_shift_deg above the model's at every
+    # elevator (a Cm0 the model has not: a thrust line, a slipstream on the tail)
+    return dataclasses.replace(params, Cm0=params.Cm0 - params.Cm_alpha * math.radians(alpha_shift_deg))
+
+
+@pytest.mark.parametrize("law, prefix", [("adaptive-id", "id"), ("idhp", "idhp")])
+def test_the_throttle_only_loop_is_set_where_a_plant_whose_moment_balance_is_not_the_models_flies(
+        design, monkeypatch, law, prefix):
+    # the model plant with a pitching-moment bias: with the elevator held, it settles at an
+    # angle of attack and a speed the law's model does not trim at there; the loop's
+    # equilibrium is the plant's own, so the throttle is not pulled against a speed error it
+    # cannot remove, and the flight path is flown
+    plant_params = _moment_biased(design.params, -1.0)
+    monkeypatch.setattr(setup, "plant_model", lambda scenario, design: plant_params)
+    flight = set_up_flight(_stuck_then_climb(), law, "model", design)
+    log = fly(flight).log
+    loop = flight.law._stuck.loop
+    assert loop is not None
+    held = float(np.radians(log["elevator_actual_deg"].iloc[-1]))
+    h_ft = log["h_ft"].iloc[-1]
+    x_plant, _ = solve_fixed_elevator_trim(math.radians(2.0), h_ft, plant_params, held, (200.0, 0.0, 0.5))
+    x_model, _ = solve_fixed_elevator_trim(math.radians(2.0), h_ft, design.params, held, (200.0, 0.0, 0.5))
+    model_error = abs(x_model[IV] - x_plant[IV])
+    assert model_error > 10.0  # the model's own equilibrium is far from the plant's
+    assert abs(loop.equilibrium[0][IV] - x_plant[IV]) < 0.25 * model_error
+    last = log[log["time_s"] > 20.0]
+    assert (last["gamma_deg"] - last["gamma_cmd_deg"]).abs().mean() < 0.5
+    assert abs(last["V_fps"].mean() - x_plant[IV]) < 3.0

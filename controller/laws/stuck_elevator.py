@@ -8,9 +8,10 @@ end of a 30 s flight, from 198 ft/s level). This law flies the flight path with 
 instead: its set point is the assumed model's equilibrium at the commanded flight path
 (``controller.assumed.trim.solve_fixed_elevator_trim``: the speed is what the held elevator
 trims at) with the elevator at the deflection that balances the model's pitching moment at the
-angle of attack the plant has settled at under the held one, measured (low-passed) at the
-engagement (``controller.design.throttle_only.balancing_elevator``; the held deflection where
-no angle of attack is measured or none balances). The plant's moment balance is not the
+angle of attack the plant has settled at under the held one, measured at the engagement
+(``controller.design.throttle_only.balancing_elevator``; low-passed over a few seconds, its
+departure from the model's shrunk against the gusts' scatter: ``AlphaMeter``; the held
+deflection where no angle of attack is measured or none balances). The plant's moment balance is not the
 model's (the stock j3cub, with its thrust line and slipstream, flies 119-124 ft/s at alpha
 -2.8 deg with the elevator at +2.7 deg, the model's equilibrium there is 107 ft/s at -1.8
 deg): a set point at the model's own speed has the loop pull the throttle against a speed
@@ -73,21 +74,25 @@ class ThrottleOnlyLoop:
     @classmethod
     def engage(cls, params: ModelParams, config: DesignConfig, Fm: np.ndarray, elevator_rad: float, x, h_ft: float,
                gamma_c_rad: float, throttle_now: float, throttle_limits: tuple[float, float], dt_s: float,
-               alpha_rad: float | None = None):
+               alpha: AlphaMeter | None = None):
         """The loop at the flown state ``x`` (``x`` and ``throttle_now`` start the equilibrium's
         search), or None where the held elevator has no equilibrium at the command (then the
         caller keeps its own law) or the design fails. The flight-path integral starts at 0.
-        With the plant's settled angle of attack ``alpha_rad`` measured, the equilibria are
-        the model's at the deflection that balances it there (``balancing_elevator``)."""
+        With the plant's angle of attack measured (``alpha``), the equilibria are the model's at
+        the deflection that balances it where the plant has settled (``AlphaMeter.settled``,
+        ``balancing_elevator``); at the held deflection where none does."""
         key = (gamma_c_rad, round(h_ft / H_QUANTUM_FT))
-        if alpha_rad is not None:
-            balancing = balancing_elevator(gamma_c_rad, key[1] * H_QUANTUM_FT, params, alpha_rad,
-                                           (x[IV], throttle_now, elevator_rad))
-            elevator_rad = elevator_rad if balancing is None else balancing
+        h_band_ft = key[1] * H_QUANTUM_FT
         guess = (x[IV], x[ITHETA] - x[IGAMMA], throttle_now)
-        equilibrium = solve_fixed_elevator_trim(gamma_c_rad, key[1] * H_QUANTUM_FT, params, elevator_rad, guess)
+        equilibrium = solve_fixed_elevator_trim(gamma_c_rad, h_band_ft, params, elevator_rad, guess)
         if equilibrium is None:
             return None
+        if alpha is not None and alpha.mean_rad is not None:
+            settled = alpha.settled(equilibrium[0][ITHETA] - equilibrium[0][IGAMMA])
+            balancing = balancing_elevator(gamma_c_rad, h_band_ft, params, settled, (x[IV], throttle_now, elevator_rad))
+            found = None if balancing is None else solve_fixed_elevator_trim(gamma_c_rad, h_band_ft, params, balancing, guess)
+            if found is not None:
+                elevator_rad, equilibrium = balancing, found
         try:
             gains = throttle_only_gains(*jacobians(*equilibrium, params, h_ft), Fm, config)
         except DesignError:
@@ -122,12 +127,49 @@ class StuckElevatorConfig:
     Attributes
     ----------
     alpha_time_s : float
-        Time constant of the low pass on the measured angle of attack whose value at the
-        engagement the loop's equilibria balance at: longer than the short period (which
-        settles it under a held elevator), shorter than the phugoid (in which it hardly moves).
+        Time constant of :class:`AlphaMeter`'s low passes: several short periods (under a held
+        elevator the moment balance settles the angle of attack within one), so that the
+        gusts' scatter averages down, and under the phugoid's period (in which the angle of
+        attack hardly moves). The surface sticks where the law had it, so the angle of
+        attack before the detection is the held deflection's too.
     """
 
-    alpha_time_s: float = 1.0
+    alpha_time_s: float = 3.0
+
+
+class AlphaMeter:
+    """The plant's measured angle of attack, low-passed, and its scatter about that mean.
+
+    Parameters
+    ----------
+    dt_s : float
+    time_s : float
+        The low passes' time constant (``StuckElevatorConfig.alpha_time_s``).
+    """
+
+    def __init__(self, dt_s: float, time_s: float):
+        self._gain = min(1.0, dt_s / time_s)
+        self.mean_rad: float | None = None
+        self.variance_rad2 = 0.0
+
+    def update(self, alpha_rad: float) -> None:
+        """Take the angle of attack measured now."""
+        if self.mean_rad is None:
+            self.mean_rad = alpha_rad
+            return
+        self.variance_rad2 += self._gain * ((alpha_rad - self.mean_rad) ** 2 - self.variance_rad2)
+        self.mean_rad += self._gain * (alpha_rad - self.mean_rad)
+
+    def settled(self, model_rad: float) -> float:
+        """The angle of attack the plant has settled at, given the model's own ``model_rad``
+        at the held deflection: the measured mean's departure ``d`` from it, shrunk by
+        ``d^2 / (d^2 + s^2)`` against the scatter ``s^2``. In still air the measured mean is
+        taken; in turbulence the gusts move the mean of a few seconds by about their scatter,
+        so a departure of that size is trusted only in part, a larger one (a moment balance
+        the model has not) nearly in full."""
+        d = self.mean_rad - model_rad
+        total = d * d + self.variance_rad2
+        return model_rad + (d * d * d / total if total > 0.0 else 0.0)
 
 
 class StuckElevatorMode:
@@ -146,7 +188,7 @@ class StuckElevatorMode:
 
     def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray, config: StuckElevatorConfig = StuckElevatorConfig()):
         self.dt_s, self.config = dt_s, config
-        self.alpha_rad: float | None = None  # the measured angle of attack, low-passed
+        self.alpha = AlphaMeter(dt_s, config.alpha_time_s)
         self.surface = StuckSurface(dt_s, (u_min[IELEVATOR], u_max[IELEVATOR]))
         self._throttle_limits = (float(u_min[ITHROTTLE]), float(u_max[ITHROTTLE]))
         self.wanted_rad = None  # the law's elevator before it is held at a stuck surface
@@ -161,8 +203,7 @@ class StuckElevatorMode:
         """The deflections measured at the last step and now, and the angle of attack now
         (None: not measured)."""
         if alpha_rad is not None:
-            gain = min(1.0, self.dt_s / self.config.alpha_time_s)
-            self.alpha_rad = alpha_rad if self.alpha_rad is None else self.alpha_rad + gain * (alpha_rad - self.alpha_rad)
+            self.alpha.update(alpha_rad)
         if measured_before_rad is not None and measured_rad is not None:
             self.surface.update(self.wanted_rad, measured_before_rad, measured_rad)
 
@@ -175,7 +216,7 @@ class StuckElevatorMode:
             if self.loop is None:
                 self.loop = ThrottleOnlyLoop.engage(params(), design.config, design.Fm, elevator_rad, x, h_ft,
                                                     gamma_c_rad, throttle_before, self._throttle_limits, self.dt_s,
-                                                    self.alpha_rad)
+                                                    self.alpha)
             if self.loop is not None:
                 self.wanted_rad = elevator_rad
                 return np.array([self.loop.throttle(x, h_ft, gamma_c_rad), elevator_rad])
