@@ -2,7 +2,10 @@
 controller.design.throttle_only, controller.laws.stuck_elevator): the held-elevator equilibrium
 is the free trim where the elevator is the free trim's, the throttle-only gains are the LQR
 python-control computes, and adaptive-id and idhp, once the elevator is stuck, fly the flight path
-with the throttle and cost less than holding the elevator alone."""
+with the throttle and cost less than holding the elevator alone; on a plant whose pitching moment
+balances elsewhere than the model's, the loop is set where the plant flies (the deflection that
+balances the model at the plant's settled angle of attack, that angle trusted against the gusts'
+scatter)."""
 
 from __future__ import annotations
 
@@ -16,9 +19,9 @@ import pytest
 
 from controller.assumed.linearize import jacobians
 from controller.assumed.trim import RESIDUAL_TOL, solve_fixed_elevator_trim, trim
-from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHROTTLE, IV, N_STATE
+from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV, N_STATE
 from controller.design.phase import discretize, model_following_weights
-from controller.design.throttle_only import throttle_only_gains
+from controller.design.throttle_only import balancing_elevator, throttle_only_gains
 from controller.laws import stuck_elevator
 from fdm_bridge.flight import setup
 from fdm_bridge.flight.loop import fly
@@ -126,3 +129,25 @@ def test_the_throttle_only_loop_is_set_where_a_plant_whose_moment_balance_is_not
     last = log[log["time_s"] > 20.0]
     assert (last["gamma_deg"] - last["gamma_cmd_deg"]).abs().mean() < 0.5
     assert abs(last["V_fps"].mean() - x_plant[IV]) < 3.0
+
+
+def test_the_balancing_elevator_at_the_models_own_angle_of_attack_is_the_held_one(params):
+    free = trim(200.0, 5000.0, params)
+    held = free.u0[IELEVATOR] + math.radians(0.5)
+    x0, _ = solve_fixed_elevator_trim(0.0, 5000.0, params, held, (200.0, 0.03, 0.5))
+    alpha = x0[ITHETA] - x0[IGAMMA]
+    assert balancing_elevator(0.0, 5000.0, params, alpha, (190.0, 0.5, 0.0)) == pytest.approx(held, abs=1e-9)
+    # a plant that settles lower needs the model's elevator further trailing edge down
+    assert balancing_elevator(0.0, 5000.0, params, alpha - math.radians(1.0), (190.0, 0.5, 0.0)) > held + 1e-3
+
+
+def test_the_settled_angle_of_attack_trusts_a_departure_as_far_as_it_stands_above_the_scatter():
+    meter = stuck_elevator.AlphaMeter(0.02, 3.0)
+    for _ in range(500):
+        meter.update(0.01)
+    assert meter.settled(0.0) == pytest.approx(0.01)  # still air: the measured mean
+    gusty = stuck_elevator.AlphaMeter(0.02, 3.0)
+    for k in range(2000):
+        gusty.update(0.01 + (0.01 if k % 2 else -0.01))
+    assert gusty.mean_rad == pytest.approx(0.01, abs=1e-4)
+    assert gusty.settled(0.0) == pytest.approx(0.005, abs=2e-4)  # d = s: trusted by half
