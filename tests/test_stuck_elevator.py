@@ -2,10 +2,14 @@
 controller.design.throttle_only, controller.laws.stuck_elevator): the held-elevator equilibrium
 is the free trim where the elevator is the free trim's, the throttle-only gains are the LQR
 python-control computes, and adaptive-id and idhp, once the elevator is stuck, fly the flight path
-with the throttle and cost less than holding the elevator alone."""
+with the throttle and cost less than holding the elevator alone; on a plant whose pitching moment
+balances elsewhere than the model's, the loop is set where the plant flies (the deflection that
+balances the model at the plant's settled angle of attack, that angle trusted against the gusts'
+scatter)."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -15,10 +19,11 @@ import pytest
 
 from controller.assumed.linearize import jacobians
 from controller.assumed.trim import RESIDUAL_TOL, solve_fixed_elevator_trim, trim
-from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHROTTLE, IV, N_STATE
+from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV, N_STATE
 from controller.design.phase import discretize, model_following_weights
-from controller.design.throttle_only import throttle_only_gains
+from controller.design.throttle_only import balancing_elevator, throttle_only_gains
 from controller.laws import stuck_elevator
+from fdm_bridge.flight import setup
 from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.scenario import parse_scenario
 from fdm_bridge.flight.setup import set_up_flight
@@ -93,3 +98,56 @@ def test_a_learning_law_flies_a_stuck_elevators_flight_path_on_the_throttle(desi
     held = fly(set_up_flight(scenario, law, plant, design)).log
     assert not held[f"{prefix}_throttle_only"].any()
     assert log["cost"].iloc[-1] < 0.8 * held["cost"].iloc[-1]
+
+
+def _moment_biased(params, alpha_shift_deg):
+    # a plant whose pitching moment balances alpha_shift_deg above the model's at every
+    # elevator (a Cm0 the model has not: a thrust line, a slipstream on the tail)
+    return dataclasses.replace(params, Cm0=params.Cm0 - params.Cm_alpha * math.radians(alpha_shift_deg))
+
+
+@pytest.mark.parametrize("law, prefix", [("adaptive-id", "id"), ("idhp", "idhp")])
+def test_the_throttle_only_loop_is_set_where_a_plant_whose_moment_balance_is_not_the_models_flies(
+        design, monkeypatch, law, prefix):
+    # the model plant with a pitching-moment bias: with the elevator held, it settles at an
+    # angle of attack and a speed the law's model does not trim at there; the loop's
+    # equilibrium is the plant's own, so the throttle is not pulled against a speed error it
+    # cannot remove, and the flight path is flown
+    plant_params = _moment_biased(design.params, -1.0)
+    monkeypatch.setattr(setup, "plant_model", lambda scenario, design: plant_params)
+    flight = set_up_flight(_stuck_then_climb(), law, "model", design)
+    log = fly(flight).log
+    loop = flight.law._stuck.loop
+    assert loop is not None
+    held = float(np.radians(log["elevator_actual_deg"].iloc[-1]))
+    h_ft = log["h_ft"].iloc[-1]
+    x_plant, _ = solve_fixed_elevator_trim(math.radians(2.0), h_ft, plant_params, held, (200.0, 0.0, 0.5))
+    x_model, _ = solve_fixed_elevator_trim(math.radians(2.0), h_ft, design.params, held, (200.0, 0.0, 0.5))
+    model_error = abs(x_model[IV] - x_plant[IV])
+    assert model_error > 10.0  # the model's own equilibrium is far from the plant's
+    assert abs(loop.equilibrium[0][IV] - x_plant[IV]) < 0.25 * model_error
+    last = log[log["time_s"] > 20.0]
+    assert (last["gamma_deg"] - last["gamma_cmd_deg"]).abs().mean() < 0.5
+    assert abs(last["V_fps"].mean() - x_plant[IV]) < 3.0
+
+
+def test_the_balancing_elevator_at_the_models_own_angle_of_attack_is_the_held_one(params):
+    free = trim(200.0, 5000.0, params)
+    held = free.u0[IELEVATOR] + math.radians(0.5)
+    x0, _ = solve_fixed_elevator_trim(0.0, 5000.0, params, held, (200.0, 0.03, 0.5))
+    alpha = x0[ITHETA] - x0[IGAMMA]
+    assert balancing_elevator(0.0, 5000.0, params, alpha, (190.0, 0.5, 0.0)) == pytest.approx(held, abs=1e-9)
+    # a plant that settles lower needs the model's elevator further trailing edge down
+    assert balancing_elevator(0.0, 5000.0, params, alpha - math.radians(1.0), (190.0, 0.5, 0.0)) > held + 1e-3
+
+
+def test_the_settled_angle_of_attack_trusts_a_departure_as_far_as_it_stands_above_the_scatter():
+    meter = stuck_elevator.AlphaMeter(0.02, 3.0)
+    for _ in range(500):
+        meter.update(0.01)
+    assert meter.settled(0.0) == pytest.approx(0.01)  # still air: the measured mean
+    gusty = stuck_elevator.AlphaMeter(0.02, 3.0)
+    for k in range(2000):
+        gusty.update(0.01 + (0.01 if k % 2 else -0.01))
+    assert gusty.mean_rad == pytest.approx(0.01, abs=1e-4)
+    assert gusty.settled(0.0) == pytest.approx(0.005, abs=2e-4)  # d = s: trusted by half

@@ -5,9 +5,18 @@ flying both channels with the elevator dead, so their speed loop pulls the throt
 speed the stuck surface, not the throttle, sets: slowing down by cutting power steepens the
 descent, and the aircraft can dive away (a c182 development run: -19 deg and 272 ft/s at the
 end of a 30 s flight, from 198 ft/s level). This law flies the flight path with the throttle
-instead: its set point is the assumed model's equilibrium with the elevator held where it is
-stuck at the commanded flight path (``controller.assumed.trim.solve_fixed_elevator_trim``: the
-speed is what the held elevator trims at), its gains the throttle-only PI-LQR designed there
+instead: its set point is the assumed model's equilibrium at the commanded flight path
+(``controller.assumed.trim.solve_fixed_elevator_trim``: the speed is what the held elevator
+trims at) with the elevator at the deflection that balances the model's pitching moment at the
+angle of attack the plant has settled at under the held one, measured at the engagement
+(``controller.design.throttle_only.balancing_elevator``; low-passed over a few seconds, its
+departure from the model's shrunk against the gusts' scatter: ``AlphaMeter``; the held
+deflection where no angle of attack is measured or none balances). The plant's moment balance is not the
+model's (the stock j3cub, with its thrust line and slipstream, flies 119-124 ft/s at alpha
+-2.8 deg with the elevator at +2.7 deg, the model's equilibrium there is 107 ft/s at -1.8
+deg): a set point at the model's own speed has the loop pull the throttle against a speed
+error the throttle cannot remove (on that run, cut to 0, the speed 14-19 ft/s low, flight-path
+errors of -8 deg, 6x the PINN's cost), its gains the throttle-only PI-LQR designed there
 at engagement (``controller.design.throttle_only``), its integral the flight-path error's, with the PI
 laws' conditional anti-windup. The equilibrium is solved again when the command or the altitude
 band (``controller.laws.setpoint.H_QUANTUM_FT``, as ``TrimSetPoint``'s) changes. The flight-path
@@ -18,6 +27,8 @@ against 0.30, 0.93, 0.32, 0.52, 0.22 from 0, the larger tail from a wound integr
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from controller.assumed.linearize import jacobians
@@ -25,7 +36,7 @@ from controller.assumed.params import ModelParams
 from controller.assumed.trim import solve_fixed_elevator_trim
 from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.design.config import DesignConfig
-from controller.design.throttle_only import throttle_only_gains
+from controller.design.throttle_only import balancing_elevator, throttle_only_gains
 from controller.errors import DesignError
 from controller.laws.setpoint import H_QUANTUM_FT
 from controller.online.stuck_surface import StuckSurface
@@ -39,7 +50,9 @@ class ThrottleOnlyLoop:
     params : ModelParams
         The model the equilibria are solved on (the model in use at engagement).
     elevator_rad : float
-        The held (stuck) deflection.
+        The deflection the model's equilibria are solved at: the held (stuck) one, or the one
+        that balances the model where the plant's angle of attack has settled
+        (``controller.design.throttle_only.balancing_elevator``).
     gains : ndarray, shape (N_STATE + 1,)
         ``throttle~ = -gains @ [x~, xi_gamma]``.
     equilibrium : tuple of ndarray
@@ -60,15 +73,26 @@ class ThrottleOnlyLoop:
 
     @classmethod
     def engage(cls, params: ModelParams, config: DesignConfig, Fm: np.ndarray, elevator_rad: float, x, h_ft: float,
-               gamma_c_rad: float, throttle_now: float, throttle_limits: tuple[float, float], dt_s: float):
+               gamma_c_rad: float, throttle_now: float, throttle_limits: tuple[float, float], dt_s: float,
+               alpha: AlphaMeter | None = None):
         """The loop at the flown state ``x`` (``x`` and ``throttle_now`` start the equilibrium's
         search), or None where the held elevator has no equilibrium at the command (then the
-        caller keeps its own law) or the design fails. The flight-path integral starts at 0."""
+        caller keeps its own law) or the design fails. The flight-path integral starts at 0.
+        With the plant's angle of attack measured (``alpha``), the equilibria are the model's at
+        the deflection that balances it where the plant has settled (``AlphaMeter.settled``,
+        ``balancing_elevator``); at the held deflection where none does."""
         key = (gamma_c_rad, round(h_ft / H_QUANTUM_FT))
+        h_band_ft = key[1] * H_QUANTUM_FT
         guess = (x[IV], x[ITHETA] - x[IGAMMA], throttle_now)
-        equilibrium = solve_fixed_elevator_trim(gamma_c_rad, key[1] * H_QUANTUM_FT, params, elevator_rad, guess)
+        equilibrium = solve_fixed_elevator_trim(gamma_c_rad, h_band_ft, params, elevator_rad, guess)
         if equilibrium is None:
             return None
+        if alpha is not None and alpha.mean_rad is not None:
+            settled = alpha.settled(equilibrium[0][ITHETA] - equilibrium[0][IGAMMA])
+            balancing = balancing_elevator(gamma_c_rad, h_band_ft, params, settled, (x[IV], throttle_now, elevator_rad))
+            found = None if balancing is None else solve_fixed_elevator_trim(gamma_c_rad, h_band_ft, params, balancing, guess)
+            if found is not None:
+                elevator_rad, equilibrium = balancing, found
         try:
             gains = throttle_only_gains(*jacobians(*equilibrium, params, h_ft), Fm, config)
         except DesignError:
@@ -96,6 +120,58 @@ class ThrottleOnlyLoop:
         return throttle
 
 
+@dataclass(frozen=True)
+class StuckElevatorConfig:
+    """Settings of :class:`StuckElevatorMode`.
+
+    Attributes
+    ----------
+    alpha_time_s : float
+        Time constant of :class:`AlphaMeter`'s low passes: several short periods (under a held
+        elevator the moment balance settles the angle of attack within one), so that the
+        gusts' scatter averages down, and under the phugoid's period (in which the angle of
+        attack hardly moves). The surface sticks where the law had it, so the angle of
+        attack before the detection is the held deflection's too.
+    """
+
+    alpha_time_s: float = 3.0
+
+
+class AlphaMeter:
+    """The plant's measured angle of attack, low-passed, and its scatter about that mean.
+
+    Parameters
+    ----------
+    dt_s : float
+    time_s : float
+        The low passes' time constant (``StuckElevatorConfig.alpha_time_s``).
+    """
+
+    def __init__(self, dt_s: float, time_s: float):
+        self._gain = min(1.0, dt_s / time_s)
+        self.mean_rad: float | None = None
+        self.variance_rad2 = 0.0
+
+    def update(self, alpha_rad: float) -> None:
+        """Take the angle of attack measured now."""
+        if self.mean_rad is None:
+            self.mean_rad = alpha_rad
+            return
+        self.variance_rad2 += self._gain * ((alpha_rad - self.mean_rad) ** 2 - self.variance_rad2)
+        self.mean_rad += self._gain * (alpha_rad - self.mean_rad)
+
+    def settled(self, model_rad: float) -> float:
+        """The angle of attack the plant has settled at, given the model's own ``model_rad``
+        at the held deflection: the measured mean's departure ``d`` from it, shrunk by
+        ``d^2 / (d^2 + s^2)`` against the scatter ``s^2``. In still air the measured mean is
+        taken; in turbulence the gusts move the mean of a few seconds by about their scatter,
+        so a departure of that size is trusted only in part, a larger one (a moment balance
+        the model has not) nearly in full."""
+        d = self.mean_rad - model_rad
+        total = d * d + self.variance_rad2
+        return model_rad + (d * d * d / total if total > 0.0 else 0.0)
+
+
 class StuckElevatorMode:
     """A learning law's stuck-elevator mode: the detection (``controller.online.stuck_surface``)
     from the deflection the law wanted and the one the plant measures, and the throttle-only
@@ -110,8 +186,9 @@ class StuckElevatorMode:
         The law's control limits ``[throttle, elevator]``.
     """
 
-    def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray):
-        self.dt_s = dt_s
+    def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray, config: StuckElevatorConfig = StuckElevatorConfig()):
+        self.dt_s, self.config = dt_s, config
+        self.alpha = AlphaMeter(dt_s, config.alpha_time_s)
         self.surface = StuckSurface(dt_s, (u_min[IELEVATOR], u_max[IELEVATOR]))
         self._throttle_limits = (float(u_min[ITHROTTLE]), float(u_max[ITHROTTLE]))
         self.wanted_rad = None  # the law's elevator before it is held at a stuck surface
@@ -121,8 +198,12 @@ class StuckElevatorMode:
     def stuck(self) -> bool:
         return self.surface.stuck
 
-    def observe(self, measured_before_rad: float | None, measured_rad: float | None) -> None:
-        """The deflections measured at the last step and now (None: not measured)."""
+    def observe(self, measured_before_rad: float | None, measured_rad: float | None,
+                alpha_rad: float | None = None) -> None:
+        """The deflections measured at the last step and now, and the angle of attack now
+        (None: not measured)."""
+        if alpha_rad is not None:
+            self.alpha.update(alpha_rad)
         if measured_before_rad is not None and measured_rad is not None:
             self.surface.update(self.wanted_rad, measured_before_rad, measured_rad)
 
@@ -134,7 +215,8 @@ class StuckElevatorMode:
         if self.stuck:
             if self.loop is None:
                 self.loop = ThrottleOnlyLoop.engage(params(), design.config, design.Fm, elevator_rad, x, h_ft,
-                                                    gamma_c_rad, throttle_before, self._throttle_limits, self.dt_s)
+                                                    gamma_c_rad, throttle_before, self._throttle_limits, self.dt_s,
+                                                    self.alpha)
             if self.loop is not None:
                 self.wanted_rad = elevator_rad
                 return np.array([self.loop.throttle(x, h_ft, gamma_c_rad), elevator_rad])
