@@ -43,6 +43,7 @@ class AssumedModelPrediction:
         self.dt_s = dt_s
         self._packed = packed_params(params)
         self._factors = (None, None)  # (h_ft, flight_factors) of the last altitude
+        self._kernel_model = kernel_model(ASSUMED_MODEL, self._packed)  # its empty entries, converted once
 
     def _flight_factors(self, h_ft: float):
         if self._factors[0] != h_ft:
@@ -65,7 +66,9 @@ class AssumedModelPrediction:
 
     def kernel_model(self, h_ft: float) -> tuple:
         """This prediction at altitude ``h_ft`` for the compiled DHP step (:func:`kernel_model`)."""
-        return kernel_model(ASSUMED_MODEL, self._packed, (*self._flight_factors(h_ft), self.dt_s))
+        half_rho_S, eta_p_full = self._flight_factors(h_ft)
+        kind, packed, _, *rest = self._kernel_model
+        return (kind, packed, np.array((half_rho_S, eta_p_full, self.dt_s), float), *rest)
 
     def _run(self, x, xi, u, yc, h_ft, z, jac):
         half_rho_S, eta_p_full = self._flight_factors(h_ft)
