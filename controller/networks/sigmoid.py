@@ -76,14 +76,9 @@ class HiddenLayer:
 
 
 @compiled
-def _sigmoid_in_place(s):
-    """Node inputs ``s`` to eq 50's ``s(n) = (e^n - 1)/(e^n + 1)`` as ``1 - 2 / (e^n + 1)``
-    (:func:`node_outputs`), in place: all the exponentials, then all the quotients (a loop
-    without calls, which the compiler vectorises), each node's value as one expression's."""
-    for i in range(s.shape[0]):
-        s[i] = math.exp(s[i])
-    for i in range(s.shape[0]):
-        s[i] = 1.0 - 2.0 / (s[i] + 1.0)
+def _sigmoid_exp(n: float) -> float:
+    """Eq 50's ``s(n) = (e^n - 1)/(e^n + 1)`` as ``1 - 2 / (e^n + 1)`` (:func:`node_outputs`)."""
+    return 1.0 - 2.0 / (math.exp(n) + 1.0)
 
 
 @compiled
@@ -102,8 +97,8 @@ def node_outputs(Wp, n0, p, p_scale, s, pn):
 
     Each node input is summed in the order ``n0 + Wp[:, 0] pn[0] + Wp[:, 1] pn[1] + ...``,
     an input at a time over all the nodes (independent sums, which the processor overlaps,
-    where a node at a time waits on each addition), then the sigmoids
-    (:func:`_sigmoid_in_place`): the same values as a node at a time."""
+    where a node at a time waits on each addition), then their sigmoids: the same values as
+    a node at a time."""
     e = p.shape[0]
     for j in range(e):
         pn[j] = p[j] / p_scale[j]
@@ -112,7 +107,8 @@ def node_outputs(Wp, n0, p, p_scale, s, pn):
         pj = pn[j]
         for i in range(Wp.shape[0]):
             s[i] += Wp[i, j] * pj
-    _sigmoid_in_place(s)
+    for i in range(s.shape[0]):
+        s[i] = _sigmoid_exp(s[i])
 
 
 @compiled
@@ -120,8 +116,8 @@ def zero_node_outputs(Wa, d, a, offset, scale, s0):
     """The hidden layer at zero deviation, in place: ``n0 = Wa (a - offset) / scale + d``
     (returned) and ``s0 = sigmoid(n0)`` (as :func:`node_outputs`)."""
     n0 = np.dot(Wa, (a - offset) / scale) + d
-    s0[:] = n0
-    _sigmoid_in_place(s0)
+    for i in range(n0.shape[0]):
+        s0[i] = _sigmoid_exp(n0[i])
     return n0
 
 
