@@ -93,15 +93,22 @@ def node_outputs(Wp, n0, p, p_scale, s, pn):
     ``s = sigmoid(n0 + Wp pn)``, the sigmoid in eq 50's exponential form
     ``1 - 2 / (e^n + 1)`` (within 2 ulp of numpy's ``tanh(n/2)``; one exponential is a third of
     a ``tanh``'s cost, and the online phase evaluates ~6,000 nodes a control step). A node
-    input beyond the exponential's range gives ``e^n = inf`` and ``s = 1`` exactly."""
+    input beyond the exponential's range gives ``e^n = inf`` and ``s = 1`` exactly.
+
+    Each node input is summed in the order ``n0 + Wp[:, 0] pn[0] + Wp[:, 1] pn[1] + ...``,
+    an input at a time over all the nodes (independent sums, which the processor overlaps,
+    where a node at a time waits on each addition), then their sigmoids: the same values as
+    a node at a time."""
     e = p.shape[0]
     for j in range(e):
         pn[j] = p[j] / p_scale[j]
-    for i in range(Wp.shape[0]):
-        n = n0[i]
-        for j in range(e):
-            n += Wp[i, j] * pn[j]
-        s[i] = _sigmoid_exp(n)
+    s[:] = n0
+    for j in range(e):
+        pj = pn[j]
+        for i in range(Wp.shape[0]):
+            s[i] += Wp[i, j] * pj
+    for i in range(s.shape[0]):
+        s[i] = _sigmoid_exp(s[i])
 
 
 @compiled
