@@ -18,7 +18,7 @@ The sigmoid is eq 50's exponential form (``controller.networks.sigmoid.node_outp
 the step's small algebra ``controller.online.dhp_algebra``'s. numba's on-disk cache of this
 module's functions holds the compiled code of those they call from other modules, and is
 invalidated by a change of this file only: a change of a called function (``node_outputs``'
-loop order at stop 25) reaches a cached installation when this file changes with it.
+loop order at stop 24) reaches a cached installation when this file changes with it.
 """
 
 from __future__ import annotations
