@@ -1,4 +1,4 @@
-"""The compiled kernels' faster loops of stop 25 give the values of the loops they replaced, to
+"""The compiled kernels' faster loops of stop 24 give the values of the loops they replaced, to
 the bit (issue 13), in the manner of ``tests/test_loop_fast_paths.py``.
 
 Each reference below is the replaced code, written out in plain Python (the same IEEE
@@ -30,7 +30,7 @@ def _sigmoid_exp(n: float) -> float:
 
 
 def _node_outputs_a_node_at_a_time(Wp, n0, p, p_scale):
-    """``node_outputs`` before stop 25: each node's input summed over the deviation inputs in turn."""
+    """``node_outputs`` before stop 24: each node's input summed over the deviation inputs in turn."""
     pn = [float(p[j]) / float(p_scale[j]) for j in range(p.shape[0])]
     s = []
     for i in range(Wp.shape[0]):
