@@ -75,7 +75,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
     a supervisor (``controller.online.model_supervisor``) weighs the learned model against
     the nominal one by their recent prediction errors, and turns back to the nominal while
     the law works the controls far harder than the PINN, flown in the shadow on the same
-    states, would; the model in use (nominal plus that
+    states, would, or holds the throttle on a stop the wrong way where the PINN does not
+    (but while the throttle flies a stuck elevator's flight path); the model in use (nominal plus that
     weight times the learned change) gives both the set point (its trim at the command: the
     learned trim shift reaches the command state generator) and DHP's predictions and
     transition matrices. The networks adapt as in ``adaptive``.
