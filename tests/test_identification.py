@@ -97,7 +97,7 @@ def test_a_midflight_thrust_loss_is_seen_within_1_s(flown, design, plant):
 @pytest.mark.parametrize("plant", PLANTS)
 def test_a_midflight_thrust_loss_is_identified_within_10_percent_in_1_s(flown, design, plant):
     # the criterion: within 10 % of 0.6 within 1 s of the loss, and there to the end
-    # (a strict xfail until stop 23: the loss was split between the thrust scale and the speed
+    # (a strict xfail until stop 24: the loss was split between the thrust scale and the speed
     # offset while the multipliers' prior was as loose as the offsets')
     t, thrust = _thrust_estimate(flown, design, plant)
     after = thrust[t >= LOSS_T_S + 1.0]
