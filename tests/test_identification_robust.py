@@ -180,15 +180,19 @@ def test_supervisor_turns_back_while_the_law_works_the_controls_far_harder_than_
     assert s.weight == 1.0 and not s.too_active
 
 
-@pytest.mark.parametrize(("held", "wrong"), [((1, 0, 3.0), True), ((-1, 0, -3.0), True), ((1, 0, -3.0), False),
-                                             ((-1, 0, 3.0), False), ((1, 1, 3.0), False), ((0, 0, 3.0), False)])
+@pytest.mark.parametrize(("held", "wrong"), [((1, 0, 3.0, 0.01), True), ((-1, 0, -3.0, -0.01), True),
+                                             ((1, 0, -3.0, 0.01), False), ((-1, 0, 3.0, -0.01), False),
+                                             ((1, 0, 3.0, -0.05), False), ((1, 1, 3.0, 0.01), False),
+                                             ((0, 0, 3.0, 0.01), False)])
 def test_a_throttle_held_on_a_stop_the_wrong_way_turns_the_supervisor_back(held, wrong):
     # the learned model predicts better all along and the controls are steady; the throttle
-    # is on a stop (+1 upper, -1 lower) with the speed error V - V_cmd (ft/s): on the stop
-    # that drives the speed further from the command, with the reference law off it, the
-    # model is turned from (weight 0, a restart) within a window; on the stop that drives it
-    # back (a thrust loss: full throttle while slower), or with the reference on the same
-    # stop (the aircraft can do no better), or off the stops, it is kept
+    # is on a stop (+1 upper, -1 lower) with the speed error V - V_cmd (ft/s) and the energy
+    # rate error gamma - gamma_cmd + dV/dt / g (rad): on the stop that drives both further
+    # from the command, with the reference law off it, the model is turned from (weight 0, a
+    # restart) within a window; on the stop that drives the speed back (a thrust loss: full
+    # throttle while slower), or with the energy rate short of the command's (a climb asked
+    # while a little fast), or with the reference on the same stop (the aircraft can do no
+    # better), or off the stops, it is kept
     s = ModelSupervisor(0.05)
     quiet = (0.001, 0.0)
     for _ in range(40):

@@ -111,7 +111,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._elevator_rad = self._alpha_rad = self._inertial_speed_fps = self._air_path_rad = None
         self._gusts = GustMeter(self._identification.noise[0], self.dt_s, self._identification.noise_time_s)
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
-        self._held = (0, 0, 0.0)  # the last throttles' stops (law, reference) and speed error V - V_cmd
+        self._held = (0, 0, 0.0, 0.0)  # the last throttles' stops (law, reference), V - V_cmd, energy rate error
         self._u_reference = None
         self._model_z = np.zeros_like(self.estimator.model_z)
         self._stuck = StuckElevatorMode(self.dt_s, self.u_min, self.u_max)
@@ -166,11 +166,18 @@ class AdaptiveIdLaw(AdaptiveLaw):
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
-        self._held = ((0, 0, 0.0) if self._stuck.loop is not None  # the throttle flies the path, not the speed
-                      else (self._throttle_stop(u), self._throttle_stop(u_reference), float(x[IV] - yc[IY_V])))
+        self._held = ((0, 0, 0.0, 0.0) if self._stuck.loop is not None  # the throttle flies the path, not the speed
+                      else (self._throttle_stop(u), self._throttle_stop(u_reference), float(x[IV] - yc[IY_V]),
+                            self._energy_rate_error(x, yc)))
         self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad, wind_fps, turn_rad)
         self._u_reference = u_reference
         return u
+
+    def _energy_rate_error(self, x, yc) -> float:
+        """The specific energy rate over the speed less the command's, ``gamma - gamma_cmd + dV/dt / g``
+        (rad; the speed command's own rate neglected), with dV/dt from the last step's airspeeds."""
+        V_rate = 0.0 if self._previous is None else (x[IV] - self._previous[0][IV]) / self.dt_s
+        return float(x[IGAMMA] - yc[IY_GAMMA] + V_rate / self._nominal.g_fps2)
 
     def _throttle_stop(self, u) -> int:
         """+1 with the throttle of ``u`` on its upper stop, -1 on its lower, 0 between."""

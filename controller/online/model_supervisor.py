@@ -34,8 +34,12 @@ loss that the data left to a speed offset, or a lock) makes the law hold the thr
 its upper stop while the aircraft flies ever faster than the command, and the steady
 throttle passes the activity test. The throttle's effect on the speed has one sign on every
 aircraft, so a throttle held on a stop that drives the speed further from its command (the
-upper stop while faster than the command, the lower while slower), while the reference law
-on the same states is off that stop, is used the wrong way: while it is so for more than
+upper stop while faster than the command, the lower while slower) while the energy rate
+(``gamma + dV/dt / g``, what the throttle sets) is already beyond the command's the same way,
+and the reference law on the same states is off that stop, is used the wrong way (a climb
+commanded while a little fast asks for full throttle: measured on never-used c172p and c310
+runs, a speed-only test turned from a good model there, 0.23x -> 0.52x the PINN's cost):
+while it is so for more than
 ``wrong_way_fraction`` of the recent window, the test fails as the activity test does (with
 the same growing hold). The elevator has no such test: its effect on the flight path passes
 through the angle of attack and the speed, and its misuse shows as activity.
@@ -97,11 +101,13 @@ def activity_step(moves, a, change, reference_change, activity, activity_referen
     return over
 
 
-def held_wrong_way(stop: int, reference_stop: int, speed_error_fps: float) -> bool:
+def held_wrong_way(stop: int, reference_stop: int, speed_error_fps: float, energy_rate_error_rad: float) -> bool:
     """Whether the throttle is held on a stop (``stop`` +1 upper, -1 lower, 0 neither) that
-    drives the speed error ``V - V_cmd`` further from 0 while the reference law's throttle
-    (``reference_stop``) is off that stop (module docstring)."""
-    return stop != 0 and reference_stop != stop and stop * speed_error_fps > 0.0
+    drives the speed error ``V - V_cmd`` further from 0 while the energy rate is already beyond
+    the command's the same way (``energy_rate_error_rad``: ``gamma - gamma_cmd + dV/dt / g``)
+    and the reference law's throttle (``reference_stop``) is off that stop (module docstring)."""
+    return (stop != 0 and reference_stop != stop and stop * speed_error_fps > 0.0
+            and stop * energy_rate_error_rad > 0.0)
 
 
 class ModelSupervisor:
@@ -148,7 +154,7 @@ class ModelSupervisor:
 
     def step(self, innovation_learned: float, innovation_nominal: float,
              control_change=(0.0, 0.0), reference_change=(0.0, 0.0), noise_level: float = 1.0,
-             locked: bool = False, throttle_held=(0, 0, 0.0)) -> bool:
+             locked: bool = False, throttle_held=(0, 0, 0.0, 0.0)) -> bool:
         """Take one step's errors, the last normalised control changes of the law and of the
         reference law, the residual noise level (variance over the still-air one, the
         estimator's), whether learned multipliers are on their bounds together, and the last
