@@ -18,10 +18,10 @@ import numpy as np
 import pytest
 
 from controller.assumed.linearize import jacobians
-from controller.assumed.trim import RESIDUAL_TOL, solve_fixed_elevator_trim, trim
+from controller.assumed.trim import RESIDUAL_TOL, balancing_elevator, solve_fixed_elevator_trim, trim
 from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV, N_STATE
 from controller.design.phase import discretize, model_following_weights
-from controller.design.throttle_only import balancing_elevator, throttle_only_gains
+from controller.design.throttle_only import throttle_only_gains
 from controller.laws import stuck_elevator
 from fdm_bridge.flight import setup
 from fdm_bridge.flight.loop import fly

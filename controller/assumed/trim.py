@@ -200,3 +200,39 @@ def solve_fixed_elevator_trim(gamma_rad: float, h_ft: float, p: ModelParams, ele
 def _unpack_fixed(z, gamma_rad, elevator_rad):
     V, alpha, throttle = z
     return _unpack((alpha, throttle, elevator_rad), V, gamma_rad)
+
+
+def balancing_elevator(gamma_rad: float, h_ft: float, p: ModelParams, alpha_rad: float, guess) -> float | None:
+    """The elevator at which the model's pitching moment balances at the angle of attack
+    ``alpha_rad`` in steady flight at ``gamma_rad`` (eq 14 with alpha given: ``[V, throttle,
+    elevator]`` unknown), or None where there is none.
+
+    With the elevator held, the plant's pitching moment settles its angle of attack within a
+    short period. Where the plant's moment balance is not the model's (a thrust line or a
+    slipstream on the tail, which the model has not: its moment balances at one angle of
+    attack whatever the power), the model's own equilibrium at the held deflection sits at an
+    angle of attack, and so a speed, the plant does not fly. The deflection that balances the
+    model at the plant's measured angle of attack gives the model's equilibrium where the
+    plant is: its lift sets the speed there, its drag and thrust the throttle.
+
+    Parameters
+    ----------
+    gamma_rad, h_ft : float
+        Flight-path angle (rad) and altitude (ft).
+    p : ModelParams
+        The model (failures included).
+    alpha_rad : float
+        The angle of attack to balance at.
+    guess : array_like
+        ``[V_fps, throttle_norm, elevator_rad]`` to start from (e.g. the flown state).
+    """
+
+    def residual(z):
+        x, u = equilibrium((alpha_rad, z[1], z[2]), z[0], gamma_rad)
+        return derivatives(x, u, p, h_ft)[list(_TRIMMED_ROWS)]
+
+    sol = root(residual, np.asarray(guess, float), method="hybr", options={"xtol": 1e-13})
+    r = residual(sol.x)
+    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > RESIDUAL_TOL or sol.x[0] <= 0.0:
+        return None
+    return float(sol.x[2])

@@ -111,7 +111,8 @@ class AdaptiveIdLaw(AdaptiveLaw):
         self._elevator_rad = self._alpha_rad = self._inertial_speed_fps = self._air_path_rad = None
         self._gusts = GustMeter(self._identification.noise[0], self.dt_s, self._identification.noise_time_s)
         self._changes = (np.zeros(2), np.zeros(2))  # the last normalised control changes: law, reference
-        self._held = (0, 0, 0.0, 0.0)  # the last throttles' stops (law, reference), V - V_cmd, energy rate error
+        # the last throttles' stops (law, reference), V - V_cmd and the energy rate error
+        self._throttle_held = (0, 0, 0.0, 0.0)
         self._u_reference = None
         self._model_z = np.zeros_like(self.estimator.model_z)
         self._stuck = StuckElevatorMode(self.dt_s, self.u_min, self.u_max)
@@ -156,7 +157,7 @@ class AdaptiveIdLaw(AdaptiveLaw):
                                   applied_control(u_prev, self._elevator_rad), h_prev, x_still, gust_step,
                                   self._gusts.update(wind_fps - wind_prev))
             if self.supervisor.step(self.estimator.innovation, self.estimator.innovation_nominal, *self._changes,
-                                    self.estimator.noise_level, self.estimator.locked, self._held):
+                                    self.estimator.noise_level, self.estimator.locked, self._throttle_held):
                 self.estimator.restart()
             in_use = self.supervisor.weight * self.estimator.model_z
             if np.abs(in_use - self._model_z).max() > MODEL_UPDATE_THRESHOLD:
@@ -166,9 +167,9 @@ class AdaptiveIdLaw(AdaptiveLaw):
         u_reference = self._reference.step(t_s, x, h_ft, yc)
         if self._previous is not None:
             self._changes = ((u - self._previous[2]) / self._travel, (u_reference - self._u_reference) / self._travel)
-        self._held = ((0, 0, 0.0, 0.0) if self._stuck.loop is not None  # the throttle flies the path, not the speed
-                      else (self._throttle_stop(u), self._throttle_stop(u_reference), float(x[IV] - yc[IY_V]),
-                            self._energy_rate_error(x, yc)))
+        self._throttle_held = ((0, 0, 0.0, 0.0) if self._stuck.loop is not None  # the throttle flies the path
+                               else (self._throttle_stop(u), self._throttle_stop(u_reference), float(x[IV] - yc[IY_V]),
+                                     self._energy_rate_error(x, yc)))
         self._previous = (x, h_ft, u, self._elevator_rad, gust_alpha_rad, wind_fps, turn_rad)
         self._u_reference = u_reference
         return u

@@ -9,7 +9,7 @@ instead: its set point is the assumed model's equilibrium at the commanded fligh
 (``controller.assumed.trim.solve_fixed_elevator_trim``: the speed is what the held elevator
 trims at) with the elevator at the deflection that balances the model's pitching moment at the
 angle of attack the plant has settled at under the held one, measured at the engagement
-(``controller.design.throttle_only.balancing_elevator``; low-passed over a few seconds, its
+(``controller.assumed.trim.balancing_elevator``; low-passed over a few seconds, its
 departure from the model's shrunk against the gusts' scatter: ``AlphaMeter``; the held
 deflection where no angle of attack is measured or none balances). The plant's moment balance is not the
 model's (the stock j3cub, with its thrust line and slipstream, flies 119-124 ft/s at alpha
@@ -33,10 +33,10 @@ import numpy as np
 
 from controller.assumed.linearize import jacobians
 from controller.assumed.params import ModelParams
-from controller.assumed.trim import solve_fixed_elevator_trim
+from controller.assumed.trim import balancing_elevator, solve_fixed_elevator_trim
 from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.design.config import DesignConfig
-from controller.design.throttle_only import balancing_elevator, throttle_only_gains
+from controller.design.throttle_only import throttle_only_gains
 from controller.errors import DesignError
 from controller.laws.setpoint import H_QUANTUM_FT
 from controller.online.stuck_surface import StuckSurface
@@ -52,7 +52,7 @@ class ThrottleOnlyLoop:
     elevator_rad : float
         The deflection the model's equilibria are solved at: the held (stuck) one, or the one
         that balances the model where the plant's angle of attack has settled
-        (``controller.design.throttle_only.balancing_elevator``).
+        (``controller.assumed.trim.balancing_elevator``).
     gains : ndarray, shape (N_STATE + 1,)
         ``throttle~ = -gains @ [x~, xi_gamma]``.
     equilibrium : tuple of ndarray
@@ -90,7 +90,8 @@ class ThrottleOnlyLoop:
         if alpha is not None and alpha.mean_rad is not None:
             settled = alpha.settled(equilibrium[0][ITHETA] - equilibrium[0][IGAMMA])
             balancing = balancing_elevator(gamma_c_rad, h_band_ft, params, settled, (x[IV], throttle_now, elevator_rad))
-            found = None if balancing is None else solve_fixed_elevator_trim(gamma_c_rad, h_band_ft, params, balancing, guess)
+            found = (None if balancing is None
+                     else solve_fixed_elevator_trim(gamma_c_rad, h_band_ft, params, balancing, guess))
             if found is not None:
                 elevator_rad, equilibrium = balancing, found
         try:
@@ -186,7 +187,8 @@ class StuckElevatorMode:
         The law's control limits ``[throttle, elevator]``.
     """
 
-    def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray, config: StuckElevatorConfig = StuckElevatorConfig()):
+    def __init__(self, dt_s: float, u_min: np.ndarray, u_max: np.ndarray,
+                 config: StuckElevatorConfig = StuckElevatorConfig()):
         self.dt_s, self.config = dt_s, config
         self.alpha = AlphaMeter(dt_s, config.alpha_time_s)
         self.surface = StuckSurface(dt_s, (u_min[IELEVATOR], u_max[IELEVATOR]))

@@ -144,7 +144,7 @@ class ModelSupervisor:
         self.activity, self.activity_reference = np.zeros(2), np.zeros(2)
         self._moves = np.zeros((4, 2))  # recent mean change and mean |change|: law, reference
         self.too_active = self.wrong_way = False
-        self._held = 0.0  # the recent fraction of steps with the throttle held on a stop the wrong way
+        self._wrong_way_share = 0.0  # the recent fraction of steps with the throttle held on a stop the wrong way
         self.trips = 0
         self._hold = 0
         self.decision = 0
@@ -169,11 +169,11 @@ class ModelSupervisor:
         self._evidence[1] += a_evidence * (innovation_nominal - self._evidence[1])
         over = activity_step(self._moves, a, np.asarray(control_change, float), np.asarray(reference_change, float),
                              self.activity, self.activity_reference, c.activity_ratio, c.activity_floor)
-        self._held += a * (held_wrong_way(*throttle_held) - self._held)
+        self._wrong_way_share += a * (held_wrong_way(*throttle_held) - self._wrong_way_share)
         judged = self._steps * self.dt_s >= c.window_s  # enough changes averaged to judge
         was_failing = self.too_active or self.wrong_way
         self.too_active = judged and over
-        self.wrong_way = judged and self._held > c.wrong_way_fraction
+        self.wrong_way = judged and self._wrong_way_share > c.wrong_way_fraction
         failing = self.too_active or self.wrong_way
         if failing:
             self.trips += not was_failing
