@@ -90,4 +90,4 @@ def test_a_forgetting_factor_shorter_than_the_identified_parameters_is_bad_input
     path = write(tmp_path / "in", "s.toml", SHORT + '\n[law]\nkind = "idhp"\n\n[law.idhp]\nforgetting = 0.5\n')
     out = tmp_path / "out"
     code, err = cli(["run", path, "--plant", "model", "--out", out], capsys)
-    assert_bad_input(code, err, out, str(path), "law.idhp", "0.8333 <= forgetting")
+    assert_bad_input(code, err, out, str(path), "law.idhp", "0.8571 <= forgetting")

@@ -121,10 +121,12 @@ def test_the_compiled_prediction_is_each_prediction_classes(design, params):
     a linear map."""
     from controller.laws.idhp import prior_jacobians
     from controller.online.dhp_kernel import predict
-    from controller.online.idhp import IncrementalModel, IncrementalPrediction
+    from controller.online.idhp import IDHPConfig, IncrementalPrediction
+    from controller.online.incremental_model import IncrementalModel
 
     pt = design.points[36]
-    incremental = IncrementalPrediction(IncrementalModel(*prior_jacobians(design, 211.74, 5000.0, 0.05)), 0.05)
+    incremental = IncrementalPrediction(
+        IncrementalModel(*prior_jacobians(design, 211.74, 5000.0, 0.05), IDHPConfig(), 0.05), 0.05)
     incremental.anchor(np.array([211.0, 0.01, 0.0, 0.05]), np.array([0.5, -0.01]))
     x, xi, u, yc = np.array([211.3, 0.012, 0.002, 0.051]), np.array([1.0, 0.1]), np.array([0.52, -0.012]), \
         np.array([212.0, 0.02])

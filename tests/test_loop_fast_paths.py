@@ -12,7 +12,7 @@ from controller.assumed import atmosphere
 from controller.design.schedule import _blend
 from controller.laws.pi import saturated
 from controller.laws.shaping import rate_limited
-from controller.online.idhp import IDHPConfig, IncrementalModel
+from controller.online.incremental_model import weighted_step
 
 
 def _same(a, b) -> bool:
@@ -56,39 +56,35 @@ def test_schedule_blend_equals_the_numpy_expression():
         assert _same(_blend(table, i, j, k, *w), w[0] * table[i] + w[1] * table[j] + w[2] * table[k])
 
 
-def _numpy_rls_update(model, dx, du, dx_next):
-    """The RLS update as numpy statements (``IncrementalModel.update`` before stop 22)."""
-    phi = np.concatenate([dx, du]) / model._s_in
-    target = np.asarray(dx_next, float) / model._s_out
-    lam = model.config.forgetting
-    e = target - phi @ model.theta_n
-    Pphi = model.P @ phi
-    gain = Pphi / (lam + phi @ Pphi)
-    theta = np.clip(model.theta_n + np.outer(gain, e), model._lo, model._hi)
-    P = (model.P - np.outer(gain, Pphi)) / lam
-    P = 0.5 * (P + P.T)
-    trace = float(np.trace(P))
-    if trace > model.config.covariance_max:
-        P *= model.config.covariance_max / trace
-    return theta, P, float(np.sqrt(e @ e))
+def _numpy_weighted_step(information, moment, prior_information, theta0, phi, y, weight, lam, lo, hi):
+    """``weighted_step`` as numpy statements (returns new arrays)."""
+    information = lam * information + np.stack([np.outer(w * phi, phi) for w in weight])
+    moment = lam * moment + np.outer(weight, phi) * y[:, None]
+    theta = np.empty_like(theta0)
+    for r in range(len(weight)):
+        t = np.linalg.solve(information[r] + np.diag(prior_information[r]), moment[r] + prior_information[r] * theta0[:, r])
+        theta[:, r] = np.clip(t, lo[:, r], hi[:, r])
+    return information, moment, theta
 
 
-@pytest.mark.parametrize("forgetting, covariance_max", [(0.995, 100.0), (0.99, 6.0), (1.0, 100.0)])
-def test_compiled_rls_step_equals_the_numpy_statements(forgetting, covariance_max):
+@pytest.mark.parametrize("forgetting", [0.995, 0.9, 1.0])
+def test_compiled_weighted_step_equals_the_numpy_statements(forgetting):
     rng = np.random.default_rng(17)
-    F0 = np.eye(4) + 0.05 * rng.normal(size=(4, 4))
-    F0[0, 3] = 0.0  # an entry the prior has at 0: its bounds are both 0
-    G0 = 0.05 * rng.normal(size=(4, 2))
-    model = IncrementalModel(F0, G0, IDHPConfig(forgetting=forgetting, covariance_max=covariance_max))
-    for k in range(400):
-        size = 10 ** rng.uniform(-4, 0)
-        dx, du = rng.normal(size=4) * size * 0.01, rng.normal(size=2) * size * 0.01
-        dx_next = rng.normal(size=4) * size * 0.01
+    n = 7
+    theta0 = rng.normal(size=(n, 4))
+    prior = 10 ** rng.uniform(-2, 6, size=(4, n))
+    lo, hi = theta0 - 0.5 * np.abs(theta0), theta0 + 0.5 * np.abs(theta0)
+    information, moment = np.zeros((4, n, n)), np.zeros((4, n))
+    for k in range(300):
+        size = 10 ** rng.uniform(-4, 1)
+        phi, y, weight = rng.normal(size=n) * size, rng.normal(size=4) * size, 10 ** rng.uniform(-3, 4, size=4)
         if k % 29 == 0:  # no excitation
-            dx, du = np.zeros(4), np.zeros(2)
-        theta, P, residual = _numpy_rls_update(model, dx, du, dx_next)
-        model.update(dx, du, dx_next)
-        assert _same(model.theta_n, theta) and _same(model.P, P) and model.residual == residual
+            phi = np.zeros(n)
+        expected = _numpy_weighted_step(information, moment, prior, theta0, phi, y, weight, forgetting, lo, hi)
+        theta = weighted_step(information, moment, prior, theta0, phi, y, weight, forgetting, lo, hi)
+        np.testing.assert_allclose(information, expected[0], rtol=1e-15, atol=0)
+        np.testing.assert_allclose(moment, expected[1], rtol=1e-15, atol=0)
+        np.testing.assert_allclose(theta, expected[2], rtol=1e-12, atol=1e-15)
 
 
 def test_the_atmosphere_of_a_float_equals_that_of_a_0d_array():

@@ -68,6 +68,8 @@ class ResidualNoise:
     mean_time_s, time_s : float
         ``noise_mean_time_s`` (the recent mean's time constant and the first window) and
         ``noise_time_s`` (the level's) of ``IdentificationConfig``.
+    floored_rows : ndarray of bool
+        The rows :meth:`floored` floors at the gust level (default :data:`GUST_FLOORED_ROWS`).
 
     Attributes
     ----------
@@ -77,8 +79,10 @@ class ResidualNoise:
         Steps taken.
     """
 
-    def __init__(self, n_rows: int, dt_s: float, mean_time_s: float, time_s: float):
+    def __init__(self, n_rows: int, dt_s: float, mean_time_s: float, time_s: float,
+                 floored_rows: np.ndarray = GUST_FLOORED_ROWS):
         self.dt_s, self.mean_time_s, self.time_s = dt_s, mean_time_s, time_s
+        self.floored_rows = floored_rows
         self.level = np.ones(n_rows)
         self.mean = np.zeros(n_rows)
         self.n = 0
@@ -96,5 +100,5 @@ class ResidualNoise:
     def floored(self, gust_level: float) -> np.ndarray:
         """The level with the flight-path and pitch rows floored at ``gust_level`` (module docstring)."""
         out = np.empty_like(self.level)
-        floored_level(self.level, GUST_FLOORED_ROWS, float(gust_level), out)
+        floored_level(self.level, self.floored_rows, float(gust_level), out)
         return out

@@ -121,8 +121,7 @@ class IDHPSettings(_Strict):
     left out keeps its documented default; learning rates may be 0 (that network not updated)."""
 
     forgetting: float | None = Field(default=None, gt=0, le=1)
-    covariance_init: float | None = Field(default=None, gt=0)
-    covariance_max: float | None = Field(default=None, gt=0)
+    prior_std: float | None = Field(default=None, gt=0)
     model_bound: float | None = Field(default=None, gt=0)
     action_step_init: float | None = Field(default=None, ge=0, le=1)  # fractions of each weight, as in DHPSettings
     action_step_min: float | None = Field(default=None, ge=0, le=1)
