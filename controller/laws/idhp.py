@@ -65,7 +65,7 @@ def gust_column(F0) -> np.ndarray:
 
 
 class IDHPLaw(PILaw):
-    """The PINN adapted online through an RLS-identified incremental model (module docstring).
+    """The PINN adapted online through an incremental model identified online (module docstring).
 
     Parameters
     ----------
@@ -99,7 +99,8 @@ class IDHPLaw(PILaw):
         self._stuck = StuckElevatorMode(self.dt_s, self.u_min, self.u_max)
         self._elevator_rad = self._elevator_before_rad = self._alpha_rad = None
         self._inertial_speed_fps = self._air_path_rad = None
-        self._air = None  # (wind, air path's turn) at the last step
+        self._air = (0.0, 0.0)  # (wind, turn) at the last step (:meth:`_air_motion`)
+        self._increment = None  # the still-air increment into this step
         self._gust_step_rad = 0.0  # the vertical gust over the step into this one (its ends' mean)
         self._gusts = GustMeter(self.config.noise[0], self.dt_s, self.config.noise_time_s)
 
@@ -119,29 +120,34 @@ class IDHPLaw(PILaw):
         self._inertial_speed_fps = None if inertial_speed_fps is None else float(inertial_speed_fps)
         self._air_path_rad = None if air_path_angle_rad is None else float(air_path_angle_rad)
 
-    def _still_air_increment(self, x) -> np.ndarray:
-        """``x(k) - x(k-1)`` had the air not moved over the step: the airspeed's increment less
-        the longitudinal gust's change and the along-path share of the normal force that the
+    def _air_motion(self, x) -> tuple[float, float]:
+        """``(wind, turn)``: the airspeed less the speed over the ground (ft/s) and the flight path
+        less the air path (rad), the gusts' longitudinal speed and vertical angle; 0 without
+        the inertial and air data."""
+        wind_fps = 0.0 if self._inertial_speed_fps is None else float(x[IV] - self._inertial_speed_fps)
+        turn_rad = 0.0 if self._air_path_rad is None else float(x[IGAMMA] - self._air_path_rad)
+        return wind_fps, turn_rad
+
+    def _still_air_increment(self, x, x_prev, air_prev, air) -> np.ndarray:
+        """``x - x_prev`` had the air not moved over the step: the airspeed's increment less the
+        longitudinal gust's change and the along-path share of the normal force that the
         vertical gust turns (``controller.online.air_data.airspeed_in_still_air``)."""
-        wind_fps = 0.0 if self._inertial_speed_fps is None else x[IV] - self._inertial_speed_fps
-        turn_rad = 0.0 if self._air_path_rad is None else x[IGAMMA] - self._air_path_rad
-        previous, self._air = self._air, (wind_fps, turn_rad)
-        x_prev = self._history[-1][1]
         increment = x - x_prev
-        self._gust_step_rad = 0.0
-        if previous is not None:
-            self._gust_step_rad = 0.5 * (previous[1] + turn_rad)
-            self._gusts.update(wind_fps - previous[0])
-            increment[IV] = airspeed_in_still_air(x[IV], wind_fps - previous[0], 0.5 * (previous[1] + turn_rad),
-                                                  x_prev[IGAMMA], x[IGAMMA], self.dt_s, self._design.params.g_fps2
-                                                  ) - x_prev[IV]
+        increment[IV] = airspeed_in_still_air(x[IV], air[0] - air_prev[0], 0.5 * (air_prev[1] + air[1]), x_prev[IGAMMA],
+                                              x[IGAMMA], self.dt_s, self._design.params.g_fps2) - x_prev[IV]
         return increment
 
     def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
-        """Identify (one RLS step on the last increment), then the PI law with one DHP step
-        through the incremental model."""
+        """Identify (one step of the estimator on the last still-air increment), then the PI law
+        with one DHP step through the incremental model."""
         x = np.asarray(x, float)
-        self._increment = self._still_air_increment(x) if self._history else None
+        air = self._air_motion(x)
+        if self._history:
+            air_prev = self._air
+            self._increment = self._still_air_increment(x, self._history[-1][1], air_prev, air)
+            self._gust_step_rad = 0.5 * (air_prev[1] + air[1])
+            self._gusts.update(air[0] - air_prev[0])
+        self._air = air
         if len(self._history) == 2:
             (_, _, u_pp, _), (dx_p, _, u_p, gust_p) = self._history
             self.model.update(dx_p, u_p - u_pp, self._increment, np.array([self._gust_step_rad - gust_p]),
