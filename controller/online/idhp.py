@@ -33,6 +33,9 @@ N_PARAMETERS = N_STATE + N_CONTROL + N_DISTURBANCE
 #: memory of ``1 / (1 - lam)`` samples, and each row's :data:`N_PARAMETERS` parameters need at
 #: least as many.
 MIN_FORGETTING = 1.0 - 1.0 / N_PARAMETERS
+#: The prior's spread, a fraction of each entry's magnitude: beyond, its information
+#: (``1 / spread^2``) is out of a float's reach next to the data's.
+PRIOR_STD_RANGE = (1e-6, 1e6)
 
 
 @dataclass(frozen=True)
@@ -45,7 +48,8 @@ class IDHPConfig:
         The data's forgetting factor ``lam`` (:data:`MIN_FORGETTING` <= lam <= 1; memory ~ 1 / (1 - lam) steps).
     prior_std : float
         The prior's spread: each entry of ``[F - I, G, D]`` has a standard deviation of this
-        fraction of its prior magnitude (> 0; ``controller.online.incremental_model``).
+        fraction of its prior magnitude (within :data:`PRIOR_STD_RANGE`;
+        ``controller.online.incremental_model``).
     noise : tuple of float
         Still-air residual scale per step of ``[V (ft/s), gamma (rad), q (rad/s), theta (rad)]``:
         ``adaptive-id``'s (``IdentificationConfig.noise``, the scale of a plant's mismatch, not of
@@ -53,7 +57,7 @@ class IDHPConfig:
     noise_time_s, noise_mean_time_s : float
         Time constants of the residual's noise level and of its recent mean (as ``adaptive-id``'s).
     model_bound : float
-        Largest relative change of an entry of ``[F - I, G]`` from its prior (> 0). Measured
+        Largest relative change of an entry of ``[F - I, G, D]`` from its prior (> 0). Measured
         on JSBSim (README, "Incremental DHP"): with 1 a thrust loss from t = 0 drove the one-step throttle
         effectiveness (smaller than the static one: the engine and propeller lag) to 0, and
         the actor stopped using the throttle (1.47 x the PINN's cost); 0.5 keeps it at half.
@@ -86,6 +90,9 @@ class IDHPConfig:
         positive = ("prior_std", "model_bound", "noise_time_s", "noise_mean_time_s")
         if not all(math.isfinite(getattr(self, k)) and getattr(self, k) > 0 for k in positive):
             raise ValueError(f"IDHPConfig: need {', '.join(positive)} finite and > 0")
+        if not PRIOR_STD_RANGE[0] <= self.prior_std <= PRIOR_STD_RANGE[1]:
+            raise ValueError(f"IDHPConfig: need {PRIOR_STD_RANGE[0]:g} <= prior_std <= {PRIOR_STD_RANGE[1]:g} (a prior "
+                             f"spread whose information a float holds), got {self.prior_std!r}")
         if not (len(self.noise) == N_STATE and all(math.isfinite(v) and v > 0 for v in self.noise)):
             raise ValueError(f"IDHPConfig: need {N_STATE} finite noise scales > 0")
         for name in ("action", "critic"):
