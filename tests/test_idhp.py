@@ -233,6 +233,21 @@ def test_on_jsbsim_an_elevator_at_half_effectiveness_is_identified_as_half(desig
     assert 0.35 < G["failed"] / G["nominal"] < 0.7, G
 
 
+@pytest.mark.jsbsim
+def test_on_jsbsim_light_turbulence_does_not_move_the_identified_elevator_effectiveness(design, tmp_path):
+    """A nominal Bonanza in light turbulence: the gusts' pitching is noise to the pitch-rate row,
+    whose elevator entry stays within 5 % of its prior over the flight (before stop 25's
+    weighting it swung across its whole box, 0.5-1.5, within the first seconds)."""
+    text = (SCENARIOS / "thesis" / "design_point.toml").read_text().replace(
+        "[initial]", '[plant]\nturbulence = "light"\nseed = 2\n\n[initial]', 1)
+    s = _scenario(tmp_path, text, design).model_copy(update={"duration_s": 20.0})
+    flight = fly_law(s, "idhp", design, "jsbsim")[0]
+    assert flight.completed, flight.reason
+    G0 = prior_jacobians(design, s.initial.V_fps, s.initial.h_ft, 0.05)[1]
+    ratio = flight.log["idhp_G_q_radps_elevator_rad"].to_numpy()[40:] / G0[2, 1]
+    assert 0.95 < ratio.min() and ratio.max() < 1.05, (ratio.min(), ratio.max())
+
+
 def test_the_idhp_campaign_is_valid_and_flies_idhp():
     campaign = load_campaign(SCENARIOS / "campaigns" / "learning" / "idhp_random.toml")
     assert "idhp" in campaign.laws and "pinn" in campaign.laws and len(campaign.runs) == campaign.spec.runs
