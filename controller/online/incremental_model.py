@@ -33,7 +33,7 @@ other within seconds in light turbulence, README "Incremental DHP").
 * **Box**: every entry stays within ``model_bound`` times its prior magnitude of its prior
   (sign kept; an entry the prior has at 0 stays 0).
 
-The estimate is the exact solution of that problem (tested against numpy's least squares),
+The estimate is the exact solution of that problem, then clipped to the box (tested against numpy's least squares),
 one small linear solve per row and step.
 """
 

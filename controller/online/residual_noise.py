@@ -98,7 +98,8 @@ class ResidualNoise:
                               self.time_s)
 
     def floored(self, gust_level: float) -> np.ndarray:
-        """The level with the flight-path and pitch rows floored at ``gust_level`` (module docstring)."""
+        """The level with the rows ``floored_rows`` (by default the flight-path and pitch rows)
+        floored at ``gust_level`` (module docstring)."""
         out = np.empty_like(self.level)
         floored_level(self.level, self.floored_rows, float(gust_level), out)
         return out
