@@ -181,7 +181,8 @@ def test_idhp_settings_reach_the_law(design, tmp_path):
 @pytest.mark.parametrize(
     "settings, key",
     [("forgeting = 0.99", "law.idhp.forgeting"), ("forgetting = 1.5", "law.idhp.forgetting"),
-     ("prior_std = 0.0", "law.idhp.prior_std"), ("prior_std = 1e-300", "law.idhp"), ("action_step_min = 0.1", "law.idhp"),
+     ("prior_std = 0.0", "law.idhp.prior_std"), ("prior_std = 1e-300", "law.idhp"),
+     ("action_step_min = 0.1", "law.idhp"),
      ("model_bound = 0.0", "law.idhp.model_bound"), ("newton_iterations = 1.5", "law.idhp.newton_iterations")],
 )
 def test_bad_idhp_settings_are_one_line_errors(design, tmp_path, settings, key):

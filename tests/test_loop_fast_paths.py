@@ -62,7 +62,8 @@ def _numpy_weighted_step(information, moment, prior_information, theta0, phi, y,
     moment = lam * moment + np.outer(weight, phi) * y[:, None]
     theta = np.empty_like(theta0)
     for r in range(len(weight)):
-        t = np.linalg.solve(information[r] + np.diag(prior_information[r]), moment[r] + prior_information[r] * theta0[:, r])
+        t = np.linalg.solve(information[r] + np.diag(prior_information[r]),
+                            moment[r] + prior_information[r] * theta0[:, r])
         theta[:, r] = np.clip(t, lo[:, r], hi[:, r])
     return information, moment, theta
 

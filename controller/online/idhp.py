@@ -86,7 +86,8 @@ class IDHPConfig:
     def __post_init__(self):
         if not MIN_FORGETTING <= self.forgetting <= 1.0:
             raise ValueError(f"IDHPConfig: need {MIN_FORGETTING:.4g} <= forgetting <= 1 (a memory of at least the "
-                             f"{N_PARAMETERS} parameters of each row of the incremental model), got {self.forgetting!r}")
+                             f"{N_PARAMETERS} parameters of each row of the incremental model), "
+                             f"got {self.forgetting!r}")
         positive = ("prior_std", "model_bound", "noise_time_s", "noise_mean_time_s")
         if not all(math.isfinite(getattr(self, k)) and getattr(self, k) > 0 for k in positive):
             raise ValueError(f"IDHPConfig: need {', '.join(positive)} finite and > 0")

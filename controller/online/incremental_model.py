@@ -84,7 +84,8 @@ class IncrementalModel:
         self.theta_n = theta * self._s_in[:, None] / self._s_out[None, :]  # normalised parameters
         self.theta0_n = self.theta_n.copy()
         magnitude = np.abs(self.theta0_n - np.vstack([np.eye(N_STATE), np.zeros((n_in - N_STATE, N_STATE))]))
-        self._lo, self._hi = self.theta0_n - config.model_bound * magnitude, self.theta0_n + config.model_bound * magnitude
+        reach = config.model_bound * magnitude
+        self._lo, self._hi = self.theta0_n - reach, self.theta0_n + reach
         held = magnitude == 0.0
         info = 1.0 / (config.prior_std * np.where(held, 1.0, magnitude)) ** 2
         info[held] = HELD_INFORMATION * info[~held].max(initial=1.0)
