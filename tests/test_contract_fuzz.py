@@ -150,6 +150,8 @@ def test_a_propeller_file_with_a_word_for_a_number_is_bad_input(tmp_path, capsys
     # a propeller JSBSim reads as of no size: no trim anywhere, blamed on the scenario's initial condition
     ("prop_84in2v.xml", r"<diameter.*?</diameter>", "", ("prop_84in2v.xml", "<diameter> missing", "> 0")),
     ("prop_84in2v.xml", r"<ixx[ >].*?</ixx>", "", ("prop_84in2v.xml", "<ixx> missing", "> 0")),
+    # a blade range the wrong way round: was flown (exit 0), JSBSim's governor clamping between them
+    ("prop_84in2v.xml", r"(<minpitch>)[^<]*", r"\g<1> 35.0 ", ("prop_84in2v.xml", "<minpitch> 35 above <maxpitch>")),
 ])
 @pytest.mark.parametrize("command", ["run", "plant-vs-model"])
 @pytest.mark.jsbsim
