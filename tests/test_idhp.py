@@ -49,7 +49,7 @@ def test_the_estimate_is_the_weighted_least_squares_solution_with_a_held_prior(r
     weights = []
     for row in zip(dx, du, dx_next):
         model.update(*row)
-        weights.append(1.0 / (model._noise ** 2 * model.noise.floored(0.0)))  # the weights this step used
+        weights.append(1.0 / (model._still_air_noise ** 2 * model.noise.floored(0.0)))  # the weights this step used
     assert np.ptp(np.array(weights), axis=0).max() > 0  # the noise level did move them
     n, lam = len(dx), cfg.forgetting
     phi = np.hstack([dx, du]) / INCREMENT_SCALE

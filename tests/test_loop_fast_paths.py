@@ -65,7 +65,8 @@ def _numpy_weighted_step(information, moment, prior_information, theta0, phi, y,
         t = np.linalg.solve(information[r] + np.diag(prior_information[r]),
                             moment[r] + prior_information[r] * theta0[:, r])
         theta[:, r] = np.clip(t, lo[:, r], hi[:, r])
-    return information, moment, theta
+    trace = np.trace(np.linalg.inv(information[0] + np.diag(prior_information[0])))
+    return information, moment, theta, trace
 
 
 @pytest.mark.parametrize("forgetting", [0.995, 0.9, 1.0])
@@ -82,10 +83,11 @@ def test_compiled_weighted_step_equals_the_numpy_statements(forgetting):
         if k % 29 == 0:  # no excitation
             phi = np.zeros(n)
         expected = _numpy_weighted_step(information, moment, prior, theta0, phi, y, weight, forgetting, lo, hi)
-        theta = weighted_step(information, moment, prior, theta0, phi, y, weight, forgetting, lo, hi)
+        theta, trace = weighted_step(information, moment, prior, theta0, phi, y, weight, forgetting, lo, hi)
         np.testing.assert_allclose(information, expected[0], rtol=1e-15, atol=0)
         np.testing.assert_allclose(moment, expected[1], rtol=1e-15, atol=0)
         np.testing.assert_allclose(theta, expected[2], rtol=1e-12, atol=1e-15)
+        assert trace == pytest.approx(expected[3], rel=1e-12)
 
 
 def test_the_atmosphere_of_a_float_equals_that_of_a_0d_array():

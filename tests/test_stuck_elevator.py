@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from controller.assumed.linearize import jacobians
-from controller.assumed.trim import RESIDUAL_TOL, balancing_elevator, solve_fixed_elevator_trim, trim
+from controller.assumed.trim import RESIDUAL_TOL, balanced_equilibrium, solve_fixed_elevator_trim, trim
 from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV, N_STATE
 from controller.design.phase import discretize, model_following_weights
 from controller.design.throttle_only import throttle_only_gains
@@ -136,9 +136,11 @@ def test_the_balancing_elevator_at_the_models_own_angle_of_attack_is_the_held_on
     held = free.u0[IELEVATOR] + math.radians(0.5)
     x0, _ = solve_fixed_elevator_trim(0.0, 5000.0, params, held, (200.0, 0.03, 0.5))
     alpha = x0[ITHETA] - x0[IGAMMA]
-    assert balancing_elevator(0.0, 5000.0, params, alpha, (190.0, 0.5, 0.0)) == pytest.approx(held, abs=1e-9)
+    _, u_bal = balanced_equilibrium(0.0, 5000.0, params, alpha, (190.0, 0.5, 0.0))
+    assert u_bal[IELEVATOR] == pytest.approx(held, abs=1e-9)
     # a plant that settles lower needs the model's elevator further trailing edge down
-    assert balancing_elevator(0.0, 5000.0, params, alpha - math.radians(1.0), (190.0, 0.5, 0.0)) > held + 1e-3
+    assert balanced_equilibrium(0.0, 5000.0, params, alpha - math.radians(1.0), (190.0, 0.5, 0.0))[1][IELEVATOR] \
+        > held + 1e-3
 
 
 def test_the_settled_angle_of_attack_trusts_a_departure_as_far_as_it_stands_above_the_scatter():

@@ -184,17 +184,25 @@ def solve_fixed_elevator_trim(gamma_rad: float, h_ft: float, p: ModelParams, ele
         stall_rounding``: no held-elevator equilibrium is flown into the stall).
     """
 
+    z = _steady_solution(lambda z: _unpack_fixed(z, gamma_rad, elevator_rad), h_ft, p, guess)
+    if z is None or z[1] > p.alpha_stall_rad - p.stall_rounding_rad:
+        return None
+    return _unpack_fixed(z, gamma_rad, elevator_rad)
+
+
+def _steady_solution(unpack, h_ft: float, p: ModelParams, guess):
+    """``z`` (speed first) at which the state and control ``unpack(z)`` are steady
+    (``dV/dt = dgamma/dt = dq/dt = 0``), or None without a solution (residual above
+    ``RESIDUAL_TOL``) or at ``V <= 0``."""
+
     def residual(z):
-        x, u = _unpack_fixed(z, gamma_rad, elevator_rad)
-        return derivatives(x, u, p, h_ft)[list(_TRIMMED_ROWS)]
+        return derivatives(*unpack(z), p, h_ft)[list(_TRIMMED_ROWS)]
 
     sol = root(residual, np.asarray(guess, float), method="hybr", options={"xtol": 1e-13})
     r = residual(sol.x)
-    V, alpha, _ = sol.x
-    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > RESIDUAL_TOL or V <= 0.0 \
-            or alpha > p.alpha_stall_rad - p.stall_rounding_rad:
+    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > RESIDUAL_TOL or sol.x[0] <= 0.0:
         return None
-    return _unpack_fixed(sol.x, gamma_rad, elevator_rad)
+    return sol.x
 
 
 def _unpack_fixed(z, gamma_rad, elevator_rad):
@@ -202,10 +210,10 @@ def _unpack_fixed(z, gamma_rad, elevator_rad):
     return _unpack((alpha, throttle, elevator_rad), V, gamma_rad)
 
 
-def balancing_elevator(gamma_rad: float, h_ft: float, p: ModelParams, alpha_rad: float, guess) -> float | None:
-    """The elevator at which the model's pitching moment balances at the angle of attack
-    ``alpha_rad`` in steady flight at ``gamma_rad`` (eq 14 with alpha given: ``[V, throttle,
-    elevator]`` unknown), or None where there is none.
+def balanced_equilibrium(gamma_rad: float, h_ft: float, p: ModelParams, alpha_rad: float, guess):
+    """The model's steady flight at ``gamma_rad`` with its pitching moment balanced at the angle
+    of attack ``alpha_rad`` (eq 14 with alpha given: ``[V, throttle, elevator]`` unknown): the
+    balancing elevator and its equilibrium.
 
     With the elevator held, the plant's pitching moment settles its angle of attack within a
     short period. Where the plant's moment balance is not the model's (a thrust line or a
@@ -225,14 +233,15 @@ def balancing_elevator(gamma_rad: float, h_ft: float, p: ModelParams, alpha_rad:
         The angle of attack to balance at.
     guess : array_like
         ``[V_fps, throttle_norm, elevator_rad]`` to start from (e.g. the flown state).
+
+    Returns
+    -------
+    tuple of ndarray or None
+        ``(x0, u0)`` (the balancing elevator is ``u0[IELEVATOR]``), or None where there is no
+        solution, or it needs V <= 0 or an angle of attack past the linear lift range (as
+        :func:`solve_fixed_elevator_trim`).
     """
-
-    def residual(z):
-        x, u = equilibrium((alpha_rad, z[1], z[2]), z[0], gamma_rad)
-        return derivatives(x, u, p, h_ft)[list(_TRIMMED_ROWS)]
-
-    sol = root(residual, np.asarray(guess, float), method="hybr", options={"xtol": 1e-13})
-    r = residual(sol.x)
-    if not np.all(np.isfinite(r)) or np.max(np.abs(r)) > RESIDUAL_TOL or sol.x[0] <= 0.0:
+    if alpha_rad > p.alpha_stall_rad - p.stall_rounding_rad:
         return None
-    return float(sol.x[2])
+    z = _steady_solution(lambda z: _unpack((alpha_rad, z[1], z[2]), z[0], gamma_rad), h_ft, p, guess)
+    return None if z is None else _unpack((alpha_rad, z[1], z[2]), z[0], gamma_rad)

@@ -67,4 +67,3 @@ def throttle_only_gains(F: np.ndarray, G: np.ndarray, Fm: np.ndarray, config: De
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise DesignError(f"throttle-only PI-LQR: no stabilising solution ({exc})") from None
     return K[0]
-

@@ -183,7 +183,7 @@ class IDHPLaw(PILaw):
         out["idhp_elevator_stuck"] = float(self._stuck.stuck)
         out["idhp_throttle_only"] = float(self._stuck.loop is not None)
         out["idhp_rls_residual"] = self.model.residual
-        out["idhp_cov_trace"] = float(np.trace(self.model.covariance(0)))
+        out["idhp_cov_trace"] = self.model.speed_covariance_trace
         out.update(zip(G_COLUMNS, self.model.G.ravel().tolist()))
         return out
 

@@ -9,7 +9,7 @@ instead: its set point is the assumed model's equilibrium at the commanded fligh
 (``controller.assumed.trim.solve_fixed_elevator_trim``: the speed is what the held elevator
 trims at) with the elevator at the deflection that balances the model's pitching moment at the
 angle of attack the plant has settled at under the held one, measured at the engagement
-(``controller.assumed.trim.balancing_elevator``; low-passed over a few seconds, its
+(``controller.assumed.trim.balanced_equilibrium``; low-passed over a few seconds, its
 departure from the model's shrunk against the gusts' scatter: ``AlphaMeter``; the held
 deflection where no angle of attack is measured or none balances). The plant's moment balance is not the
 model's (the stock j3cub, with its thrust line and slipstream, flies 119-124 ft/s at alpha
@@ -33,7 +33,7 @@ import numpy as np
 
 from controller.assumed.linearize import jacobians
 from controller.assumed.params import ModelParams
-from controller.assumed.trim import balancing_elevator, solve_fixed_elevator_trim
+from controller.assumed.trim import balanced_equilibrium, solve_fixed_elevator_trim
 from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV
 from controller.design.config import DesignConfig
 from controller.design.throttle_only import throttle_only_gains
@@ -52,7 +52,7 @@ class ThrottleOnlyLoop:
     elevator_rad : float
         The deflection the model's equilibria are solved at: the held (stuck) one, or the one
         that balances the model where the plant's angle of attack has settled
-        (``controller.assumed.trim.balancing_elevator``).
+        (``controller.assumed.trim.balanced_equilibrium``).
     gains : ndarray, shape (N_STATE + 1,)
         ``throttle~ = -gains @ [x~, xi_gamma]``.
     equilibrium : tuple of ndarray
@@ -80,7 +80,7 @@ class ThrottleOnlyLoop:
         caller keeps its own law) or the design fails. The flight-path integral starts at 0.
         With the plant's angle of attack measured (``alpha``), the equilibria are the model's at
         the deflection that balances it where the plant has settled (``AlphaMeter.settled``,
-        ``balancing_elevator``); at the held deflection where none does."""
+        ``balanced_equilibrium``); at the held deflection where none does."""
         key = (gamma_c_rad, round(h_ft / H_QUANTUM_FT))
         h_band_ft = key[1] * H_QUANTUM_FT
         guess = (x[IV], x[ITHETA] - x[IGAMMA], throttle_now)
@@ -89,11 +89,9 @@ class ThrottleOnlyLoop:
             return None
         if alpha is not None and alpha.mean_rad is not None:
             settled = alpha.settled(equilibrium[0][ITHETA] - equilibrium[0][IGAMMA])
-            balancing = balancing_elevator(gamma_c_rad, h_band_ft, params, settled, (x[IV], throttle_now, elevator_rad))
-            found = (None if balancing is None
-                     else solve_fixed_elevator_trim(gamma_c_rad, h_band_ft, params, balancing, guess))
+            found = balanced_equilibrium(gamma_c_rad, h_band_ft, params, settled, (x[IV], throttle_now, elevator_rad))
             if found is not None:
-                elevator_rad, equilibrium = balancing, found
+                elevator_rad, equilibrium = float(found[1][IELEVATOR]), found
         try:
             gains = throttle_only_gains(*jacobians(*equilibrium, params, h_ft), Fm, config)
         except DesignError:

@@ -92,9 +92,10 @@ class IncrementalModel:
         self._prior_information = info.T.copy()  # (4, n_in): per output row, per parameter
         self._information = np.zeros((N_STATE, n_in, n_in))  # the data's, per output row
         self._moment = np.zeros((N_STATE, n_in))
-        self._noise = np.asarray(config.noise, float) / self._s_out  # still-air residual scale, normalised
+        self._still_air_noise = np.asarray(config.noise, float) / self._s_out  # the rows' residual scale, normalised
         self.noise = ResidualNoise(N_STATE, dt_s, config.noise_mean_time_s, config.noise_time_s, FLOORED_ROWS)
         self.residual = 0.0  # |a-priori error| of the last update, normalised
+        self.speed_covariance_trace = float(np.sum(1.0 / self._prior_information[0]))  # the speed row's, now
         self.updates = 0
         self._no_disturbance = np.zeros(D0.shape[1])
         self._physical_of = (None, None)  # (theta_n, its physical parameters): F and G read them several times a step
@@ -135,10 +136,11 @@ class IncrementalModel:
         phi = np.concatenate([np.asarray(dx, float), np.asarray(du, float), np.asarray(dd, float)]) / self._s_in
         y = np.asarray(dx_next, float) / self._s_out
         e = y - phi @ self.theta_n
-        self.noise.update(e / self._noise)
-        weight = 1.0 / (self._noise ** 2 * self.noise.floored(gust_level))
-        self.theta_n = weighted_step(self._information, self._moment, self._prior_information, self.theta0_n, phi, y,
-                                     weight, self.config.forgetting, self._lo, self._hi)
+        self.noise.update(e / self._still_air_noise)
+        weight = 1.0 / (self._still_air_noise ** 2 * self.noise.floored(gust_level))
+        self.theta_n, self.speed_covariance_trace = weighted_step(
+            self._information, self._moment, self._prior_information, self.theta0_n, phi, y, weight,
+            self.config.forgetting, self._lo, self._hi)
         self.residual = float(np.sqrt(e @ e))
         self.updates += 1
 
@@ -148,9 +150,11 @@ def weighted_step(information, moment, prior_information, theta0, phi, y, weight
     """Each output row's data information and moment forgotten by ``lam`` and given the row's
     weighted sample (in place); returns the estimate (module docstring): per row ``r`` the
     solution of ``(information_r + diag(prior_r)) t = moment_r + prior_r * theta0[:, r]``,
-    clipped to ``[lo, hi]``."""
+    clipped to ``[lo, hi]``; and the trace of the first row's (the speed's) posterior
+    covariance, ``(information_0 + diag(prior_0))^-1`` (the law logs it)."""
     n = phi.shape[0]
     theta = np.empty_like(theta0)
+    trace = 0.0
     for r in range(information.shape[0]):
         for i in range(n):
             moment[r, i] = lam * moment[r, i] + weight[r] * phi[i] * y[r]
@@ -164,7 +168,9 @@ def weighted_step(information, moment, prior_information, theta0, phi, y, weight
         t = np.linalg.solve(a, b)
         for i in range(n):
             theta[i, r] = _clip(t[i], lo[i, r], hi[i, r])
-    return theta
+        if r == 0:
+            trace = np.trace(np.linalg.inv(a))
+    return theta, trace
 
 
 @compiled
