@@ -23,6 +23,14 @@ band (``controller.laws.setpoint.H_QUANTUM_FT``, as ``TrimSetPoint``'s) changes.
 integral starts at 0: on five c182 development runs a bumpless start (the integral set so
 that the throttle does not jump at engagement) gave J / J_pinn 0.19, 1.53, 0.47, 0.48, 0.13
 against 0.30, 0.93, 0.32, 0.52, 0.22 from 0, the larger tail from a wound integral.
+
+The loop holds no speed, so it protects one: above the unfailed model's maximum level speed at
+the altitude (where no throttle holds a level path, so only a dive is that fast) the throttle's
+upper limit falls linearly to idle at ``StuckElevatorConfig.overspeed_idle`` times it, short of
+the envelope's limit (``fdm_bridge.flight.limits.OVERSPEED_FACTOR``, 1.2, ~ the never-exceed
+speed). Stuck nose down, the aircraft dives and the loop pulls full power to regain the path;
+without the guard the phugoid then carried a pa28 past that limit, where the PINN, its speed
+loop cutting power, completed (never-used draw of stop 25, moderate turbulence).
 """
 
 from __future__ import annotations
@@ -31,6 +39,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from controller.assumed.envelope import max_level_speed_fps
 from controller.assumed.linearize import jacobians
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import balanced_equilibrium, solve_fixed_elevator_trim
@@ -61,23 +70,29 @@ class ThrottleOnlyLoop:
         ``(gamma_c, altitude band)`` of ``equilibrium``.
     throttle_limits : tuple of float
     dt_s : float
+    overspeed_fps : tuple of float
+        ``(onset, idle)``: the throttle's upper limit falls linearly from full at ``onset`` to
+        idle at ``idle`` (NaN: no guard, above the unfailed model's ceiling).
     """
 
     def __init__(self, params: ModelParams, elevator_rad: float, gains: np.ndarray, equilibrium, key,
-                 throttle_limits: tuple[float, float], dt_s: float):
+                 throttle_limits: tuple[float, float], dt_s: float, overspeed_fps: tuple[float, float]):
         self.params, self.elevator_rad, self.gains = params, elevator_rad, gains
         self.equilibrium, self._key = equilibrium, key
         self._low, self._high = throttle_limits
         self.dt_s = dt_s
+        self.overspeed_fps = overspeed_fps
         self.xi_gamma = 0.0
 
     @classmethod
     def engage(cls, params: ModelParams, config: DesignConfig, Fm: np.ndarray, elevator_rad: float, x, h_ft: float,
                gamma_c_rad: float, throttle_now: float, throttle_limits: tuple[float, float], dt_s: float,
-               alpha: AlphaMeter | None = None):
+               alpha: AlphaMeter | None = None, unfailed: ModelParams | None = None, overspeed_idle: float = 1.1):
         """The loop at the flown state ``x`` (``x`` and ``throttle_now`` start the equilibrium's
         search), or None where the held elevator has no equilibrium at the command (then the
         caller keeps its own law) or the design fails. The flight-path integral starts at 0.
+        The overspeed guard starts at ``unfailed``'s (default ``params``) maximum level speed at
+        the altitude band and idles the throttle at ``overspeed_idle`` times it.
         With the plant's angle of attack measured (``alpha``), the equilibria are the model's at
         the deflection that balances it where the plant has settled (``AlphaMeter.settled``,
         ``balanced_equilibrium``); at the held deflection where none does."""
@@ -96,7 +111,15 @@ class ThrottleOnlyLoop:
             gains = throttle_only_gains(*jacobians(*equilibrium, params, h_ft), Fm, config)
         except DesignError:
             return None
-        return cls(params, elevator_rad, gains, equilibrium, key, throttle_limits, dt_s)
+        onset = max_level_speed_fps(float(h_band_ft), unfailed if unfailed is not None else params)
+        return cls(params, elevator_rad, gains, equilibrium, key, throttle_limits, dt_s, (onset, overspeed_idle * onset))
+
+    def throttle_ceiling(self, V_fps: float) -> float:
+        """The throttle's upper limit at airspeed ``V_fps`` (the overspeed guard)."""
+        onset, idle = self.overspeed_fps
+        if not V_fps > onset:  # also NaN: no guard
+            return self._high
+        return max(self._low, self._high * min(1.0, (idle - V_fps) / (idle - onset)))
 
     def throttle(self, x, h_ft: float, gamma_c_rad: float) -> float:
         """The throttle at the flown state ``x`` for the commanded flight path (one step)."""
@@ -111,10 +134,11 @@ class ThrottleOnlyLoop:
         x0, u0 = self.equilibrium
         x_tilde = np.asarray(x, float) - x0
         raw = float(u0[ITHROTTLE] - self.gains[:-1] @ x_tilde - self.gains[-1] * self.xi_gamma)
-        throttle = min(max(raw, self._low), self._high)
+        high = self.throttle_ceiling(float(x[IV]))
+        throttle = min(max(raw, self._low), high)
         xi_next = self.xi_gamma + self.dt_s * (x[IGAMMA] - gamma_c_rad)
         push = -self.gains[-1] * (xi_next - self.xi_gamma)
-        if not ((raw > self._high and push > 0.0) or (raw < self._low and push < 0.0)):
+        if not ((raw > high and push > 0.0) or (raw < self._low and push < 0.0)):
             self.xi_gamma = xi_next
         return throttle
 
@@ -131,9 +155,14 @@ class StuckElevatorConfig:
         gusts' scatter averages down, and under the phugoid's period (in which the angle of
         attack hardly moves). The surface sticks where the law had it, so the angle of
         attack before the detection is the held deflection's too.
+    overspeed_idle : float
+        The airspeed, in the unfailed model's maximum level speed at the altitude, at which
+        the overspeed guard has idled the throttle (:class:`ThrottleOnlyLoop`): half-way to the
+        envelope's limit (1.2), so that the phugoid a dive starts has room to peak.
     """
 
     alpha_time_s: float = 3.0
+    overspeed_idle: float = 1.1
 
 
 class AlphaMeter:
@@ -216,7 +245,7 @@ class StuckElevatorMode:
             if self.loop is None:
                 self.loop = ThrottleOnlyLoop.engage(params(), design.config, design.Fm, elevator_rad, x, h_ft,
                                                     gamma_c_rad, throttle_before, self._throttle_limits, self.dt_s,
-                                                    self.alpha)
+                                                    self.alpha, design.params, self.config.overspeed_idle)
             if self.loop is not None:
                 self.wanted_rad = elevator_rad
                 return np.array([self.loop.throttle(x, h_ft, gamma_c_rad), elevator_rad])
