@@ -17,12 +17,14 @@ import control
 import numpy as np
 import pytest
 
+from controller.assumed.envelope import max_level_speed_fps
 from controller.assumed.linearize import jacobians
 from controller.assumed.trim import RESIDUAL_TOL, balanced_equilibrium, solve_fixed_elevator_trim, trim
 from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV, N_STATE
 from controller.design.phase import discretize, model_following_weights
 from controller.design.throttle_only import throttle_only_gains
 from controller.laws import stuck_elevator
+from controller.laws.setpoint import H_QUANTUM_FT
 from fdm_bridge.flight import setup
 from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.scenario import parse_scenario
@@ -153,3 +155,37 @@ def test_the_settled_angle_of_attack_trusts_a_departure_as_far_as_it_stands_abov
         gusty.update(0.01 + (0.01 if k % 2 else -0.01))
     assert gusty.mean_rad == pytest.approx(0.01, abs=1e-4)
     assert gusty.settled(0.0) == pytest.approx(0.005, abs=2e-4)  # d = s: trusted by half
+
+
+def test_the_overspeed_guard_idles_the_throttle_between_the_maximum_level_speed_and_its_idle_speed(design):
+    free = trim(200.0, 5000.0, design.params)
+    loop = stuck_elevator.ThrottleOnlyLoop.engage(
+        design.params, design.config, design.Fm, free.u0[IELEVATOR] + math.radians(0.5), free.x0, 5000.0, 0.0,
+        float(free.u0[ITHROTTLE]), (0.0, 1.0), 0.05, unfailed=design.params, overspeed_idle=1.1)
+    onset, idle = loop.overspeed_fps
+    assert onset == pytest.approx(max_level_speed_fps(5000.0, design.params))
+    assert idle == pytest.approx(1.1 * onset)
+    assert loop.throttle_ceiling(onset - 1.0) == 1.0
+    assert loop.throttle_ceiling(0.5 * (onset + idle)) == pytest.approx(0.5)
+    assert loop.throttle_ceiling(idle + 1.0) == 0.0
+    loop.overspeed_fps = (float("nan"), float("nan"))  # above the ceiling: no maximum level speed, no guard
+    assert loop.throttle_ceiling(1e4) == 1.0
+
+
+def test_a_dive_on_a_stuck_nose_down_elevator_is_not_powered_past_the_maximum_level_speed(design, monkeypatch):
+    # stuck 3.5 deg trailing edge down at 1 s at 270 ft/s: the held elevator trims beyond the
+    # envelope, the aircraft dives and the throttle-only loop pulls full power for the path; the
+    # guard idles it as the speed passes the maximum level speed, so the envelope's limit comes later
+    scenario = parse_scenario(
+        {"name": "stuck-dive", "duration_s": 30.0, "initial": {"V_fps": 270.0, "h_ft": 5000.0},
+         "command": [{"channel": "gamma_deg", "shape": "step", "t_s": 0.5, "delta": 0.0}],
+         "fault": [{"kind": "elevator_stuck", "t_s": 1.0, "deg": 3.5}]}, "<test>")
+    guarded = fly(set_up_flight(scenario, "adaptive-id", "model", design))
+    onset = max_level_speed_fps(round(5000.0 / H_QUANTUM_FT) * H_QUANTUM_FT, design.params)
+    engaged = guarded.log[guarded.log["id_throttle_only"] == 1.0]
+    fast = engaged[engaged["V_fps"] > 1.1 * onset]
+    assert len(fast) > 20 and (fast["throttle_norm"] == 0.0).all()
+    monkeypatch.setattr(stuck_elevator.ThrottleOnlyLoop, "throttle_ceiling", lambda self, V_fps: self._high)
+    unguarded = fly(set_up_flight(scenario, "adaptive-id", "model", design))
+    assert unguarded.log[unguarded.log["V_fps"] > 1.1 * onset]["throttle_norm"].max() == 1.0
+    assert guarded.end_time_s > unguarded.end_time_s + 2.0
