@@ -92,7 +92,8 @@ class ThrottleOnlyLoop:
         search), or None where the held elevator has no equilibrium at the command (then the
         caller keeps its own law) or the design fails. The flight-path integral starts at 0.
         The overspeed guard starts at ``unfailed``'s (default ``params``) maximum level speed at
-        the altitude band and idles the throttle at ``overspeed_idle`` times it.
+        the engagement's altitude band (held for the loop's life, as the envelope's stop rule
+        holds the initial altitude's) and idles the throttle at ``overspeed_idle`` times it.
         With the plant's angle of attack measured (``alpha``), the equilibria are the model's at
         the deflection that balances it where the plant has settled (``AlphaMeter.settled``,
         ``balanced_equilibrium``); at the held deflection where none does."""
@@ -112,7 +113,8 @@ class ThrottleOnlyLoop:
         except DesignError:
             return None
         onset = max_level_speed_fps(float(h_band_ft), unfailed if unfailed is not None else params)
-        return cls(params, elevator_rad, gains, equilibrium, key, throttle_limits, dt_s, (onset, overspeed_idle * onset))
+        return cls(params, elevator_rad, gains, equilibrium, key, throttle_limits, dt_s,
+                   (onset, overspeed_idle * onset))
 
     def throttle_ceiling(self, V_fps: float) -> float:
         """The throttle's upper limit at airspeed ``V_fps`` (the overspeed guard)."""
