@@ -24,7 +24,6 @@ from controller.assumed.vectors import IELEVATOR, IGAMMA, ITHETA, ITHROTTLE, IV,
 from controller.design.phase import discretize, model_following_weights
 from controller.design.throttle_only import throttle_only_gains
 from controller.laws import stuck_elevator
-from controller.laws.setpoint import H_QUANTUM_FT
 from fdm_bridge.flight import setup
 from fdm_bridge.flight.loop import fly
 from fdm_bridge.flight.scenario import parse_scenario
@@ -180,8 +179,10 @@ def test_a_dive_on_a_stuck_nose_down_elevator_is_not_powered_past_the_maximum_le
         {"name": "stuck-dive", "duration_s": 30.0, "initial": {"V_fps": 270.0, "h_ft": 5000.0},
          "command": [{"channel": "gamma_deg", "shape": "step", "t_s": 0.5, "delta": 0.0}],
          "fault": [{"kind": "elevator_stuck", "t_s": 1.0, "deg": 3.5}]}, "<test>")
-    guarded = fly(set_up_flight(scenario, "adaptive-id", "model", design))
-    onset = max_level_speed_fps(round(5000.0 / H_QUANTUM_FT) * H_QUANTUM_FT, design.params)
+    flight = set_up_flight(scenario, "adaptive-id", "model", design)
+    guarded = fly(flight)
+    onset = flight.law._stuck.loop.overspeed_fps[0]  # at the engagement's altitude band
+    assert onset == pytest.approx(max_level_speed_fps(5000.0, design.params), rel=1e-3)
     engaged = guarded.log[guarded.log["id_throttle_only"] == 1.0]
     fast = engaged[engaged["V_fps"] > 1.1 * onset]
     assert len(fast) > 20 and (fast["throttle_norm"] == 0.0).all()
