@@ -31,7 +31,8 @@ import numpy as np
 
 from controller.assumed.trim import trim
 from controller.assumed.vectors import (
-    CONTROL_FIELDS, IGAMMA, ITHETA, ITHROTTLE, IV, IY_GAMMA, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX, STATE_FIELDS,
+    CONTROL_FIELDS, IGAMMA, ITHETA, ITHROTTLE, IV, IY_GAMMA, N_OUTPUT, N_STATE, OUTPUT_STATE_INDEX,
+    STATE_FIELDS,
 )
 from controller.design.phase import Design
 from controller.design.schedule import MatrixSchedule

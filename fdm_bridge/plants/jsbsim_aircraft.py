@@ -97,13 +97,12 @@ def propeller_limits(paths: DefinitionPaths) -> PropellerLimits:
         if not xml_number(prop, tag, path) > 0.0:
             raise AircraftDefinitionError(f"{path}: <{tag}> {prop.findtext(tag, 'missing').strip()}; allowed: a "
                                           f"number > 0 (JSBSim reads no <{tag}> as 0)")
-    limits = PropellerLimits(*(xml_number(prop, k, path) for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")))
+    values = {k: xml_number(prop, k, path) for k in ("minpitch", "maxpitch", "minrpm", "maxrpm")}
     for low, high, unit in (("minpitch", "maxpitch", "deg"), ("minrpm", "maxrpm", "rpm")):
-        lo, hi = xml_number(prop, low, path), xml_number(prop, high, path)
-        if lo > hi:  # JSBSim flies it: its governor clamps the blade between the two the wrong way round
-            raise AircraftDefinitionError(f"{path}: <{low}> {lo:g} above <{high}> {hi:g} {unit}; allowed: <{low}> <= "
-                                          f"<{high}> (equal: a fixed blade angle)")
-    return limits
+        if values[low] > values[high]:  # JSBSim flies it: its governor clamps the blade the wrong way round
+            raise AircraftDefinitionError(f"{path}: <{low}> {values[low]:g} above <{high}> {values[high]:g} {unit}; "
+                                          f"allowed: <{low}> <= <{high}> (equal: a fixed blade angle)")
+    return PropellerLimits(*values.values())
 
 
 def definition_paths(cfg: PlantConfig) -> DefinitionPaths:
