@@ -27,6 +27,11 @@ class FaultError(ValueError):
     """An unknown fault kind, or a fault value outside its allowed range."""
 
 
+class TrimOffsetError(ParameterError):
+    """A fault's ``trim_offset_deg`` that puts the plant's trim deflection plus it outside the
+    plant's elevator travel, known once the plant is trimmed (exit 2)."""
+
+
 class PlantConfigError(ParameterError):
     """An aircraft's plant adapter (``plant.toml``) is missing, malformed or names what its JSBSim
     definition lacks, or a stock aircraft the jsbsim package does not ship (exit 2)."""

@@ -87,6 +87,18 @@ def _elevator_travel(value: float, params: ModelParams) -> str | None:
     return None
 
 
+def trim_offset_error(value: float, params: ModelParams) -> str | None:
+    """Why ``value`` is no offset (deg) from a trim deflection inside the elevator travel of
+    ``params`` (a message without the key), or None: at most the travel's span either way.
+    Whether the trim plus it is inside the travel is known once the plant is trimmed."""
+    span = math.degrees(params.elevator_max_rad - params.elevator_min_rad)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        return f"must be a finite number, got {value!r}"
+    if not abs(value) <= span:
+        return f"must be within +-{span:g} deg (the elevator travel's span), got {value}"
+    return None
+
+
 @dataclass(frozen=True)
 class FailureKind:
     """One failure kind of the catalogue.
@@ -110,6 +122,10 @@ class FailureKind:
         Whether ``adaptive-id`` estimates its multiplier online.
     value_optional : bool
         Whether the value may be left out (a stuck elevator sticks where it is).
+    trim_offset : bool
+        Whether the value may be given instead as ``trim_offset_deg``, from the plant's own
+        trim value at the initial condition (a stuck elevator: the trim deflection plus it, one
+        deflection for every law, where "where it is" differs law by law).
     """
 
     kind: str
@@ -120,6 +136,7 @@ class FailureKind:
     told_to_oracle: bool
     identifiable: bool
     value_optional: bool = False
+    trim_offset: bool = False
 
     def value_error(self, value: float | None, params: ModelParams) -> str | None:
         """Why ``value`` is not allowed for this kind (a message without the key), or None."""
@@ -164,8 +181,9 @@ FAILURES: dict[str, FailureKind] = {
                     "the lift curve peaks (stalls) at this angle of attack (thesis case 4: 9 deg)",
                     _stall_angle, True, False),
         FailureKind("elevator_stuck", "deg", None,
-                    "elevator frozen at the given deflection, or at its current one when no value is given",
-                    _elevator_travel, False, False, value_optional=True),
+                    "elevator frozen at the given deflection, at the initial trim's plus trim_offset_deg, or at "
+                    "its current one when no value is given",
+                    _elevator_travel, False, False, value_optional=True, trim_offset=True),
         FailureKind("cl_alpha", "scale", "cl_alpha_scale",
                     "lift-curve slope CL_alpha multiplied by scale, the whole lift curve about CL0 (icing-like; "
                     "the stall angle stays, so CLmax falls)", _lift_slope_multiplier, True, False),

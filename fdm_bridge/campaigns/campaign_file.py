@@ -32,8 +32,8 @@ or fault must exist in the base scenario):
 * ``command[i].delta``, ``command[i].t_s`` (command sizes and times), ``command[i].shape``
   and ``command[i].channel`` (choice or grid of names), ``command[i].duration_s`` and
   ``command[i].period_s`` (each applied where the run's shape takes it)
-* ``fault[i].scale``, ``fault[i].deg``, ``fault[i].t_s`` (failure sizes and start times; the
-  value applied where the run's kind takes it), ``fault[i].kind`` (choice or grid of
+* ``fault[i].scale``, ``fault[i].deg``, ``fault[i].trim_offset_deg``, ``fault[i].t_s`` (failure
+  sizes and start times; the value applied where the run's kind takes it), ``fault[i].kind`` (choice or grid of
   catalogue kinds and ``none``, which removes the fault from the run: singles and pairs in
   one campaign)
 * ``plant.turbulence`` (choice or grid of ``none | light | moderate | severe``),
@@ -76,7 +76,8 @@ from controller.assumed.failures import FAILURES
 from controller.assumed.params import DEFAULT_AIRCRAFT, ModelParams, load_params, shipped_aircraft
 from controller.errors import ParameterError
 from controller.toml_input import read_toml
-from fdm_bridge.campaigns.campaign_schema import ITEM_KEY, NO_FAULT, SECTION_KEY, CampaignFile, allowed_keys
+from fdm_bridge.campaigns.campaign_schema import (FAULT_VALUES, ITEM_KEY, NO_FAULT, SECTION_KEY, CampaignFile,
+                                                  allowed_keys)
 from fdm_bridge.flight.commands import SHAPE_PARAMETER, SHAPES
 from fdm_bridge.flight.scenario import ScenarioError, load_scenario, parse_scenario
 from fdm_bridge.flight.scenario_schema import Scenario
@@ -147,9 +148,8 @@ def _tidy(data: dict) -> None:
     applies where the drawn shape is a sine, a varied ``deg`` where the kind takes degrees)."""
     data["fault"] = [f for f in data.get("fault", []) if f.get("kind") != NO_FAULT]
     for f in data["fault"]:
-        unit = FAILURES[f["kind"]].unit if f.get("kind") in FAILURES else None
-        for key in ("scale", "deg"):
-            if unit is not None and key != unit:
+        for key in FAULT_VALUES:
+            if f.get("kind") in FAILURES and not _entry_takes(f, key):
                 f.pop(key, None)
     for c in data.get("command", []):
         needs = {"ramp": "duration_s", "doublet": "duration_s", "sine": "period_s"}.get(c.get("shape"))
@@ -168,8 +168,9 @@ def _taken(data: dict, key: str) -> bool:
 
 def _entry_takes(entry: dict, leaf: str) -> bool:
     """Whether a fault or command entry takes ``leaf`` (:func:`_taken`)."""
-    if leaf in ("scale", "deg"):
-        return entry.get("kind") in FAILURES and FAILURES[entry["kind"]].unit == leaf
+    if leaf in FAULT_VALUES:
+        fk = FAILURES.get(entry.get("kind"))
+        return fk is not None and (fk.unit == leaf or (leaf == "trim_offset_deg" and fk.trim_offset))
     if leaf in ("duration_s", "period_s"):
         return SHAPE_PARAMETER.get(entry.get("shape")) == leaf
     return True
@@ -183,7 +184,7 @@ def _may_be_taken(spec: CampaignFile, base: dict, key: str) -> bool:
     item = ITEM_KEY.match(key)
     if item is None:
         return True
-    selector = "kind" if item[3] in ("scale", "deg") else "shape"
+    selector = "kind" if item[3] in FAULT_VALUES else "shape"
     choices = next((v.values for v in spec.vary if v.key == f"{item[1]}[{item[2]}].{selector}"), None) or ()
     entry = base[item[1]][int(item[2])]
     return any(_entry_takes({**entry, selector: choice}, item[3]) for choice in choices)

@@ -29,8 +29,10 @@ MAX_VARY = 20
 SECTION_KEY = re.compile(r"^(initial|plant)\.(\w+)$", re.ASCII)
 ITEM_KEY = re.compile(r"^(command|fault)\[(0|[1-9]\d*)\]\.(\w+)$", re.ASCII)  # one spelling per index
 _PADDED_INDEX = re.compile(r"^(command|fault)\[0\d", re.ASCII)
+#: A fault's value keys: each kind takes its unit's, a stuck elevator also ``trim_offset_deg``.
+FAULT_VALUES = ("scale", "deg", "trim_offset_deg")
 _NUMERIC_LEAVES = {"initial": ("V_fps", "h_ft", "gamma_deg"), "command": ("delta", "t_s", "duration_s", "period_s"),
-                   "fault": ("scale", "deg", "t_s")}
+                   "fault": (*FAULT_VALUES, "t_s")}
 #: A varied fault kind ``none`` removes that fault from the run (singles and pairs in one campaign).
 NO_FAULT = "none"
 #: Keys that take names (or integers): a choice or a grid only, and what each allows.
@@ -39,7 +41,7 @@ _TEXT_LEAVES = {"plant.turbulence": lambda: TURBULENCE_NAMES, "plant.aircraft": 
                 "fault.kind": lambda: (*FAILURES, NO_FAULT)}
 ALLOWED_KEYS = ("initial.V_fps", "initial.h_ft", "initial.gamma_deg", "command[i].delta", "command[i].t_s",
                 "command[i].duration_s", "command[i].period_s", "command[i].shape", "command[i].channel",
-                "fault[i].scale", "fault[i].deg", "fault[i].t_s", "fault[i].kind",
+                "fault[i].scale", "fault[i].deg", "fault[i].trim_offset_deg", "fault[i].t_s", "fault[i].kind",
                 "plant.turbulence", "plant.seed", "plant.aircraft")
 
 

@@ -7,10 +7,37 @@ The schedule keeps no copy of what is in force: it asks the plant
 
 from __future__ import annotations
 
+import math
+
 from controller.assumed.failures import FAILURES, apply_failures
 from controller.assumed.params import ModelParams
+from fdm_bridge.errors import TrimOffsetError
 from fdm_bridge.flight.commands import TIME_TOLERANCE_S
 from fdm_bridge.flight.scenario_schema import Fault
+
+
+def resolve_trim_offsets(faults, trim_elevator_rad: float, travel) -> list[Fault]:
+    """``faults`` with each ``trim_offset_deg`` made the ``deg`` it stands for: the plant's
+    trim elevator at the initial condition, ``trim_elevator_rad``, plus it (``Fault``).
+
+    Raises
+    ------
+    TrimOffsetError
+        Naming ``fault[i].trim_offset_deg``, where that deflection is outside ``travel`` (the
+        plant's elevator travel, ``Plant.limits``).
+    """
+    resolved = []
+    for i, f in enumerate(faults):
+        if f.trim_offset_deg is not None:
+            trim_deg = math.degrees(trim_elevator_rad)
+            deg = trim_deg + f.trim_offset_deg
+            message = FAILURES[f.kind].value_error(deg, travel)
+            if message is not None:
+                raise TrimOffsetError(f"'fault[{i}].trim_offset_deg': the plant's trim elevator at the initial "
+                                      f"condition, {trim_deg:.4g} deg, plus {f.trim_offset_deg} deg {message}")
+            f = f.model_copy(update={"deg": deg, "trim_offset_deg": None})
+        resolved.append(f)
+    return resolved
 
 
 def fault_column(f: Fault) -> str:

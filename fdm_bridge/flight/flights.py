@@ -29,7 +29,7 @@ from controller.assumed.trim import RESIDUAL_TOL, solve_level_trim
 from controller.design.phase import Design
 from controller.errors import ParameterError
 from controller.laws.registry import LAW_NAMES
-from fdm_bridge.errors import PlantTrimError
+from fdm_bridge.errors import PlantTrimError, TrimOffsetError
 from fdm_bridge.flight.logs import (
     check_file_name,
     remove_stale_temporaries,
@@ -99,7 +99,8 @@ def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: st
     Raises
     ------
     ScenarioError
-        When the plant has no trim at the scenario's initial condition (``initial``).
+        When the plant has no trim at the scenario's initial condition (``initial``), or its
+        trim elevator plus a fault's ``trim_offset_deg`` is outside its travel.
     """
     start = time.perf_counter()
     try:
@@ -107,6 +108,8 @@ def fly_one(scenario: Scenario, law: str, plant: str, design: Design, source: st
     except PlantTrimError as exc:  # the assumed model trims there (validated): this plant does not
         raise ScenarioError(f"{source}: 'initial': the {plant} plant has no trim at the initial condition ({exc}); "
                             f"choose initial values that this plant trims") from None
+    except TrimOffsetError as exc:  # known once the plant is trimmed
+        raise ScenarioError(f"{source}: {exc}") from None
     wall = time.perf_counter() - start
     summary = summarize(flight, scenario.reference(), scenario.name, law, plant, wall_time_s=wall)
     summary.update(aircraft=scenario.plant.aircraft, design_aircraft=scenario.design_aircraft)

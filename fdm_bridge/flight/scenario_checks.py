@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
-from controller.assumed.failures import FAILURES
+from controller.assumed.failures import FAILURES, trim_offset_error
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import trim
 from controller.errors import ParameterError, TrimError
@@ -92,10 +92,24 @@ def _rules(s: Scenario, params: ModelParams):
         other = "deg" if fk.unit == "scale" else "scale"
         if getattr(f, other) is not None:
             yield f"fault[{i}].{other}", f"fault '{f.kind}' takes '{fk.unit}', not '{other}'"
+        if f.trim_offset_deg is not None:
+            yield from _trim_offset_errors(i, f, params)
+            continue
         message = fk.value_error(f.value, params)
         if message is not None:
             yield f"fault[{i}].{fk.unit}", message
     yield from _envelope_errors(s, params)
+
+
+def _trim_offset_errors(i: int, f, params: ModelParams):
+    key = f"fault[{i}].trim_offset_deg"
+    if not FAILURES[f.kind].trim_offset:
+        yield key, f"fault '{f.kind}' takes '{FAILURES[f.kind].unit}' only; allowed for: " + ", ".join(
+            k for k, fk in FAILURES.items() if fk.trim_offset)
+    elif f.deg is not None:
+        yield key, "give 'deg' (the deflection) or 'trim_offset_deg' (from the initial trim's), not both"
+    elif (message := trim_offset_error(f.trim_offset_deg, params)) is not None:
+        yield key, message
 
 
 @functools.lru_cache(maxsize=256)

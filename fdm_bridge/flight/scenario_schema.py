@@ -190,12 +190,15 @@ class Command(_Strict):
 
 
 class Fault(_Strict):
-    """One failure of the catalogue, acting from ``t_s`` to the end of the run."""
+    """One failure of the catalogue, acting from ``t_s`` to the end of the run; a kind that
+    takes one (``FailureKind.trim_offset``) may give ``trim_offset_deg`` instead of ``deg``,
+    made a ``deg`` once the plant is trimmed (``fdm_bridge.flight.failure_schedule``)."""
 
     t_s: Time = 0.0
     kind: str
     scale: float | None = None
     deg: float | None = None
+    trim_offset_deg: float | None = None
 
     @field_validator("kind")
     @classmethod

@@ -5,7 +5,8 @@ The plant is the scenario's aircraft (``[plant] aircraft``), the laws are design
 ``[law] design_aircraft`` (default the same). The plant is trimmed at the scenario's initial condition on the unfailed aircraft, in the
 scenario's turbulence (``[plant] turbulence`` and ``seed``) from the end of its still-air trim
 (and, on request, sending its flown frames to FlightGear: ``fdm_bridge.plants.flightgear``);
-the law is built there (the oracle told the scenario's failures) and reset; the cost is scored
+a fault's ``trim_offset_deg`` becomes its ``deg`` from that trim's elevator
+(``fdm_bridge.flight.failure_schedule.resolve_trim_offsets``); the law is built there (the oracle told the scenario's failures) and reset; the cost is scored
 on the yardstick's weights (``fdm_bridge.flight.yardstick``).
 """
 
@@ -23,7 +24,7 @@ from controller.laws.pi import control_limits
 from controller.laws.registry import ControlLaw, build_law
 from controller.online.cost import CostMeter
 from fdm_bridge.flight.commands import ReferenceGenerator
-from fdm_bridge.flight.failure_schedule import FaultSchedule
+from fdm_bridge.flight.failure_schedule import FaultSchedule, resolve_trim_offsets
 from fdm_bridge.flight.flight_log import FlightLog
 from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.flight.stop_rules import StopRules
@@ -113,7 +114,9 @@ def set_up_flight(scenario: Scenario, law_name: str, plant_kind: str, design: De
     params = plant_model(scenario, design)
     plant = make_plant(plant_kind, params, stream, aircraft=scenario.plant.aircraft)
     plant.set_turbulence(scenario.plant.turbulence, scenario.plant.seed)
-    plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
+    trimmed = plant.trim(init.V_fps, init.h_ft, math.radians(init.gamma_deg))
+    scenario = scenario.model_copy(update={"fault": resolve_trim_offsets(scenario.fault, trimmed.elevator_rad,
+                                                                          plant.limits)})
     dhp = scenario.law.dhp.config() if scenario.law is not None and scenario.law.dhp is not None else None
     idhp = scenario.law.idhp.config() if scenario.law is not None and scenario.law.idhp is not None else None
     law = build_law(law_name, design, init.V_fps, init.h_ft, plant.dt_s, dhp, known_failures(scenario), idhp)

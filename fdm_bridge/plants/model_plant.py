@@ -29,7 +29,7 @@ from controller.assumed.params import ModelParams, load_params
 from controller.assumed.trim import trim as trim_model
 from controller.assumed.vectors import IELEVATOR, IGAMMA, IQ, ITHETA, ITHROTTLE, IV, N_CONTROL, N_STATE, State
 from fdm_bridge.errors import PlantError
-from fdm_bridge.plants.faults import stuck_elevator_rad, validate, value_in_force
+from fdm_bridge.plants.faults import ElevatorTravel, stuck_elevator_rad, validate, value_in_force
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo
 from fdm_bridge.plants.turbulence import LEVELS, DrydenGusts, turbulence_setting
 
@@ -45,6 +45,11 @@ class ModelPlant:
         Aircraft parameters; default the shipped ``bonanza`` assumed model.
     dt_s : float
         Integration and control step (s).
+
+    Attributes
+    ----------
+    limits : ElevatorTravel
+        The elevator travel (what a stuck elevator's value is checked against), the model's.
     """
 
     def __init__(self, params: ModelParams | None = None, dt_s: float = CONTROL_DT_S):
@@ -52,6 +57,7 @@ class ModelPlant:
             raise PlantError(f"dt_s must be a positive number, got {dt_s}")
         self.params = params if params is not None else load_params()
         self.dt_s = float(dt_s)
+        self.limits = ElevatorTravel(self.params.elevator_min_rad, self.params.elevator_max_rad)
         self._y = None  # [V, gamma, q, theta, h]
         self._elevator_rad = 0.0
         self._stuck_rad: float | None = None

@@ -8,9 +8,12 @@ Internal units: ft, s, rad; throttle 0..1; elevator positive trailing edge down.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 from controller.assumed.vectors import State
+
+if TYPE_CHECKING:
+    from fdm_bridge.plants.faults import ElevatorTravel
 
 CONTROL_DT_S = 0.05  # controller step (20 Hz), the thesis's sampling interval
 
@@ -50,6 +53,7 @@ class Plant(Protocol):
     """What the closed loop needs from a plant."""
 
     dt_s: float
+    limits: ElevatorTravel  # the elevator travel a stuck elevator's value is checked against
 
     def trim(self, V_fps: float, h_ft: float, gamma_rad: float = 0.0) -> TrimInfo:
         """Put the plant in steady straight flight; raises a TrimError subclass when impossible."""
