@@ -274,3 +274,5 @@ def test_the_benchmark_covers_every_failure_kind_pairs_and_no_failure(folder, ai
     assert sum(len(load_campaign(p).runs) for p in paths) >= least_runs
     assert all(len(r.scenario.fault) == 2 for r in load_campaign(folder / "pairs.toml").runs)
     assert not any(r.scenario.fault for r in load_campaign(folder / "nominal.toml").runs)
+    stuck = [r.scenario.fault[0] for r in load_campaign(folder / "elevator-stuck-offset.toml").runs]
+    assert all(f.kind == "elevator_stuck" and -1.0 <= f.trim_offset_deg <= 1.0 for f in stuck)  # one failure for all
