@@ -7,7 +7,7 @@ import math
 
 import pandas as pd
 import pytest
-from contract_helpers import SHORT, assert_bad_input, cli, write
+from contract_helpers import CAMPAIGN, SHORT, assert_bad_input, cli, write
 
 from controller.assumed.params import load_params
 from controller.assumed.trim import trim
@@ -79,13 +79,7 @@ def test_an_offset_past_the_travel_from_the_trim_is_exit_2_before_anything_is_wr
 
 def test_a_campaign_varies_the_offset_where_the_drawn_kind_takes_it(tmp_path):
     write(tmp_path, "short.toml", SHORT + STUCK)
-    path = write(tmp_path, "c.toml", """name = "c"
-scenario = "short.toml"
-laws = ["lqr"]
-plant = "model"
-runs = 12
-seed = 4
-
+    path = write(tmp_path, "c.toml", CAMPAIGN.replace("runs = 2", "runs = 12") + """
 [[vary]]
 key = "fault[0].kind"
 distribution = "choice"
