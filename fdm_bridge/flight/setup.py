@@ -2,11 +2,12 @@
 schedule, stop rules and log, assembled in that order from a scenario and a design.
 
 The plant is the scenario's aircraft (``[plant] aircraft``), the laws are designed on
-``[law] design_aircraft`` (default the same). The plant is trimmed at the scenario's initial condition on the unfailed aircraft, in the
-scenario's turbulence (``[plant] turbulence`` and ``seed``) from the end of its still-air trim
-(and, on request, sending its flown frames to FlightGear: ``fdm_bridge.plants.flightgear``);
-a fault's ``trim_offset_deg`` becomes its ``deg`` from that trim's elevator
-(``fdm_bridge.flight.failure_schedule.resolve_trim_offsets``); the law is built there (the oracle told the scenario's failures) and reset; the cost is scored
+``[law] design_aircraft`` (default the same). The plant is trimmed at the scenario's initial
+condition on the unfailed aircraft, in the scenario's turbulence (``[plant] turbulence`` and
+``seed``) from the end of its still-air trim (and, on request, sending its flown frames to
+FlightGear: ``fdm_bridge.plants.flightgear``); a fault's ``trim_offset_deg`` becomes its
+``deg`` from that trim's elevator (``fdm_bridge.flight.failure_schedule.resolve_trim_offsets``);
+the law is built there (the oracle told the scenario's failures) and reset; the cost is scored
 on the yardstick's weights (``fdm_bridge.flight.yardstick``).
 """
 
