@@ -69,12 +69,26 @@ def test_a_bad_trim_offset_is_refused_on_reading_naming_the_key(tmp_path, fault,
     assert msg.startswith(f"{path}: ") and "'fault[0].trim_offset_deg'" in msg and allowed in msg, msg
 
 
-def test_an_offset_past_the_travel_from_the_trim_is_exit_2_before_anything_is_written(tmp_path, capsys):
+def test_an_offset_past_the_travel_from_the_models_trim_is_refused_on_reading(tmp_path, capsys):
     span = TRAVEL_DEG[1] - TRAVEL_DEG[0]
     path = write(tmp_path / "in", "s.toml", SHORT + STUCK + f"trim_offset_deg = {span - 0.01}\n")
-    load_scenario(path)  # within the span: known bad only once the plant is trimmed
     code, err = cli(["compare", path, "--laws", "lqr,pinn", "--plant", "model", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", str(path), "'fault[0].trim_offset_deg'", "trim elevator", "travel")
+
+
+@pytest.mark.jsbsim
+def test_an_offset_inside_from_the_models_trim_and_past_the_travel_from_jsbsims_is_exit_2_unwritten(tmp_path, capsys):
+    init = load_scenario(write(tmp_path, "s.toml", SHORT)).initial
+    jsbsim_deg = math.degrees(JSBSimPlant().trim(init.V_fps, init.h_ft).elevator_rad)
+    model_deg = math.degrees(trim(init.V_fps, init.h_ft, load_params()).u0[1])
+    # between the two trims' distances to the nearer stop: inside from one, outside from the other
+    stop = TRAVEL_DEG[1] if jsbsim_deg > model_deg else TRAVEL_DEG[0]
+    offset = stop - 0.5 * (jsbsim_deg + model_deg)
+    path = write(tmp_path / "in", "s.toml", SHORT + STUCK + f"trim_offset_deg = {offset!r}\n")
+    load_scenario(path)  # passes reading
+    code, err = cli(["compare", path, "--laws", "lqr,pinn", "--plant", "jsbsim", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", str(path), "'fault[0].trim_offset_deg'", "plant's trim elevator",
+                     "travel")
 
 
 def test_a_campaign_varies_the_offset_where_the_drawn_kind_takes_it(tmp_path):

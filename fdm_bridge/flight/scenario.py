@@ -17,9 +17,10 @@ Rules beyond the types (decisions written down here):
   (``fdm_bridge.flight.limits.GAMMA_LIMIT_DEG``);
 * fault values obey the catalogue (``FailureKind.value_error``: ``scale >= 0``, ``cl_alpha``
   needs ``0 < scale <= 2``, ``alpha_stall`` needs ``deg > 0``, ``elevator_stuck`` takes ``deg``
-  within the elevator travel, ``trim_offset_deg`` within the travel's span, or nothing); each
-  fault carries only its kind's keys, and at most one of ``deg`` and ``trim_offset_deg`` (the
-  trim deflection plus the offset is checked against the plant's travel once it is trimmed);
+  within the elevator travel, ``trim_offset_deg`` that keeps the assumed model's trim
+  deflection at the initial condition inside it, or nothing); each fault carries only its
+  kind's keys, and at most one of ``deg`` and ``trim_offset_deg`` (the plant's own trim plus
+  the offset is checked again once it is trimmed);
 * bounds that keep a file's cost finite: ``duration_s`` at most ``MAX_DURATION_S``, at most
   ``MAX_ITEMS`` commands and as many faults, a ``name`` of at most ``MAX_NAME_LENGTH``
   characters (it names a folder);

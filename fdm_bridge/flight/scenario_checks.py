@@ -14,6 +14,7 @@ from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
 from controller.assumed.failures import FAILURES, trim_offset_error
 from controller.assumed.params import ModelParams
 from controller.assumed.trim import trim
+from controller.assumed.vectors import IELEVATOR
 from controller.errors import ParameterError, TrimError
 from fdm_bridge.flight.commands import SHAPE_PARAMETER
 from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
@@ -99,6 +100,7 @@ def _rules(s: Scenario, params: ModelParams):
         if message is not None:
             yield f"fault[{i}].{fk.unit}", message
     yield from _envelope_errors(s, params)
+    yield from _trim_offset_travel_errors(s, params)
 
 
 def _trim_offset_errors(i: int, f, params: ModelParams):
@@ -110,6 +112,22 @@ def _trim_offset_errors(i: int, f, params: ModelParams):
         yield key, "give 'deg' (the deflection) or 'trim_offset_deg' (from the initial trim's), not both"
     elif (message := trim_offset_error(f.trim_offset_deg, params)) is not None:
         yield key, message
+
+
+def _trim_offset_travel_errors(s: Scenario, params: ModelParams):
+    """A trim offset that puts the assumed model's trim elevator at the initial condition (which
+    trims: an earlier rule) outside the travel. The plant's own trim is checked again once it is
+    trimmed (``fdm_bridge.flight.failure_schedule.resolve_trim_offsets``): JSBSim's differs."""
+    offsets = [(i, f) for i, f in enumerate(s.fault) if f.trim_offset_deg is not None]
+    if not offsets:
+        return
+    init = s.initial
+    trim_deg = math.degrees(trim(init.V_fps, init.h_ft, params, math.radians(init.gamma_deg)).u0[IELEVATOR])
+    for i, f in offsets:
+        message = FAILURES[f.kind].value_error(trim_deg + f.trim_offset_deg, params)
+        if message is not None:
+            yield f"fault[{i}].trim_offset_deg", (f"the assumed model's trim elevator at the initial condition, "
+                                                  f"{trim_deg:.4g} deg, plus {f.trim_offset_deg} deg {message}")
 
 
 @functools.lru_cache(maxsize=256)
