@@ -118,3 +118,19 @@ high = 1.0
             assert f.trim_offset_deg is None and 0.5 <= f.scale <= 0.9
         else:
             assert f.scale is None and -1.0 <= f.trim_offset_deg <= 1.0
+
+
+@pytest.mark.jsbsim
+def test_the_yardstick_does_not_trim_jsbsim_with_a_stuck_elevator(tmp_path):
+    # JSBSim's trim with the surface held holds one speed only: from a stuck elevator's onset,
+    # given or where it is, the assumed model stands in; with the thrust loss alone, JSBSim's own
+    from controller.laws.trim_map import TrimMapSetPoint
+    from fdm_bridge.flight.yardstick import true_set_points
+    from fdm_bridge.plants.reference import PlantTrimMap
+
+    thrust = '\n[[fault]]\nt_s = 0.1\nkind = "thrust"\nscale = 0.8\n'
+    for stuck, stand_in in (("", PlantTrimMap), ("deg = 1.0\n", TrimMapSetPoint), ("", TrimMapSetPoint)):
+        text = SHORT + thrust + (STUCK + stuck if stand_in is TrimMapSetPoint else "")
+        phases = true_set_points(load_scenario(write(tmp_path, "s.toml", text)), load_params(), "jsbsim")
+        assert [type(set_point) for _, set_point in phases[:2]] == [PlantTrimMap, PlantTrimMap]  # to 0.2 s
+        assert type(phases[-1][1]) is stand_in and phases[-1][0] == (0.2 if stand_in is TrimMapSetPoint else 0.1)

@@ -35,9 +35,12 @@ def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) ->
     The assumed model with the failures so far applied; on JSBSim, JSBSim's own trim with
     those failures set, the assumed model's equilibrium standing in where JSBSim has none.
     Where the failed aircraft has no equilibrium, the previous phase's set point stands in,
-    and for the first phase the unfailed aircraft's. An elevator stuck where it is (no
-    ``deg``) has no deflection before the flight: JSBSim is not trimmed with it, the assumed
-    model (which does not model a stuck elevator) stands in. ``aircraft``: the JSBSim plant's.
+    and for the first phase the unfailed aircraft's. With a stuck elevator in force (a failure
+    without a model parameter) JSBSim is not trimmed, and the assumed model (which does not
+    model a stuck elevator) stands in: stuck where it is, it has no deflection before the flight;
+    at a given one, JSBSim's trim with the surface held holds only the one speed that deflection
+    trims at, and fails at every other command (0.03-0.1 s a failed trim, at every new command
+    of a moving one). ``aircraft``: the JSBSim plant's.
     """
     faults = sorted(scenario.fault, key=lambda f: f.t_s)
     phases = []
@@ -48,7 +51,7 @@ def true_set_points(scenario: Scenario, params: ModelParams, plant_kind: str) ->
             if failure.t_s <= t_s and (not phases or failure.t_s > phases[-1][0]):
                 params = params.with_faults(**failure.changes)
         model = TrimMapSetPoint(params, fallback=phases[-1][1] if phases else unfailed)
-        if plant_kind == "jsbsim" and not any(FAILURES[f.kind].value_optional and f.value is None for f in in_force):
+        if plant_kind == "jsbsim" and all(FAILURES[f.kind].model_parameter is not None for f in in_force):
             reference = make_plant(plant_kind, params, aircraft=scenario.plant.aircraft)
             for f in in_force:
                 reference.apply_fault(f.kind, f.value)
