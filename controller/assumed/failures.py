@@ -90,7 +90,8 @@ def _elevator_travel(value: float, params: ModelParams) -> str | None:
 def trim_offset_error(value: float, params: ModelParams) -> str | None:
     """Why ``value`` is no offset (deg) from a trim deflection inside the elevator travel of
     ``params`` (a message without the key), or None: at most the travel's span either way.
-    Whether the trim plus it is inside the travel is known once the plant is trimmed."""
+    Whether a trim plus it is inside the travel the scenario rules check at the assumed model's
+    trim, and the set-up again at the plant's (``fdm_bridge.flight.failure_schedule``)."""
     span = math.degrees(params.elevator_max_rad - params.elevator_min_rad)
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         return f"must be a finite number, got {value!r}"
