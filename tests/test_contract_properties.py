@@ -53,19 +53,19 @@ def _command(t_max: float):
 
 
 def _fault(t_max: float):
-    def build(kind, t_s, scale, deg, stuck_given):
+    def build(kind, t_s, scale, deg, stuck):
         f = {"kind": kind, "t_s": t_s}
         if kind == "alpha_stall":
             f["deg"] = deg
         elif kind == "elevator_stuck":
-            if stuck_given:
-                f["deg"] = deg - 10.0
+            if stuck != "where it is":  # a given deflection, or one from the plant's trim
+                f[stuck] = deg - 10.0
         else:
             f["scale"] = scale
         return f
 
     return st.builds(build, st.sampled_from(FAULT_KINDS), st.sampled_from([0.0, t_max / 2]), st.floats(0.0, 2.0),
-                     st.floats(0.5, 20.0), st.booleans())
+                     st.floats(0.5, 20.0), st.sampled_from(["where it is", "deg", "trim_offset_deg"]))
 
 
 @st.composite
