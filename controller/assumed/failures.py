@@ -89,12 +89,10 @@ def _elevator_travel(value: float, params: ModelParams) -> str | None:
 
 def trim_offset_error(value: float, params: ModelParams) -> str | None:
     """Why ``value`` is no offset (deg) from a trim deflection inside the elevator travel of
-    ``params`` (a message without the key), or None: at most the travel's span either way.
-    Whether a trim plus it is inside the travel the scenario rules check at the assumed model's
-    trim, and the set-up again at the plant's (``fdm_bridge.flight.failure_schedule``)."""
+    ``params`` (a message without the key), or None: at most the travel's span either way (the
+    scenario schema has made it a finite number). Whether a trim plus it is inside the travel:
+    :meth:`FailureKind.trim_offset_value_error`."""
     span = math.degrees(params.elevator_max_rad - params.elevator_min_rad)
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        return f"must be a finite number, got {value!r}"
     if not abs(value) <= span:
         return f"must be within +-{span:g} deg (the elevator travel's span), got {value}"
     return None
@@ -146,6 +144,13 @@ class FailureKind:
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             return f"must be a finite number, got {value!r}"
         return self.check(float(value), params)
+
+    def trim_offset_value_error(self, trim_deg: float, offset_deg: float, params) -> str | None:
+        """Why the trim deflection ``trim_deg`` plus ``offset_deg`` is not allowed
+        (:meth:`value_error` against ``params``' travel), as ``"<trim> deg, plus <offset> deg
+        <why>"`` for a message that names whose trim it is; or None."""
+        message = self.value_error(trim_deg + offset_deg, params)
+        return None if message is None else f"{trim_deg:.4g} deg, plus {offset_deg} deg {message}"
 
     def model_changes(self, value: float | None) -> dict[str, float]:
         """Keywords of ``ModelParams.with_faults`` that this failure at ``value`` sets.

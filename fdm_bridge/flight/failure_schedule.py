@@ -30,12 +30,11 @@ def resolve_trim_offsets(faults, trim_elevator_rad: float, travel) -> list[Fault
     for i, f in enumerate(faults):
         if f.trim_offset_deg is not None:
             trim_deg = math.degrees(trim_elevator_rad)
-            deg = trim_deg + f.trim_offset_deg
-            message = FAILURES[f.kind].value_error(deg, travel)
+            message = FAILURES[f.kind].trim_offset_value_error(trim_deg, f.trim_offset_deg, travel)
             if message is not None:
                 raise TrimOffsetError(f"'fault[{i}].trim_offset_deg': the plant's trim elevator at the initial "
-                                      f"condition, {trim_deg:.4g} deg, plus {f.trim_offset_deg} deg {message}")
-            f = f.model_copy(update={"deg": deg, "trim_offset_deg": None})
+                                      f"condition, {message}")
+            f = f.model_copy(update={"deg": trim_deg + f.trim_offset_deg, "trim_offset_deg": None})
         resolved.append(f)
     return resolved
 

@@ -18,7 +18,7 @@ from controller.assumed.vectors import IELEVATOR
 from controller.errors import ParameterError, TrimError
 from fdm_bridge.flight.commands import SHAPE_PARAMETER
 from fdm_bridge.flight.limits import GAMMA_LIMIT_DEG
-from fdm_bridge.flight.scenario_schema import Initial, Scenario
+from fdm_bridge.flight.scenario_schema import Scenario
 from fdm_bridge.plants.plant import CONTROL_DT_S
 
 MIN_SINE_STEPS = 4  # control steps per sine period
@@ -100,7 +100,6 @@ def _rules(s: Scenario, params: ModelParams):
         if message is not None:
             yield f"fault[{i}].{fk.unit}", message
     yield from _envelope_errors(s, params)
-    yield from _trim_offset_travel_errors(s, params)
 
 
 def _trim_offset_errors(i: int, f, params: ModelParams):
@@ -114,20 +113,16 @@ def _trim_offset_errors(i: int, f, params: ModelParams):
         yield key, message
 
 
-def _trim_offset_travel_errors(s: Scenario, params: ModelParams):
-    """A trim offset that puts the assumed model's trim elevator at the initial condition (which
-    trims: an earlier rule) outside the travel. The plant's own trim is checked again once it is
+def _trim_offset_travel_errors(s: Scenario, elevator_rad: float, params: ModelParams):
+    """A trim offset that puts the assumed model's trim elevator at the initial condition,
+    ``elevator_rad``, outside the travel. The plant's own trim is checked again once it is
     trimmed (``fdm_bridge.flight.failure_schedule.resolve_trim_offsets``): JSBSim's differs."""
-    offsets = [(i, f) for i, f in enumerate(s.fault) if f.trim_offset_deg is not None]
-    if not offsets:
-        return
-    init = s.initial
-    trim_deg = math.degrees(trim(init.V_fps, init.h_ft, params, math.radians(init.gamma_deg)).u0[IELEVATOR])
-    for i, f in offsets:
-        message = FAILURES[f.kind].value_error(trim_deg + f.trim_offset_deg, params)
-        if message is not None:
-            yield f"fault[{i}].trim_offset_deg", (f"the assumed model's trim elevator at the initial condition, "
-                                                  f"{trim_deg:.4g} deg, plus {f.trim_offset_deg} deg {message}")
+    for i, f in enumerate(s.fault):
+        if f.trim_offset_deg is not None:
+            message = FAILURES[f.kind].trim_offset_value_error(math.degrees(elevator_rad), f.trim_offset_deg, params)
+            if message is not None:
+                yield (f"fault[{i}].trim_offset_deg",
+                       f"the assumed model's trim elevator at the initial condition, {message}")
 
 
 @functools.lru_cache(maxsize=256)
@@ -164,7 +159,7 @@ def _envelope_errors(s: Scenario, params: ModelParams):
             f"command[{i}].delta" for i, c in enumerate(s.command) if c.channel == "gamma_deg")
         yield key, f"commanded flight-path angle reaches {np.max(np.abs(gamma_cmd)):.1f} deg; allowed |gamma| <= {GAMMA_LIMIT_DEG:g} deg"
         return
-    yield from _trim_errors(s.initial, params, aircraft)
+    yield from _trim_errors(s, params, aircraft)
 
 
 def _trims(V_fps: float, h_ft: float, gamma_deg: float, params: ModelParams) -> bool:
@@ -207,9 +202,11 @@ def _slowest_level_trim_fps(V_fps: float, h_ft: float, params: ModelParams) -> f
     return inside
 
 
-def _trim_errors(init: Initial, params: ModelParams, aircraft: str):
+def _trim_errors(s: Scenario, params: ModelParams, aircraft: str):
+    """The initial condition's trim, then the trim offsets' travel from it."""
+    init = s.initial
     try:
-        trim(init.V_fps, init.h_ft, params, math.radians(init.gamma_deg))
+        op = trim(init.V_fps, init.h_ft, params, math.radians(init.gamma_deg))
     except TrimError as exc:
         span = trimmable_gamma_deg(init.V_fps, init.h_ft, params)
         if span is not None:
@@ -220,3 +217,5 @@ def _trim_errors(init: Initial, params: ModelParams, aircraft: str):
                 f">= {slowest:.1f} ft/s here" if slowest is not None else "nearer the middle of the envelope")
         key = "initial.gamma_deg" if span is not None else "initial.V_fps"
         yield key, f"the {aircraft} has no trim here ({exc}); {allowed}"
+        return
+    yield from _trim_offset_travel_errors(s, float(op.u0[IELEVATOR]), params)
