@@ -78,12 +78,12 @@ def _load_flight_inputs(args: argparse.Namespace, laws: list[str]):
 
 def _check_aircraft(args: argparse.Namespace) -> None:
     """``--aircraft`` and ``--design-aircraft`` (where the command has it) name shipped aircraft (one line, exit 2)."""
-    from controller.assumed.params import shipped_aircraft
+    from controller.assumed.params import missing_model_note, shipped_aircraft
     from fdm_bridge.flight.flights import check_choice
 
     for option, value in (("--aircraft", args.aircraft), ("--design-aircraft", getattr(args, "design_aircraft", None))):
         if value is not None:
-            check_choice(option, value, shipped_aircraft())
+            check_choice(option, value, shipped_aircraft(), missing_model_note(value))
 
 
 def _print_table(table, folder: Path) -> None:
@@ -225,11 +225,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     def command(name, help_text, func, aircraft=False, flown=False):
         p = sub.add_parser(name, help=help_text)
+        where = "a folder in the folders of $ACFC_AIRCRAFT_PATH or in the package's aircraft/"
         if aircraft:
-            p.add_argument("--aircraft", default=DEFAULT_AIRCRAFT, help=f"folder under aircraft/ (default {DEFAULT_AIRCRAFT})")
+            p.add_argument("--aircraft", default=DEFAULT_AIRCRAFT, help=f"{where} (default {DEFAULT_AIRCRAFT})")
         if flown:
-            p.add_argument("--aircraft", help="the plant's aircraft, a folder under aircraft/ (default: the file's "
-                                              f"[plant] aircraft, else {DEFAULT_AIRCRAFT})")
+            p.add_argument("--aircraft", help=f"the plant's aircraft, {where} (default: the file's [plant] aircraft, "
+                                              f"else {DEFAULT_AIRCRAFT})")
             p.add_argument("--design-aircraft", help="the aircraft whose assumed model the laws are designed on "
                                                      "(default: the file's [law] design_aircraft, else the plant's)")
         p.add_argument("--out", default="acfc-out", help="output folder (default ./acfc-out)")

@@ -41,6 +41,7 @@ import jsbsim
 import numpy as np
 
 import bad_input
+from fdm_bridge.errors import PlantError
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT, quiet_stdout, run_ic
 from fdm_bridge.plants.plant_config import PlantConfig, load_plant_config
@@ -57,6 +58,9 @@ COMMANDS = np.round(np.linspace(0.0, 1.0, 21), 4)
 SETTLE_S = 3.0
 #: Power within this fraction of the largest counts as the full-throttle power (flat rating).
 FLAT_RATED = 1e-3
+#: Largest full-lever shaft power (hp) of an engine taken as not running (the smallest stock
+#: engine measured, the J3Cub's, gives ~40 hp).
+MIN_FULL_POWER_HP = 1.0
 
 
 def without_map(cfg: PlantConfig) -> PlantConfig:
@@ -108,6 +112,26 @@ def shaft_power_hp(cfg, engines: int, V_fps: float, h_ft: float) -> np.ndarray:
     return np.array(power[::-1])
 
 
+def running_power_hp(cfg: PlantConfig, engines: int, V_fps: float, h_ft: float) -> np.ndarray:
+    """:func:`shaft_power_hp`, refused where the engines give no power at full lever.
+
+    Raises
+    ------
+    PlantError
+        Below :data:`MIN_FULL_POWER_HP`: an engine that does not run (a turboprop that JSBSim's
+        start leaves spooled down: the stock L410 0.1 hp, the fokker50 0.8 hp), which would map
+        every command to a lever of 0.
+    """
+    power = shaft_power_hp(cfg, engines, V_fps, h_ft)
+    full_hp = float(np.max(power))  # NaN where JSBSim gave none (a glider's)
+    if not full_hp > MIN_FULL_POWER_HP:
+        raise PlantError(f"aircraft '{cfg.name}' ({cfg.path}): its engines give at most {full_hp:.1f} hp at "
+                         f"full lever in a {V_fps:g} ft/s head wind at {h_ft:g} ft (not running after JSBSim's engine "
+                         f"start?); allowed: an aircraft whose engines run there, at a reference speed (--V-fps) inside "
+                         f"its envelope")
+    return power
+
+
 def lever_for_fraction(power_hp: np.ndarray) -> np.ndarray:
     """Lever at which the power is each fraction of ``COMMANDS`` of the full-throttle power.
 
@@ -135,18 +159,19 @@ def main() -> None:
                      f"for {', '.join(sorted(SPEED_FPS))}")
     cfg = without_map(load_plant_config(name))
     engines = engine_count(ET.parse(wrapped_definition(cfg).xml).getroot())  # refusals before the table
-    print(f"# tools/stock_throttle_table.py {name} --V-fps {V:g} (jsbsim {jsbsim.__version__})")
-    columns = []
-    print(f"# {'h_ft':>6} {'P_full_hp':>10}  max |fraction(V +- 30 ft/s) - command|: all commands, >= {HIGH_COMMAND}")
+    columns, rows = [], []
     for h in ALTITUDES_FT:
-        power = shaft_power_hp(cfg, engines, V, h)
-        columns.append(lever_for_fraction(power))
+        power = {dv: running_power_hp(cfg, engines, V + dv, h) for dv in (0.0, *CHECK_OFFSETS_FPS)}
+        columns.append(lever_for_fraction(power[0.0]))
         spread = np.zeros(2)
         for dv in CHECK_OFFSETS_FPS:
-            other = shaft_power_hp(cfg, engines, V + dv, h)
+            other = power[dv]
             error = np.abs(np.minimum(np.interp(columns[-1], LEVERS, other / other.max()), 1.0) - COMMANDS)
             spread = np.maximum(spread, [error.max(), error[COMMANDS >= HIGH_COMMAND].max()])
-        print(f"# {h:6.0f} {power.max():10.1f}  {spread[0]:.3f} {spread[1]:.3f}")
+        rows.append(f"# {h:6.0f} {power[0.0].max():10.1f}  {spread[0]:.3f} {spread[1]:.3f}")
+    print(f"# tools/stock_throttle_table.py {name} --V-fps {V:g} (jsbsim {jsbsim.__version__})")
+    print(f"# {'h_ft':>6} {'P_full_hp':>10}  max |fraction(V +- 30 ft/s) - command|: all commands, >= {HIGH_COMMAND}")
+    print("\n".join(rows))
     print(f"map_altitudes_ft = [{', '.join(f'{h:.0f}' for h in ALTITUDES_FT)}]")
     print(f"map_commands = [{', '.join(f'{c:g}' for c in COMMANDS)}]")
     print("map_levers = [  # a row per command, a column per altitude")

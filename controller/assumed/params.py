@@ -173,6 +173,16 @@ def shipped_aircraft() -> list[str]:
     return sorted({p.name for root in aircraft_roots() if root.is_dir() for p in root.iterdir() if _is_aircraft(p)})
 
 
+def missing_model_note(name: str) -> str:
+    """Why ``name`` is no aircraft yet where a folder of that name exists without an assumed
+    model (``" (its folder ... has no assumed_model.toml ...)"``), else ``""``."""
+    for root in aircraft_roots():
+        folder = root / name
+        if _AIRCRAFT_NAME.fullmatch(name) and folder.is_dir() and not _is_aircraft(folder):
+            return f" (its folder {folder} has no assumed_model.toml yet: acfc derive-model --aircraft {name} writes it)"
+    return ""
+
+
 def aircraft_dir(name: str = DEFAULT_AIRCRAFT) -> Path:
     """Folder of one aircraft, the first of :func:`aircraft_roots` that has it; raises
     ParameterError when none does (a name is a folder name: letters, digits, ``_`` and ``-``,

@@ -51,10 +51,10 @@ if TYPE_CHECKING:
     from fdm_bridge.plants.flightgear import FlightGearStream
 
 
-def check_choice(option: str, value: str, allowed) -> str:
-    """Raise ParameterError (one line) unless ``value`` is one of ``allowed``."""
+def check_choice(option: str, value: str, allowed, note: str = "") -> str:
+    """Raise ParameterError (one line, ``note`` after "unknown") unless ``value`` is one of ``allowed``."""
     if value not in allowed:
-        raise ParameterError(f"{option} '{value}': unknown; allowed: {', '.join(allowed)}")
+        raise ParameterError(f"{option} '{value}': unknown{note}; allowed: {', '.join(allowed)}")
     return value
 
 

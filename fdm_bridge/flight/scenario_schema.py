@@ -17,7 +17,11 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import FAILURES
-from controller.assumed.params import DEFAULT_AIRCRAFT, shipped_aircraft
+from controller.assumed.params import (
+    DEFAULT_AIRCRAFT,
+    missing_model_note,
+    shipped_aircraft,
+)
 from controller.design.config import LONGEST_FLIGHT_S
 from controller.laws.registry import LAW_NAMES
 from controller.online.dhp import DHPConfig
@@ -68,10 +72,10 @@ class Initial(_Strict):
         return v
 
 
-def _one_of(value: str, allowed, what: str) -> str:
-    """``value`` if it is one of ``allowed``; else the schema's one-line error."""
+def _one_of(value: str, allowed, what: str, note: str = "") -> str:
+    """``value`` if it is one of ``allowed``; else the schema's one-line error (``note`` after the value)."""
     if value not in allowed:
-        raise ValueError(f"unknown {what} '{value}'; allowed: {', '.join(allowed)}")
+        raise ValueError(f"unknown {what} '{value}'{note}; allowed: {', '.join(allowed)}")
     return value
 
 
@@ -88,7 +92,7 @@ class PlantSection(_Strict):
     @field_validator("aircraft")
     @classmethod
     def _known_aircraft(cls, v: str) -> str:
-        return _one_of(v, shipped_aircraft(), "aircraft")
+        return _one_of(v, shipped_aircraft(), "aircraft", missing_model_note(v))
 
 
 class DHPSettings(_Strict):
@@ -161,7 +165,7 @@ class LawSection(_Strict):
     @field_validator("design_aircraft")
     @classmethod
     def _known_aircraft(cls, v: str | None) -> str | None:
-        return v if v is None else _one_of(v, shipped_aircraft(), "aircraft")
+        return v if v is None else _one_of(v, shipped_aircraft(), "aircraft", missing_model_note(v))
 
 
 #: What the cost scores the flight against (``[cost] command``): the pilot's command, or the

@@ -150,17 +150,28 @@ def thruster_file(definition: Path, engine_dir: Path) -> Path:
     Raises
     ------
     AircraftDefinitionError
-        When it has no ``propulsion/engine/thruster`` element, the engines' propellers differ,
-        or the file is not found.
+        When it has no engine (a glider), no ``propulsion/engine/thruster`` element with a
+        file, the engines' propellers differ, the file is not found or is not a propeller
+        (a jet's or a rocket's thruster).
     """
-    files = [t.get("file", "").strip() for t in read_xml(definition).findall("propulsion/engine/thruster")]
+    root = read_xml(definition)
+    if not root.findall("propulsion/engine"):
+        raise AircraftDefinitionError(f"{definition}: no propulsion/engine (a glider or an unpowered body); allowed: "
+                                      f"an aircraft with a propeller engine (the throttle is one of acfc's two controls)")
+    files = [t.get("file", "").strip() for t in root.findall("propulsion/engine/thruster")]
     if not files or not all(files):
         raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element with a file")
     names = set(map(file_name, files))
     if len(names) > 1:
         raise AircraftDefinitionError(f"{definition}: the engines' propellers differ ({', '.join(sorted(names))}); "
                                       f"allowed: one propeller on every engine (acfc drives them alike)")
-    return find_file(definition, names.pop(), "engine", engine_dir)
+    path = find_file(definition, names.pop(), "engine", engine_dir)
+    kind = read_xml(path).tag
+    if kind != "propeller":
+        raise AircraftDefinitionError(f"{path}: a <{kind}> thruster, not a <propeller> (a jet's or a rocket's); "
+                                      f"allowed: engines that drive propellers (the assumed model's thrust is a "
+                                      f"propeller's: shaft power times efficiency)")
+    return path
 
 
 def has_retractable_gear(root: ET.Element) -> bool:
@@ -193,6 +204,14 @@ def lever_writers(root: ET.Element) -> list[str]:
     controller, ``Systems/propulsion.xml``, whose loop reads FlightGear's
     ``/engines/engine/mp-inhg``, never set by JSBSim alone: its butterfly stays open)."""
     return _outputs_to(root, jp.THROTTLE_LEVER.name)
+
+
+def command_writers(root: ET.Element, command: str) -> list[str]:
+    """The outputs of the parsed definition ``root`` (its systems written inline) that write the
+    throttle command ``command`` (any engine's): where there are any, the definition overwrites
+    the controller's throttle every frame (the fokker50's engine control, which copies FlightGear's
+    ``/controls/engines/engine/throttle`` into ``fcs/throttle-cmd-norm[i]``)."""
+    return _outputs_to(root, command)
 
 
 #: ``(element path, tag, what it is, whether 0 is allowed)`` of the masses and inertias of a

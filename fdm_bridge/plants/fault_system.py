@@ -32,7 +32,11 @@ from controller.assumed.atmosphere import P0_PSF
 from controller.assumed.failures import FAILURES, MULTIPLIERS
 from fdm_bridge.errors import PlantConfigError
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.plants.definition_files import lever_writers, mixture_schedules
+from fdm_bridge.plants.definition_files import (
+    command_writers,
+    lever_writers,
+    mixture_schedules,
+)
 from fdm_bridge.plants.engines import each_engine, engine_count
 from fdm_bridge.plants.plant_config import TERM_MULTIPLIERS, PlantConfig
 from fdm_bridge.plants.xml_elements import element as _el
@@ -67,11 +71,13 @@ def _axes(root: ET.Element) -> dict[str, str]:
     return {f.get("name"): axis.get("name") for axis in root.iter("axis") for f in axis.findall("function")}
 
 
-def _axis(root: ET.Element, name: str) -> ET.Element:
+def _axis(root: ET.Element, name: str, cfg: PlantConfig) -> ET.Element:
     for axis in root.iter("axis"):
         if axis.get("name") == name:
             return axis
-    raise PlantConfigError(f"the stock definition has no <axis name=\"{name}\">")
+    raise PlantConfigError(f"{cfg.path}: [failures]: the stock '{cfg.model}' has no <aerodynamics><axis name=\"{name}\"> "
+                           f"for the failures' terms; allowed: aerodynamics given in JSBSim's LIFT, DRAG "
+                           f"and PITCH axes")
 
 
 def fault_properties(cfg: PlantConfig) -> list[ET.Element]:
@@ -116,14 +122,14 @@ def add_term_faults(root: ET.Element, cfg: PlantConfig) -> None:
                 total = _el("difference", children=[total, _el("product", children=[
                     *map(_prop, QBAR_S), _value(cfg.failures.cl_alpha_zero_CL)])])
             name = f"aero/coefficient/fault-{multiplier.replace('_', '-')}-{axis.lower()}"
-            _axis(root, axis).append(_el("function", name=name, children=[
+            _axis(root, axis, cfg).append(_el("function", name=name, children=[
                 _el("description", f"acfc failure: ({jp.FAULT_MULTIPLIERS[multiplier].name} - 1) x {' + '.join(terms)}"),
                 _el("product", children=[_scale_minus_one(jp.FAULT_MULTIPLIERS[multiplier]), total])])
             )
     slope = (1.0 + cfg.failures.post_stall_slope_ratio) * cfg.failures.stall_lift_slope_per_rad
     stall = _deg_to_rad(_prop(jp.FAULT_ALPHA_STALL.name))
     stock_stall = _deg_to_rad(_value(cfg.alpha.stall_deg))
-    _axis(root, "LIFT").append(_el("function", name="aero/coefficient/fault-alpha-stall-lift", children=[
+    _axis(root, "LIFT", cfg).append(_el("function", name="aero/coefficient/fault-alpha-stall-lift", children=[
         _el("description", f"acfc failure: {FAILURES['alpha_stall'].meaning}"),
         _el("product", children=[*map(_prop, QBAR_S), _value(-slope),
                                  _el("difference", children=[_ramp(stall), _ramp(stock_stall)])])]))
@@ -194,6 +200,12 @@ def add_failure_system(root: ET.Element, cfg: PlantConfig) -> None:
         raise PlantConfigError(f"{cfg.path}: [mixture] mode 'auto': the stock '{cfg.model}' schedules the mixture in "
                                f"its own flight controls (output {scheduled[0]}), which the wrapper's would override; "
                                f"allowed: 'fcs' (its own schedule) or 'held'")
+    overwritten = command_writers(root, cfg.throttle.property)
+    if overwritten:
+        raise PlantConfigError(f"{cfg.path}: [throttle] property: the stock '{cfg.model}' writes {cfg.throttle.property} "
+                               f"itself (output {overwritten[0]} in its own flight controls or systems), overwriting the "
+                               f"controller's throttle every frame (override_stock_lever does not help: the lever follows "
+                               f"that command); allowed: an aircraft whose systems leave the throttle command to the pilot")
     writers = lever_writers(root)
     if writers and not cfg.throttle.override_stock_lever:
         raise PlantConfigError(f"{cfg.path}: [throttle]: the stock '{cfg.model}' writes the throttle lever itself "

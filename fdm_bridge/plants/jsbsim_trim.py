@@ -153,7 +153,10 @@ def _full_trim(aircraft: JSBSimAircraft, where: str) -> float:
         with quiet_stdout():
             aircraft.set(jp.DO_TRIM, 1.0)
     except jsbsim.TrimFailureError:
-        raise PlantTrimError(f"{where}: JSBSim's full trim did not converge (outside the flight envelope?)") from None
+        thrust = sum(aircraft.get_property(p) for p in each_engine(jp.PROP_THRUST.name, aircraft.engines))
+        raise PlantTrimError(f"{where}: JSBSim's full trim did not converge (outside the flight envelope, or an engine "
+                             f"its trim cannot settle: thrust {thrust:.0f} lbf at {aircraft.get(jp.PROPELLER_RPM):.0f} "
+                             f"propeller rpm where it stopped)") from None
     return aircraft.get(jp.PROPELLER_RPM)
 
 

@@ -239,10 +239,20 @@ def load_plant_config(name: str) -> PlantConfig:
         raise PlantConfigError(f"{path}: {_first_error(exc)}") from None
     except TypeError as exc:  # a top-level key repeating name/path
         raise PlantConfigError(f"{path}: {exc}") from None
+    mechanism = "wrapper" if cfg.jsbsim.source == "jsbsim" else "aircraft_xml"
+    if cfg.failures.mechanism != mechanism:  # a stock definition has no fault/*; an acfc one is never wrapped
+        raise PlantConfigError(f"{path}: [failures] mechanism '{cfg.failures.mechanism}' with [jsbsim] source "
+                               f"'{cfg.jsbsim.source}': {_MECHANISMS[mechanism]}; allowed: mechanism = '{mechanism}'")
     if cfg.lateral is not None and cfg.jsbsim.source != "jsbsim":
         raise PlantConfigError(f"{path}: [lateral]: for a stock aircraft ([jsbsim] source 'jsbsim'); an acfc "
                                f"definition has its own SAS in its FCS; allowed: no [lateral] here")
     return cfg
+
+
+#: Why each definition source has its failure mechanism (``load_plant_config``).
+_MECHANISMS = {"wrapper": "a stock definition never reads the fault/* properties, so the bridge's wrapper adds them "
+                          "(with the terms each multiplier scales)",
+               "aircraft_xml": "an acfc definition is flown as written, so it applies the fault/* properties itself"}
 
 
 def _first_error(exc: ValidationError) -> str:

@@ -148,9 +148,11 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     PlantConfigError
         When the stock aircraft does not exist, or ``plant.toml`` names a term it lacks.
     AircraftDefinitionError
-        When an engine, thruster or system file the stock definition names is not found.
+        When the stock aircraft has no engine or no propeller (named in the stock definition,
+        before any wrapper is written), or an engine, thruster or system file it names is not found.
     """
     stock_xml = stock_definition(cfg)
+    definition_files.thruster_file(stock_xml, stock_root() / "engine")
     folder = cache_dir() / "jsbsim-wrappers" / f"{cfg.model}-{wrapper_key(cfg, stock_xml)[:24]}"
     paths = DefinitionPaths(folder, stock_root() / "engine", stock_root() / "systems", cfg.model)
     if not paths.xml.is_file():
