@@ -58,8 +58,8 @@ COMMANDS = np.round(np.linspace(0.0, 1.0, 21), 4)
 SETTLE_S = 3.0
 #: Power within this fraction of the largest counts as the full-throttle power (flat rating).
 FLAT_RATED = 1e-3
-#: Largest full-lever shaft power (hp) of an engine taken as not running (the smallest stock
-#: engine measured, the J3Cub's, gives ~40 hp).
+#: Largest full-lever shaft power (hp) of engines taken as not running (the smallest shipped,
+#: the J3Cub's, gives 43.2 hp at sea level: aircraft/j3cub/plant.toml).
 MIN_FULL_POWER_HP = 1.0
 
 
