@@ -200,12 +200,22 @@ def test_design_names_the_file_and_key_of_a_number_no_engine_has(tmp_path, capsy
     assert not out.exists()
 
 
+_OWN_FAILURES = '[failures]\nmechanism = "aircraft_xml"\nsource = "the definition applies the faults"\n\n'
+
+
 @pytest.mark.parametrize("pattern, replacement, words", [
     (r"^map_commands = \[0, 0.05,", "map_commands = [0.05, 0,", ("map_commands", "strictly increasing")),
     (r"^map_altitudes_ft = .*$", "map_altitudes_ft = [0, 3000, 6000, 9000, 15000, 12000]",
      ("map_altitudes_ft", "strictly increasing")),
-    (r'^source = "jsbsim"(?s:(.*))^\[lateral\](?s:.*)', r'source = "acfc"\1', ("no JSBSim definition",)),
-    (r'^source = "jsbsim"', 'source = "acfc"', ("[lateral]: for a stock aircraft",)),
+    # an acfc definition (its failures its own) without the JSBSim file; with a stock aircraft's SAS
+    (r'^source = "jsbsim"(?s:(.*))^\[failures\](?s:.*)', r'source = "acfc"\1' + _OWN_FAILURES,
+     ("no JSBSim definition",)),
+    (r'^source = "jsbsim"(?s:(.*))^\[failures\](?s:.*?)^\[lateral\]', r'source = "acfc"\1' + _OWN_FAILURES + "[lateral]",
+     ("[lateral]: for a stock aircraft",)),
+    (r'^source = "jsbsim"', 'source = "acfc"', ("[failures] mechanism 'wrapper' with [jsbsim] source 'acfc'",
+                                                "allowed: mechanism = 'aircraft_xml'")),
+    (r'^mechanism = "wrapper"(?s:.*?)^source', 'mechanism = "aircraft_xml"\nsource',  # was exit 1 in the wrapper
+     ("[failures] mechanism 'aircraft_xml' with [jsbsim] source 'jsbsim'", "allowed: mechanism = 'wrapper'")),
     (r'^bank_gain_per_rad = .*$', 'bank_gain_per_rad = "5.0"', ("[lateral] bank_gain_per_rad", "valid number")),
     (r'^bank_gain_per_rad = .*$', "bank_gain_per_rad = 1e300", ("[lateral] bank_gain_per_rad", "100")),
     (r'^command_property = .*$', 'command_property = ""', ("[elevator] command_property",)),
