@@ -210,8 +210,8 @@ _OWN_FAILURES = '[failures]\nmechanism = "aircraft_xml"\nsource = "the definitio
     # an acfc definition (its failures its own) without the JSBSim file; with a stock aircraft's SAS
     (r'^source = "jsbsim"(?s:(.*))^\[failures\](?s:.*)', r'source = "acfc"\1' + _OWN_FAILURES,
      ("no JSBSim definition",)),
-    (r'^source = "jsbsim"(?s:(.*))^\[failures\](?s:.*?)^\[lateral\]', r'source = "acfc"\1' + _OWN_FAILURES + "[lateral]",
-     ("[lateral]: for a stock aircraft",)),
+    (r'^source = "jsbsim"(?s:(.*))^\[failures\](?s:.*?)^\[lateral\]',
+     r'source = "acfc"\1' + _OWN_FAILURES + "[lateral]", ("[lateral]: for a stock aircraft",)),
     (r'^source = "jsbsim"', 'source = "acfc"', ("[failures] mechanism 'wrapper' with [jsbsim] source 'acfc'",
                                                 "allowed: mechanism = 'aircraft_xml'")),
     (r'^mechanism = "wrapper"(?s:.*?)^source', 'mechanism = "aircraft_xml"\nsource',  # was exit 1 in the wrapper
