@@ -133,3 +133,18 @@ def test_the_throttle_tool_refuses_a_jet_in_one_line_without_printing_a_table(tm
                           capture_output=True, text=True, env=env, check=False)
     assert done.returncode == 2 and done.stdout == ""
     assert done.stderr.count("\n") == 1 and "a <direct> thruster, not a <propeller>" in done.stderr
+
+
+@pytest.mark.jsbsim
+def test_a_failed_jsbsim_trim_reports_the_engine_where_it_stopped():
+    # beyond the Bonanza's maximum level speed (~300 ft/s at 5,000 ft): the trim's message used to
+    # guess "outside the flight envelope?" alone, also where the engine was what failed (the pc7)
+    from fdm_bridge.errors import PlantTrimError
+    from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
+
+    with pytest.raises(PlantTrimError) as err:
+        JSBSimPlant("bonanza").trim(420.0, 5000.0)
+    message = str(err.value)
+    assert "\n" not in message and "JSBSim's full trim did not converge (outside the flight envelope" in message
+    words = message.split("thrust ")[1].split()
+    assert float(words[0]) > 0.0 and words[1:3] == ["lbf", "at"] and float(words[3]) > 0.0  # a running engine

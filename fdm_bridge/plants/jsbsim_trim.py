@@ -154,9 +154,11 @@ def _full_trim(aircraft: JSBSimAircraft, where: str) -> float:
             aircraft.set(jp.DO_TRIM, 1.0)
     except jsbsim.TrimFailureError:
         thrust = sum(aircraft.get_property(p) for p in each_engine(jp.PROP_THRUST.name, aircraft.engines))
+        rpm = aircraft.get(jp.PROPELLER_RPM)
+        engine = (f"thrust {thrust:.0f} lbf at {rpm:.0f} propeller rpm" if math.isfinite(thrust + rpm)
+                  else "its thrust and rpm not finite")
         raise PlantTrimError(f"{where}: JSBSim's full trim did not converge (outside the flight envelope, or an engine "
-                             f"its trim cannot settle: thrust {thrust:.0f} lbf at {aircraft.get(jp.PROPELLER_RPM):.0f} "
-                             f"propeller rpm where it stopped)") from None
+                             f"its trim cannot settle: {engine} where it stopped)") from None
     return aircraft.get(jp.PROPELLER_RPM)
 
 
