@@ -145,7 +145,8 @@ def trim(V_fps: float, h_ft: float, p: ModelParams, gamma_rad: float = 0.0) -> O
     if not np.all(np.isfinite(res)) or np.max(np.abs(res)) > RESIDUAL_TOL:
         cl_needed = p.W_lbf * np.cos(gamma_rad) / (0.5 * density_slugft3(h_ft) * V_fps**2 * p.S_ft2)
         hint = f"; lift coefficient {cl_needed:.2f} needed, CLmax {cl_max(p):.2f}: below the stall speed" if cl_needed > cl_max(p) else ""
-        raise TrimError(f"{where}: no solution (residual {np.max(np.abs(res)):.2e}, {message}){hint}")
+        raise TrimError(f"{where}: no solution (residual {np.max(np.abs(res)):.2e} above the {RESIDUAL_TOL:.0e} "
+                        f"accepted; the solver: {message}){hint}")
     alpha, throttle, de = z
     if not 0.0 <= throttle <= 1.0:
         raise TrimError(f"{where}: needs throttle {throttle:.3f}, outside 0..1 (beyond the power available)")

@@ -75,9 +75,14 @@ class WeightsConfig(_Strict):
         return v
 
 
+#: Longest sample time of a discrete design (s): the slowest short period of this class, ~1 rad/s,
+#: needs several samples a period (the flown loop's is 0.05 s; 1e6 s overflowed the discretisation).
+MAX_LQR_DT_S = 1.0
+
+
 class LqrConfig(_Strict):
     time: Literal["discrete", "continuous"]
-    dt_s: float = Field(gt=0.0)
+    dt_s: float = Field(gt=0.0, le=MAX_LQR_DT_S)
 
 
 #: Bounds of the command shaper's rates: 10 g along the path, a loop in 4 s (no aircraft of
@@ -131,4 +136,18 @@ def load_design_config(path: str | Path | None = None, aircraft: str = DEFAULT_A
     except ValidationError as exc:
         err = exc.errors()[0]
         key = ".".join(str(k) for k in err["loc"])
-        raise ParameterError(f"{path}: '{key}': {err['msg']}") from None
+        raise ParameterError(f"{path}: '{key}': {_message(err)}") from None
+
+
+def _message(err: dict) -> str:
+    """A pydantic error's message; an unknown key's names the keys allowed in its table."""
+    section = DesignConfig
+    for part in err["loc"][:-1]:  # the table the key is in (every table of design.toml is a model)
+        field = section.model_fields.get(part) if isinstance(part, str) else None
+        section = getattr(field, "annotation", None)
+        if not (isinstance(section, type) and issubclass(section, BaseModel)):
+            return err["msg"]
+    if err["type"] != "extra_forbidden":
+        return err["msg"]
+    where = "sections" if len(err["loc"]) == 1 else "keys here"
+    return f"unknown key; allowed {where}: {', '.join(section.model_fields)}"

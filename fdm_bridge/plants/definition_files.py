@@ -12,6 +12,7 @@ JSBSim is given (the jsbsim package's ``engine/``, ``systems/``), as JSBSim's
 from __future__ import annotations
 
 import functools
+import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -121,26 +122,53 @@ def engine_files(definition: Path, engine_dir: Path) -> list[Path]:
 TEXT_LEAVES = frozenset({"property", "p", "independentVar", "description", "documentation", "controlmap"})
 
 
+#: A piston engine's sizes (children of ``<piston_engine>``) that JSBSim's reader takes as given:
+#: at 0 or below the engine gives no power, and its start leaves it stopped, which the trim then
+#: reports as the propeller's (found by fuzzing the Bonanza's ``IO520B.xml``).
+PISTON_SIZES = ("displacement", "maxhp")
+#: A piston engine's strokes per cycle (``<cycles>``): JSBSim divides its air flow by them.
+PISTON_CYCLES = (2.0, 4.0)
+
+
 def check_engine_numbers(definition: Path, engine_dir: Path) -> None:
-    """Every number of the engine and propeller files of ``definition`` is a number (a table's
-    rows included): JSBSim's engine and propeller readers end the process with a segmentation
-    fault on a word where they read a number.
+    """Every number of the engine and propeller files of ``definition`` is a finite number (a
+    table's rows included): JSBSim's engine and propeller readers end the process with a
+    segmentation fault on a word where they read a number, and take nan and inf as given; and a
+    piston engine's sizes (:data:`PISTON_SIZES`) are positive, its ``<cycles>`` 2 or 4.
 
     Raises
     ------
     AircraftDefinitionError
-        Naming the file, the element and its text.
+        Naming the file, the element, its text and what is allowed.
     """
     for path in engine_files(definition, engine_dir):
-        for element in read_xml(path).iter():
+        root = read_xml(path)
+        for element in root.iter():
             text = (element.text or "").strip()
             if len(element) or not text or element.tag in TEXT_LEAVES:
                 continue
             try:
-                [float(word) for word in text.replace(",", " ").split()]
+                values = [float(word) for word in text.replace(",", " ").split()]
             except ValueError:
                 raise AircraftDefinitionError(f"{path}: <{element.tag}> {text[:40]!r} is not a number; allowed: "
                                               f"numbers (JSBSim's engine and propeller readers need them)") from None
+            if not all(map(math.isfinite, values)):
+                raise AircraftDefinitionError(f"{path}: <{element.tag}> {text[:40]!r} is not finite; allowed: finite "
+                                              f"numbers (JSBSim's readers take nan and inf as given)")
+        if root.tag == "piston_engine":
+            _check_piston_sizes(root, path)
+
+
+def _check_piston_sizes(engine: ET.Element, path: Path) -> None:
+    """:func:`check_engine_numbers`' rule for the piston engine ``engine`` read from ``path``."""
+    given = {tag for tag in (*PISTON_SIZES, "cycles") if engine.find(tag) is not None}  # else JSBSim's default
+    for tag in (t for t in PISTON_SIZES if t in given):
+        if not xml_number(engine, tag, path) > 0.0:
+            raise AircraftDefinitionError(f"{path}: <{tag}> {engine.findtext(tag).strip()}; allowed: a number > 0 "
+                                          f"(a piston engine's size: JSBSim's engine gives no power without it)")
+    if "cycles" in given and xml_number(engine, "cycles", path) not in PISTON_CYCLES:
+        raise AircraftDefinitionError(f"{path}: <cycles> {engine.findtext('cycles').strip()}; allowed: 2 or 4 (a two- "
+                                      f"or four-stroke engine: JSBSim divides the air flow by it)")
 
 
 def thruster_file(definition: Path, engine_dir: Path) -> Path:
@@ -156,8 +184,9 @@ def thruster_file(definition: Path, engine_dir: Path) -> Path:
     """
     root = read_xml(definition)
     if not root.findall("propulsion/engine"):
-        raise AircraftDefinitionError(f"{definition}: no propulsion/engine (a glider or an unpowered body); allowed: "
-                                      f"an aircraft with a propeller engine (the throttle is one of acfc's two controls)")
+        raise AircraftDefinitionError(f"{definition}: no propulsion/engine (a glider or an unpowered body); "
+                                      f"allowed: an aircraft with a propeller engine (the throttle is one of acfc's "
+                                      f"two controls)")
     files = [t.get("file", "").strip() for t in root.findall("propulsion/engine/thruster")]
     if not files or not all(files):
         raise AircraftDefinitionError(f"{definition}: no propulsion/engine/thruster element with a file")

@@ -27,10 +27,11 @@ exit 2 at the command line).
 from __future__ import annotations
 
 import itertools
+import typing
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, ValidationError, model_validator
 
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import MULTIPLIERS
@@ -263,7 +264,30 @@ def _first_error(exc: ValidationError) -> str:
     if err["type"] == "missing":
         return f"{where}: missing (the bridge needs it)"
     if err["type"] == "extra_forbidden":
-        return f"{where}: unknown key"
+        section = _section_model(loc[:-1])
+        keys = [k for k in section.model_fields if k not in _SET_BY_LOADER] if section is not None else []
+        known = f"; allowed {'sections' if len(loc) == 1 else 'keys here'}: {', '.join(keys)}" if keys else ""
+        return f"{where}: unknown key{known}"
+    if err["type"] in ("model_type", "model_attributes_type", "dict_type"):
+        return f"{where}: must be a table (a [section] of keys), got {err.get('input')!r}"
     if err["type"] == "literal_error":
         return f"{where}: {err['msg']}, got {err.get('input')!r}"
     return f"{where}: {err['msg']}"
+
+
+#: ``PlantConfig``'s fields that :func:`load_plant_config` sets, never the file.
+_SET_BY_LOADER = ("name", "path")
+
+
+def _section_model(loc: list[str]):
+    """The pydantic model of the table at ``loc`` of ``plant.toml`` (``[]``: the file's), or None."""
+    model = PlantConfig
+    for part in loc:
+        field = model.model_fields.get(part)
+        if field is None:
+            return None
+        model = next((t for t in (field.annotation, *typing.get_args(field.annotation))
+                      if isinstance(t, type) and issubclass(t, BaseModel)), None)
+        if model is None:
+            return None
+    return model
