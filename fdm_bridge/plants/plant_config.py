@@ -27,9 +27,8 @@ exit 2 at the command line).
 from __future__ import annotations
 
 import itertools
-import typing
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import Annotated, Literal, get_args
 
 from pydantic import BaseModel, Field, ValidationError, model_validator
 
@@ -269,7 +268,7 @@ def _first_error(exc: ValidationError) -> str:
         known = f"; allowed {'sections' if len(loc) == 1 else 'keys here'}: {', '.join(keys)}" if keys else ""
         return f"{where}: unknown key{known}"
     if err["type"] in ("model_type", "model_attributes_type", "dict_type"):
-        return f"{where}: must be a table (a [section] of keys), got {err.get('input')!r}"
+        return f"{where}: must be a table (a [section] of keys), got {repr(err.get('input'))[:60]}"
     if err["type"] == "literal_error":
         return f"{where}: {err['msg']}, got {err.get('input')!r}"
     return f"{where}: {err['msg']}"
@@ -286,7 +285,7 @@ def _section_model(loc: list[str]):
         field = model.model_fields.get(part)
         if field is None:
             return None
-        model = next((t for t in (field.annotation, *typing.get_args(field.annotation))
+        model = next((t for t in (field.annotation, *get_args(field.annotation))
                       if isinstance(t, type) and issubclass(t, BaseModel)), None)
         if model is None:
             return None
