@@ -264,6 +264,46 @@ def test_a_scheduler_that_is_not_there_is_bad_input_and_leaves_nothing(tmp_path,
         server.close()
 
 
+def _silent_server():
+    """A listener that accepts every connection and never answers (it held Dask's handshake for good)."""
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    held = []
+
+    def accept():
+        while True:
+            try:
+                held.append(server.accept()[0])
+            except OSError:
+                return
+
+    threading.Thread(target=accept, daemon=True).start()
+    return server
+
+
+def test_a_scheduler_that_never_answers_or_cannot_be_named_is_bad_input(tmp_path, capsys):
+    write(tmp_path / "in", "short.toml", SHORT)
+    path = write(tmp_path / "in", "c.toml", CAMPAIGN)
+    server = _silent_server()
+    try:
+        for address, words in ((f"tcp://127.0.0.1:{server.getsockname()[1]}", ("not a Dask scheduler",)),
+                               (f"{'a' * 64}:8786", ("nothing answers", "label too long"))):  # was exit 1
+            code, err = cli(["campaign", path, "--out", tmp_path / "out", "--scheduler", address], capsys)
+            assert_bad_input(code, err, tmp_path / "out", "--scheduler", *words)
+    finally:
+        server.close()
+
+
+@pytest.mark.parametrize("command", [["design"], ["derive-model"], ["plant-vs-model"], ["run", "SCENARIO"]])
+def test_an_aircraft_name_longer_than_a_file_name_is_unknown_not_an_internal_error(tmp_path, capsys, command):
+    # 256 characters passed the name's pattern and reached the file system (ENAMETOOLONG): exit 1
+    scenario = write(tmp_path / "in", "s.toml", SHORT)
+    argv = [str(scenario) if part == "SCENARIO" else part for part in command]
+    code, err = cli([*argv, "--aircraft", "a" * 256, "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", "aircraft", "a" * 40)
+
+
 def test_workers_are_capped_at_the_cores_and_the_tasks():
     cores = os.cpu_count() or 1
     assert worker_count(1000, 50) == (min(cores, 50), f"acfc: --workers 1000 capped to {min(cores, 50)} "

@@ -143,7 +143,8 @@ class ModelParams:
 
 #: The shipped aircraft every loader, plant and command defaults to.
 DEFAULT_AIRCRAFT = "bonanza"
-_AIRCRAFT_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]*")
+#: An aircraft's name: a folder name, never a path, of at most 100 characters (255 raised OSError).
+_AIRCRAFT_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,99}")
 
 
 #: Extra folders of aircraft folders, searched before the shipped ones (``os.pathsep``-separated).
@@ -176,11 +177,10 @@ def shipped_aircraft() -> list[str]:
 def missing_model_note(name: str) -> str:
     """Why ``name`` is no aircraft yet where a folder of that name exists without an assumed
     model (``" (its folder ... has no assumed_model.toml ...)"``), else ``""``."""
-    for root in aircraft_roots():
-        folder = root / name
-        if _AIRCRAFT_NAME.fullmatch(name) and folder.is_dir() and not _is_aircraft(folder):
-            return f" (its folder {folder} has no assumed_model.toml yet: acfc derive-model --aircraft {name} writes it)"
-    return ""
+    folders = [root / name for root in aircraft_roots()] if _AIRCRAFT_NAME.fullmatch(name) else []
+    folder = next((f for f in folders if f.is_dir() and not _is_aircraft(f)), None)
+    return "" if folder is None else (f" (its folder {folder} has no assumed_model.toml yet: acfc derive-model "
+                                      f"--aircraft {name} writes it)")
 
 
 def aircraft_dir(name: str = DEFAULT_AIRCRAFT) -> Path:

@@ -168,11 +168,33 @@ def connect(address: str):
     host, port = _address(address)
     try:
         socket.create_connection((host, port), timeout=SCHEDULER_TIMEOUT_S).close()
-    except OSError as exc:
-        raise CampaignError(f"--scheduler {address}: nothing answers there ({exc.strerror or exc}); "
+    except (OSError, UnicodeError) as exc:  # UnicodeError: a host name label over 63 characters (IDNA)
+        raise CampaignError(f"--scheduler {address}: nothing answers there ({getattr(exc, 'strerror', None) or exc}); "
                             f"start a Dask scheduler or use --workers") from None
     try:
-        return Client(address, timeout=SCHEDULER_TIMEOUT_S)
+        return _within(lambda: Client(address, timeout=SCHEDULER_TIMEOUT_S), SCHEDULER_TIMEOUT_S + 1.0)
     except (OSError, ValueError, TypeError, MemoryError, TimeoutError) as exc:  # TimeoutError: asyncio.TimeoutError
         raise CampaignError(f"--scheduler {address}: not a Dask scheduler, or it did not answer within "
                             f"{SCHEDULER_TIMEOUT_S:g} s ({type(exc).__name__})") from None
+
+
+def _within(make, timeout_s: float):
+    """``make()``, run in a daemon thread and given up after ``timeout_s`` (TimeoutError): a
+    listener that accepts the connection and never answers held ``Client(..., timeout=...)``
+    in its handshake for good (measured); the abandoned thread ends with the process."""
+    done: dict = {}
+
+    def run():
+        try:
+            done["value"] = make()
+        except BaseException as exc:  # noqa: BLE001 (re-raised in the caller's thread)
+            done["error"] = exc
+
+    thread = threading.Thread(target=run, name="acfc-scheduler-connect", daemon=True)
+    thread.start()
+    thread.join(timeout_s)
+    if "error" in done:
+        raise done["error"]
+    if "value" not in done:
+        raise TimeoutError(f"no answer within {timeout_s:g} s")
+    return done["value"]

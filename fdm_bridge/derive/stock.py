@@ -61,12 +61,17 @@ def stock_root() -> Path:
     return Path(jsbsim.get_default_root_dir())
 
 
+#: The longest aircraft name (a folder's: the file system's own limit, 255 bytes, raised OSError).
+MAX_NAME_LENGTH = 100
+
+
 def stock_definition(name: str) -> Path:
     """``aircraft/NAME/NAME.xml`` of the jsbsim package; AircraftNotFoundError when absent, or
     when ``name`` is a path (``./c172p``: a name of acfc's is a folder name, never a path)."""
-    if name in ("", ".", "..") or Path(name).name != name:
-        raise AircraftNotFoundError(f"aircraft '{name}': a path, not an aircraft's name; allowed: the name of a "
-                                    f"folder of {stock_root() / 'aircraft'} (c172p, c182, ...) or of an acfc aircraft")
+    if name in ("", ".", "..") or Path(name).name != name or len(name) > MAX_NAME_LENGTH:
+        raise AircraftNotFoundError(f"aircraft '{name[:MAX_NAME_LENGTH]}': a path or over {MAX_NAME_LENGTH} "
+                                    f"characters, not an aircraft's name; allowed: the name of a folder of "
+                                    f"{stock_root() / 'aircraft'} (c172p, c182, ...) or of an acfc aircraft")
     path = stock_root() / "aircraft" / name / f"{name}.xml"
     if not path.is_file():
         raise AircraftNotFoundError(f"aircraft '{name}': no {path} in the jsbsim package")
