@@ -69,9 +69,10 @@ def stock_definition(name: str) -> Path:
     """``aircraft/NAME/NAME.xml`` of the jsbsim package; AircraftNotFoundError when absent, or
     when ``name`` is a path (``./c172p``: a name of acfc's is a folder name, never a path)."""
     if name in ("", ".", "..") or Path(name).name != name or len(name) > MAX_NAME_LENGTH:
-        raise AircraftNotFoundError(f"aircraft '{name[:MAX_NAME_LENGTH]}': a path or over {MAX_NAME_LENGTH} "
-                                    f"characters, not an aircraft's name; allowed: the name of a folder of "
-                                    f"{stock_root() / 'aircraft'} (c172p, c182, ...) or of an acfc aircraft")
+        what = "a path" if len(name) <= MAX_NAME_LENGTH else f"over {MAX_NAME_LENGTH} characters"
+        raise AircraftNotFoundError(f"aircraft '{name[:MAX_NAME_LENGTH]}': {what}, not an aircraft's name; allowed: "
+                                    f"the name of a folder of {stock_root() / 'aircraft'} (c172p, c182, ...) or of "
+                                    f"an acfc aircraft")
     path = stock_root() / "aircraft" / name / f"{name}.xml"
     if not path.is_file():
         raise AircraftNotFoundError(f"aircraft '{name}': no {path} in the jsbsim package")
