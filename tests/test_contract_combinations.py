@@ -205,3 +205,24 @@ def test_an_unknown_aircraft_of_design_or_plant_vs_model_names_the_option(tmp_pa
     # the line was "aircraft '...' not found in ...": the option unnamed, as run's and compare's name it
     code, err = cli([command, "--aircraft", name, "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", f"--aircraft '{name}': unknown; allowed: ", "bonanza, c172p")
+
+
+@pytest.mark.parametrize("option, value, words", [
+    ("--speeds", "-5,10", "--speeds '-5,10': allowed: speeds > 0 ft/s"),
+    ("--altitudes", "-1000", "--altitudes '-1000': allowed: altitudes >= 0 ft"),
+    ("--gammas", "45", "--gammas '45': allowed: within +-30 deg"),
+])
+def test_derive_model_names_the_grid_option_out_of_its_range(tmp_path, capsys, option, value, words):
+    # the three shared one message that named all three options
+    out = tmp_path / "d" / "m.toml"
+    code, err = cli(["derive-model", "--aircraft", "c172p", f"{option}={value}", "--out", out], capsys)
+    assert_bad_input(code, err, tmp_path / "d", words)
+
+
+@pytest.mark.jsbsim
+def test_derive_model_on_a_grid_with_one_condition_says_two_are_needed(tmp_path, capsys):
+    out = tmp_path / "d" / "m.toml"
+    code, err = cli(["derive-model", "--aircraft", "c172p", "--speeds", "150", "--altitudes", "5000", "--gammas", "0",
+                     "--out", out], capsys)
+    assert_bad_input(code, err, tmp_path / "d", "1 of 1 grid conditions trim (1 level)",
+                     "allowed: a grid with at least two conditions that trim")

@@ -66,8 +66,11 @@ def derive_command(aircraft: str, out: str | None, altitudes: str | None, speeds
         speeds_fps=number_list("--speeds", speeds, None),  # None: derive.default_speeds
         gammas_deg=number_list("--gammas", gammas, DEFAULT_GAMMAS_DEG),
     )
-    if min(grid.speeds_fps or (1.0,)) <= 0 or max(map(abs, grid.gammas_deg)) >= 30 or min(grid.altitudes_ft) < 0:
-        raise ParameterError("--speeds must be > 0 ft/s, --altitudes >= 0 ft and --gammas within +-30 deg")
+    for option, text, ok, allowed in (("--speeds", speeds, min(grid.speeds_fps or (1.0,)) > 0, "speeds > 0 ft/s"),
+                                      ("--altitudes", altitudes, min(grid.altitudes_ft) >= 0, "altitudes >= 0 ft"),
+                                      ("--gammas", gammas, max(map(abs, grid.gammas_deg)) < 30, "within +-30 deg")):
+        if not ok:
+            raise ParameterError(f"{option} {text!r}: allowed: {allowed}")
     path = Path(out or f"{aircraft}_assumed_model.toml")
     if out is not None and out.endswith(("/", os.sep)):
         raise ParameterError(f"--out {out}: names a folder; allowed: a file name, e.g. {out}assumed_model.toml")

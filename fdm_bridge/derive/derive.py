@@ -155,8 +155,9 @@ def derive_model(aircraft: str, grid: Grid, out: Path | None = None) -> Derived:
     trims, failed = envelope_trims(plant, grid)
     level = [t for t in trims if abs(t.gamma_rad) < 1e-3]
     if len(trims) < 2 or not level:
-        raise PlantTrimError(f"aircraft '{aircraft}': {len(trims)} of {len(trims) + failed} grid conditions trim; "
-                             "choose speeds and altitudes inside its envelope")
+        raise PlantTrimError(f"aircraft '{aircraft}': {len(trims)} of {len(trims) + failed} grid conditions trim "
+                             f"({len(level)} level); allowed: a grid with at least two conditions that trim, one of "
+                             f"them level (gamma 0), at speeds and altitudes inside its envelope")
     plant.trim(level[0].V_fps, level[0].h_ft, 0.0)
     lo_rad, hi_rad, rate_radps, rate_limited = elevator_limits(plant, level[0])
     probe = AeroProbe(plant, (-1.0 / lo_rad, 1.0 / hi_rad))
