@@ -12,6 +12,9 @@ from __future__ import annotations
 import os
 import tomllib
 from pathlib import Path
+from typing import get_args
+
+from pydantic import BaseModel
 
 try:
     import fcntl
@@ -72,3 +75,18 @@ def read_toml(path: Path, error: type[Exception], what: str) -> dict:
         raise error(f"{path}: not valid TOML ({exc})") from None
     except RecursionError:
         raise error(f"{path}: arrays or tables nested too deep") from None
+
+
+def section_model(model: type[BaseModel], loc) -> type[BaseModel] | None:
+    """The pydantic model of the table at pydantic location ``loc`` of a file whose schema is
+    ``model`` (``()``: the file's own), or None where ``loc`` is no table (for an unknown key's
+    message: the keys allowed there)."""
+    for part in loc:
+        field = model.model_fields.get(part) if isinstance(part, str) else None
+        if field is None:
+            return None
+        model = next((t for t in (field.annotation, *get_args(field.annotation))
+                      if isinstance(t, type) and issubclass(t, BaseModel)), None)
+        if model is None:
+            return None
+    return model

@@ -143,8 +143,9 @@ class ModelParams:
 
 #: The shipped aircraft every loader, plant and command defaults to.
 DEFAULT_AIRCRAFT = "bonanza"
-#: An aircraft's name: a folder name, never a path, of at most 100 characters (255 raised OSError).
-_AIRCRAFT_NAME = re.compile(r"[A-Za-z0-9][A-Za-z0-9_-]{0,99}")
+#: An aircraft's name: a folder name, never a path, of at most MAX_AIRCRAFT_NAME characters (255 raised OSError).
+MAX_AIRCRAFT_NAME = 100
+_AIRCRAFT_NAME = re.compile(rf"[A-Za-z0-9][A-Za-z0-9_-]{{0,{MAX_AIRCRAFT_NAME - 1}}}")
 
 
 #: Extra folders of aircraft folders, searched before the shipped ones (``os.pathsep``-separated).
@@ -175,8 +176,7 @@ def shipped_aircraft() -> list[str]:
 
 
 def missing_model_note(name: str) -> str:
-    """Why ``name`` is no aircraft yet where a folder of that name exists without an assumed
-    model (``" (its folder ... has no assumed_model.toml ...)"``), else ``""``."""
+    """Why ``name`` is no aircraft yet where its folder exists without an assumed model, else ``""``."""
     folders = [root / name for root in aircraft_roots()] if _AIRCRAFT_NAME.fullmatch(name) else []
     folder = next((f for f in folders if f.is_dir() and not _is_aircraft(f)), None)
     return "" if folder is None else (f" (its folder {folder} has no assumed_model.toml yet: acfc derive-model "

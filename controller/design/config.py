@@ -10,7 +10,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir
 from controller.errors import ParameterError
-from controller.toml_input import read_toml
+from controller.toml_input import read_toml, section_model
 
 
 class _Strict(BaseModel):
@@ -141,13 +141,8 @@ def load_design_config(path: str | Path | None = None, aircraft: str = DEFAULT_A
 
 def _message(err: dict) -> str:
     """A pydantic error's message; an unknown key's names the keys allowed in its table."""
-    section = DesignConfig
-    for part in err["loc"][:-1]:  # the table the key is in (every table of design.toml is a model)
-        field = section.model_fields.get(part) if isinstance(part, str) else None
-        section = getattr(field, "annotation", None)
-        if not (isinstance(section, type) and issubclass(section, BaseModel)):
-            return err["msg"]
-    if err["type"] != "extra_forbidden":
+    section = section_model(DesignConfig, err["loc"][:-1])
+    if err["type"] != "extra_forbidden" or section is None:
         return err["msg"]
     where = "sections" if len(err["loc"]) == 1 else "keys here"
     return f"unknown key; allowed {where}: {', '.join(section.model_fields)}"

@@ -27,6 +27,7 @@ from pathlib import Path
 import jsbsim
 
 from controller.assumed.atmosphere import P0_PSF
+from controller.assumed.params import MAX_AIRCRAFT_NAME
 from fdm_bridge.errors import AircraftNotFoundError, PlantError, PlantTrimError, UnknownPropertyError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.definition_files import (
@@ -61,16 +62,12 @@ def stock_root() -> Path:
     return Path(jsbsim.get_default_root_dir())
 
 
-#: The longest aircraft name (a folder's: the file system's own limit, 255 bytes, raised OSError).
-MAX_NAME_LENGTH = 100
-
-
 def stock_definition(name: str) -> Path:
     """``aircraft/NAME/NAME.xml`` of the jsbsim package; AircraftNotFoundError when absent, or
     when ``name`` is a path (``./c172p``: a name of acfc's is a folder name, never a path)."""
-    if name in ("", ".", "..") or Path(name).name != name or len(name) > MAX_NAME_LENGTH:
-        what = "a path" if len(name) <= MAX_NAME_LENGTH else f"over {MAX_NAME_LENGTH} characters"
-        raise AircraftNotFoundError(f"aircraft '{name[:MAX_NAME_LENGTH]}': {what}, not an aircraft's name; allowed: "
+    if name in ("", ".", "..") or Path(name).name != name or len(name) > MAX_AIRCRAFT_NAME:
+        what = "a path" if len(name) <= MAX_AIRCRAFT_NAME else f"over {MAX_AIRCRAFT_NAME} characters"
+        raise AircraftNotFoundError(f"aircraft '{name[:MAX_AIRCRAFT_NAME]}': {what}, not an aircraft's name; allowed: "
                                     f"the name of a folder of {stock_root() / 'aircraft'} (c172p, c182, ...) or of "
                                     f"an acfc aircraft")
     path = stock_root() / "aircraft" / name / f"{name}.xml"

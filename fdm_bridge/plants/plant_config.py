@@ -28,15 +28,15 @@ from __future__ import annotations
 
 import itertools
 from pathlib import Path
-from typing import Annotated, Literal, get_args
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import MULTIPLIERS
 from controller.assumed.params import aircraft_dir
 from controller.errors import ParameterError
-from controller.toml_input import read_toml
+from controller.toml_input import read_toml, section_model
 from fdm_bridge.errors import PlantConfigError, UnknownAircraftError
 from fdm_bridge.plants.lateral_sas import LateralConfig
 from fdm_bridge.plants.plant_sections import (
@@ -263,7 +263,7 @@ def _first_error(exc: ValidationError) -> str:
     if err["type"] == "missing":
         return f"{where}: missing (the bridge needs it)"
     if err["type"] == "extra_forbidden":
-        section = _section_model(loc[:-1])
+        section = section_model(PlantConfig, err["loc"][:-1])
         keys = [k for k in section.model_fields if k not in _SET_BY_LOADER] if section is not None else []
         known = f"; allowed {'sections' if len(loc) == 1 else 'keys here'}: {', '.join(keys)}" if keys else ""
         return f"{where}: unknown key{known}"
@@ -276,17 +276,3 @@ def _first_error(exc: ValidationError) -> str:
 
 #: ``PlantConfig``'s fields that :func:`load_plant_config` sets, never the file.
 _SET_BY_LOADER = ("name", "path")
-
-
-def _section_model(loc: list[str]):
-    """The pydantic model of the table at ``loc`` of ``plant.toml`` (``[]``: the file's), or None."""
-    model = PlantConfig
-    for part in loc:
-        field = model.model_fields.get(part)
-        if field is None:
-            return None
-        model = next((t for t in (field.annotation, *get_args(field.annotation))
-                      if isinstance(t, type) and issubclass(t, BaseModel)), None)
-        if model is None:
-            return None
-    return model
