@@ -10,7 +10,8 @@ from __future__ import annotations
 import pytest
 from contract_helpers import CAMPAIGN, MINE, SHORT, assert_bad_input, cli, copy_c182, edit_once, write
 
-from controller.assumed.params import G_RANGE_FPS2, load_params, shipped_aircraft
+from controller.assumed.param_checks import G_RANGE_FPS2
+from controller.assumed.params import load_params, shipped_aircraft
 
 
 @pytest.fixture
@@ -33,6 +34,7 @@ def _set_model_value(folder, key: str, value: str) -> None:
     ("Cm_de_per_rad", "0.0", ("pitch.Cm_de_per_rad", "< 0")),  # no pitch control
     ("elevator_max_deg", "1000.0", ("controls.elevator_max_deg", "<= 90")),
     ("elevator_min_deg", "-1000.0", ("controls.elevator_min_deg", ">= -90")),
+    ("lift_arm_mac", "-2.5", ("pitch.lift_arm_mac", "+-1")),  # the lift 2.5 chords behind the CG
 ])
 def test_an_assumed_model_no_aircraft_on_earth_has_is_bad_input(tmp_path, capsys, mine, key, value, words):
     # each was accepted before, and the design phase met Table 1 on every one of them

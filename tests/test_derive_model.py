@@ -99,7 +99,7 @@ def test_derive_model_recovers_the_bonanza_it_was_written_from(tmp_path, capsys)
             assert got == pytest.approx(want, rel=EXACT_REL, abs=1e-12), name
     text = out.read_text()
     assert "jsbsim 1.3.3" in text and "aircraft/bonanza/bonanza.xml" in text
-    assert text.count('source = "derive-model: ') == 29  # every coefficient but g names its method
+    assert text.count('source = "derive-model: ') == 30  # every coefficient but g names its method
     # JSBSim's IO-520 and 84 in propeller (measured: 292 hp, lapse 0.16, eta 0.89, 997 lbf static,
     # governed 2,700 rpm) against the model's 285 hp, 0.117, 0.80, 1,100 lbf, 2,700 rpm:
     assert derived.power_sl_ftlbfps / truth.power_sl_ftlbfps == pytest.approx(1.0, abs=0.05)

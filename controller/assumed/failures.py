@@ -178,8 +178,9 @@ FAILURES: dict[str, FailureKind] = {
                     "CL_de and Cm_de multiplied by scale (thesis case 1: 0.9)", _multiplier, True, True),
         FailureKind("thrust", "scale", "thrust_scale",
                     "available thrust multiplied by scale (thesis case 2: 0.9)", _multiplier, True, True),
-        FailureKind("cm_alpha", "scale", "cm_alpha_scale", "Cm_alpha multiplied by scale (thesis case 3)",
-                    _multiplier, True, True),
+        FailureKind("cm_alpha", "scale", "cm_alpha_scale",
+                    "Cm_alpha multiplied by scale (thesis case 3), but for the lift's own moment about the CG "
+                    "(lift_arm_mac CL_alpha, 0 on the Bonanza)", _multiplier, True, True),
         FailureKind("cm_q", "scale", "cm_q_scale", "Cm_q multiplied by scale (thesis case 3)", _multiplier, True, True),
         FailureKind("cdk", "scale", "cdk_scale", "induced-drag factor CDk multiplied by scale (thesis: 0.9)",
                     _multiplier, True, True),
@@ -191,8 +192,9 @@ FAILURES: dict[str, FailureKind] = {
                     "its current one when no value is given",
                     _elevator_travel, False, False, value_optional=True, trim_offset=True),
         FailureKind("cl_alpha", "scale", "cl_alpha_scale",
-                    "lift-curve slope CL_alpha multiplied by scale, the whole lift curve about CL0 (icing-like; "
-                    "the stall angle stays, so CLmax falls)", _lift_slope_multiplier, True, False),
+                    "lift-curve slope CL_alpha multiplied by scale, the whole lift curve about CL0, and with it the "
+                    "lift's moment about the CG (icing-like; the stall angle stays, so CLmax falls)",
+                    _lift_slope_multiplier, True, False),
     )
 }
 

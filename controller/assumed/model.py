@@ -94,15 +94,18 @@ def failed_terms(p: ModelParams) -> dict[str, float]:
 
     The one place where each multiplier of ``p.failures`` (``controller.assumed.failures``)
     enters the model: the kernel, the static lift curve and the trim's first guess read
-    these. ``cl_alpha_scale`` multiplies the whole lift curve about ``CL0`` (its post-stall
-    branch too) and leaves the stall angle where it is, so CLmax falls with it (as icing
-    lowers the slope and CLmax); a lower stall angle is the separate ``alpha_stall`` fault.
+    these. ``cl_alpha_scale`` multiplies the whole lift curve about ``CL0`` (post-stall too;
+    the stall angle stays, so CLmax falls) and the lift's moment ``a CL_alpha`` (``a`` =
+    ``lift_arm_mac``) in ``Cm_alpha`` (eq 149, about the CG); ``cm_alpha_scale`` the rest, the
+    moment about the point the lift acts at (a JSBSim aircraft's own ``Cm_alpha`` terms, which
+    its ``cm_alpha`` failure scales). ``a = 0`` (the Bonanza): ``s_cm Cm_alpha``.
     """
     m = p.failures
+    lift_moment = p.lift_arm_mac * p.CL_alpha
     return {
         "CL_alpha": m.cl_alpha_scale * p.CL_alpha,
         "CL_de": m.elevator_effectiveness * p.CL_de,
-        "Cm_alpha": m.cm_alpha_scale * p.Cm_alpha,
+        "Cm_alpha": m.cm_alpha_scale * (p.Cm_alpha - lift_moment) + m.cl_alpha_scale * lift_moment,
         "Cm_q": m.cm_q_scale * p.Cm_q,
         "Cm_de": m.elevator_effectiveness * p.Cm_de,
         "CDk": m.cdk_scale * p.CDk,

@@ -13,8 +13,8 @@ import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from controller.assumed.atmosphere import G0_FPS2
 from controller.assumed.failures import MULTIPLIERS, FailureMultipliers
+from controller.assumed.param_checks import check_values
 from controller.errors import ParameterError
 from controller.toml_input import read_toml
 
@@ -42,6 +42,7 @@ _SCHEMA = (
     ("pitch", "Cm_alphadot_per_rad", "Cm_alphadot", float),
     ("pitch", "Cm_q_per_rad", "Cm_q", float),
     ("pitch", "Cm_de_per_rad", "Cm_de", float),
+    ("pitch", "lift_arm_mac", "lift_arm_mac", float),
     ("propulsion", "power_sl_hp", "power_sl_ftlbfps", lambda hp: hp * _HP_TO_FTLBFPS),
     ("propulsion", "rated_rpm", "rated_rpm", float),
     ("propulsion", "lapse_offset", "lapse_offset", float),
@@ -64,14 +65,6 @@ _POSITIVE = (
     "elevator_rate_radps", "g_fps2", "alpha_stall_rad", "stall_rounding_rad",
 )
 
-#: Gravity within 1 % of standard gravity. Earth's, at any latitude from sea level to the
-#: tropopause (the atmosphere model's top), is 31.97-32.26 ft/s^2 (WGS 84's normal gravity,
-#: 9.780 m/s^2 at the equator and 9.832 at the poles, less the free-air 3.1e-6 /s^2 per m up
-#: to 11 km), within 0.7 % of it. The ISA atmosphere (``controller.assumed.atmosphere``, its
-#: own g0) and the JSBSim plant are Earth's: another g is a model of no aircraft flown here
-#: (it divides the weight into the mass; g = 1e-3 was designed and, on JSBSim, stalled in 3.7 s).
-G_RANGE_FPS2 = (0.99 * G0_FPS2, 1.01 * G0_FPS2)
-
 
 @dataclass(frozen=True)
 class ModelParams:
@@ -80,7 +73,11 @@ class ModelParams:
     Aerodynamic derivatives are per radian, rates non-dimensional with ``c / (2 V)``
     (eqs 147-149). ``failures`` holds the failure multipliers of the fault catalogue
     (``controller.assumed.failures``), 1 for the unfailed aircraft; ``alpha_stall_rad`` is the
-    stall angle in force (a fault may move it). ``rate_offsets`` are additive offsets of
+    stall angle in force (a fault may move it). ``lift_arm_mac`` is the pitching moment of
+    the static lift about the CG per unit of lift coefficient (``dCm / dCL``, the arm of the
+    point the lift acts at ahead of the CG in mean chords; 0 where it acts at the CG): the
+    share ``lift_arm_mac CL_alpha`` of ``Cm_alpha`` that a lift-slope failure moves
+    (``controller.assumed.model.failed_terms``). ``rate_offsets`` are additive offsets of
     ``[dV/dt (ft/s^2), dgamma/dt (rad/s), dq/dt (rad/s^2)]``: what a real aircraft differs
     by beyond the multipliers, learnt online (``controller.online.identification``); 0 as designed.
     """
@@ -105,6 +102,7 @@ class ModelParams:
     Cm_alphadot: float
     Cm_q: float
     Cm_de: float
+    lift_arm_mac: float
     power_sl_ftlbfps: float
     rated_rpm: float
     lapse_offset: float
@@ -243,58 +241,6 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
         values[name] = convert(float(value))
         if name in _POSITIVE and values[name] <= 0:
             raise ParameterError(f"{where}.value must be > 0, got {value!r}")
-    # a hinged surface turned past 90 deg faces the flow backwards (plant.toml's angles are bounded alike)
-    if not -math.pi / 2.0 <= values["elevator_min_rad"] < 0:
-        raise ParameterError(f"{path}: 'controls.elevator_min_deg' must be >= -90 and < 0 (trailing edge up), got "
-                             f"{data['controls']['elevator_min_deg']['value']!r}")
-    if not values["elevator_max_rad"] <= math.pi / 2.0:
-        raise ParameterError(f"{path}: 'controls.elevator_max_deg' must be > 0 and <= 90 (trailing edge down), got "
-                             f"{data['controls']['elevator_max_deg']['value']!r}")
-    if not 0.0 <= values["lapse_offset"] < 1.0:
-        raise ParameterError(f"{path}: 'propulsion.lapse_offset' must be >= 0 and < 1 (the Gagg-Ferrar lapse's "
-                             f"c: the power left where the density ratio is c is none), got {values['lapse_offset']}")
-    if not values["prop_efficiency"] <= 1.0:
-        raise ParameterError(f"{path}: 'propulsion.prop_efficiency' must be > 0 and <= 1 (the share of the shaft "
-                             f"power the propeller turns into thrust power), got {values['prop_efficiency']}")
-    if not values["alpha_stall_rad"] < math.pi / 2.0:
-        raise ParameterError(f"{path}: 'lift.alpha_stall_deg' must be < 90, got {data['lift']['alpha_stall_deg']['value']!r}")
-    _check_pitch_and_gravity(path, values)
-    if values["post_stall_slope_ratio"] < 0.0:
-        raise ParameterError(f"{path}: 'lift.post_stall_slope_ratio' must be >= 0 (the lift falls past the stall, "
-                             f"at this fraction of the lift slope), got {values['post_stall_slope_ratio']}")
+    check_values(path, values, data)
     return ModelParams(**values)
 
-
-def _check_pitch_and_gravity(path: Path, values: dict) -> None:
-    """Refuse a gravity that is not Earth's and pitch derivatives of the wrong sign.
-
-    * ``g_fps2`` within :data:`G_RANGE_FPS2`.
-    * ``Cm_q < 0``: the pitch damping of a tail, a canard or a wing alone is negative
-      (Nelson, *Flight Stability and Automatic Control*, 2nd ed., ch. 3, bonanza.md's M3: a
-      surface's ``-2 eta V_H CL_alpha,h (l / c)`` holds its arm squared, so it has one sign on
-      either side of the CG).
-    * ``Cm_q + Cm_alphadot < 0``: ``Cm_alphadot`` alone may be of either sign (a tail's
-      downwash lag gives ``deps/dalpha`` times the tail's ``Cm_q``, a fraction of it; a
-      canard's downwash on the wing acts the other way; the shipped pa28's fit is +0.029), but
-      the two add in the short period's damping (eq 149's q and alpha-dot terms), never positive.
-    * ``Cm_de < 0``: positive elevator is the nose-down command in every part of acfc (the
-      JSBSim FCS's trailing edge down on a tail, ``controls.elevator_min_deg < 0`` trailing
-      edge up, TECS's pitch loop ``controller.laws.tecs``); a canard aircraft's surface is to
-      be signed the same way (its trailing edge up positive). A model of the other sign
-      designs, and its laws, flown on the JSBSim aircraft, push the nose the wrong way (left
-      the envelope in 1.4 s); 0 is no pitch control.
-    """
-    low, high = G_RANGE_FPS2
-    if not low <= values["g_fps2"] <= high:
-        raise ParameterError(f"{path}: 'environment.g_fps2' must be {low:.2f}..{high:.2f} ft/s^2 (Earth's gravity, "
-                             f"31.97-32.26 at any latitude up to the tropopause, within 1 %), got {values['g_fps2']!r}")
-    if not values["Cm_q"] < 0.0:
-        raise ParameterError(f"{path}: 'pitch.Cm_q_per_rad' must be < 0 (pitch damping opposes the pitch rate on "
-                             f"any aircraft), got {values['Cm_q']!r}")
-    if not values["Cm_q"] + values["Cm_alphadot"] < 0.0:
-        raise ParameterError(f"{path}: 'pitch.Cm_alphadot_per_rad' must be < -Cm_q_per_rad = {-values['Cm_q']!r} "
-                             f"(Cm_q + Cm_alphadot, the short period's pitch damping, is negative), got "
-                             f"{values['Cm_alphadot']!r}")
-    if not values["Cm_de"] < 0.0:
-        raise ParameterError(f"{path}: 'pitch.Cm_de_per_rad' must be < 0 (positive elevator pitches the nose down; "
-                             f"a canard's surface is signed trailing edge up positive), got {values['Cm_de']!r}")

@@ -14,6 +14,15 @@ their angle-of-attack perturbations, rate and elevator terms removed (thesis eqs
     Cm = Cm0 + Cm_alpha alpha + Cm_alphadot alphadot_hat + Cm_q q_hat + Cm_de de
     CD = CD0 + CDk CL^2
 
+The lift's moment arm ``lift_arm_mac`` (``dCm / dCL`` of the static lift about the CG, the share
+``lift_arm_mac CL_alpha`` of ``Cm_alpha`` that a lift-slope failure moves) is measured with the
+plant's own lift-slope failure where it has one (an acfc plant, ``fault/cl-alpha-scale``): at
+the trims' static samples, the same state flown at the clean lift slope and at
+``ARM_LIFT_SCALE``, ``dCm = lift_arm_mac dCL`` by least squares, rate terms removed from both
+(the changed lift changes alpha-dot in JSBSim's evaluation). Without one (a stock aircraft
+without its ``plant.toml``) it is the geometry of a lift force at JSBSim's aerodynamic reference
+point (``AeroProbe.lift_arm_mac``) at each sample's alpha, weighted by the lift above ``CL0``.
+
 The stall (``controller.assumed.model.stall_shape_rad``) comes from a sweep of the static
 lift ``CL - CL_alphadot alphadot_hat - CL_q q_hat - CL_de de`` in angle of attack at the
 slowest trimmed speed: the lift peak is ``alpha_stall``; the rounding width ``w`` is the one
@@ -47,6 +56,8 @@ ELEVATOR_STEP_RAD = math.radians(2.0)
 #: The flight path tilted at fixed angle of attack, airspeed and pitch rate: only the weight's
 #: normal component changes, so only the angle-of-attack rate does (``alphadot = q - dgamma/dt``).
 GRAVITY_TILT_RAD = math.radians(45.0)
+#: The lift slope the lift's moment arm is measured at (a fraction of the clean one).
+ARM_LIFT_SCALE = 0.5
 SWEEP_DEG = (-4.0, 30.0, 0.5)  # stall sweep: first, last, step
 POST_STALL_SPAN_DEG = 4.0
 RATE_TERMS = ("alphadot_hat", "q_hat", "de")
@@ -70,13 +81,16 @@ class StallFit:
 @dataclass(frozen=True)
 class AeroFit:
     """The fitted terms: ``lift`` / ``pitch`` (``0``, ``alpha``), ``lift_rates`` / ``pitch_rates``
-    (``alphadot_hat``, ``q_hat``, ``de``), ``drag`` (``0``, ``CL2``), the stall, the static samples used."""
+    (``alphadot_hat``, ``q_hat``, ``de``), ``drag`` (``0``, ``CL2``), ``lift_arm`` (``arm``, by
+    the method ``lift_arm_method`` names), the stall, the static samples used."""
 
     lift: Fit
     lift_rates: Fit
     pitch: Fit
     pitch_rates: Fit
     drag: Fit
+    lift_arm: Fit
+    lift_arm_method: str
     stall: StallFit
     samples: tuple[AeroSample, ...]
 
@@ -152,6 +166,31 @@ def fit_stall(probe: AeroProbe, static: Fit, rates: Fit, V_fps: float, h_ft: flo
     return StallFit(a_s, width, ratio["ratio"], cl_max, V_fps, h_ft, ratio.rms)
 
 
+def fit_lift_arm(probe: AeroProbe, trims: list[TrimInfo], rates: tuple[Fit, Fit], alpha_max_rad: float,
+                 cl0: float) -> tuple[Fit, str]:
+    """``lift_arm_mac`` over the trims' static states below ``alpha_max_rad`` (module docstring),
+    with the method's description; ``rates`` are the lift's and the pitching moment's rate fits."""
+    states = [(t, t.alpha_rad + _PERTURBATIONS[i][0]) for t in trims for i in _STATIC]
+    states = [(t, a) for t, a in states if a <= alpha_max_rad]
+    if not probe.lift_failure:
+        rows = [probe.sample(t.V_fps, t.h_ft, a, 0.0, t.elevator_rad, t.gamma_rad) for t, a in states]
+        lift = [without_rates(r, rates[0], "CL") - cl0 for r in rows]
+        fit = fit_linear([[c] for c in lift], [probe.lift_arm_mac(r.alpha_rad) * c for r, c in zip(rows, lift)],
+                         ("arm",))
+        return fit, ("the arm of a lift force at JSBSim's aerodynamic reference point about the CG "
+                     "(metrics/aero-rp-*-in, inertia/cg-*-in) normal to the airflow at each static sample's alpha, "
+                     "least squares weighted by the lift above CL0")
+    rows, rhs = [], []
+    for t, a in states:
+        clean, failed = (probe.sample(t.V_fps, t.h_ft, a, 0.0, t.elevator_rad, t.gamma_rad, scale)
+                         for scale in (1.0, ARM_LIFT_SCALE))
+        rows.append([without_rates(failed, rates[0], "CL") - without_rates(clean, rates[0], "CL")])
+        rhs.append(without_rates(failed, rates[1], "Cm") - without_rates(clean, rates[1], "Cm"))
+    return fit_linear(rows, rhs, ("arm",)), (
+        f"the plant's lift-slope failure (fault/cl-alpha-scale {ARM_LIFT_SCALE:g}) at every trim and alpha +-"
+        f"{math.degrees(ALPHA_STEP_RAD):.1f} deg: dCm = arm dCL, rate terms removed, least squares")
+
+
 def fit_aero(probe: AeroProbe, trims: list[TrimInfo]) -> AeroFit:
     """Fit the lift, pitch and drag terms over the trims' samples, and the stall.
 
@@ -173,7 +212,10 @@ def fit_aero(probe: AeroProbe, trims: list[TrimInfo]) -> AeroFit:
         linear = kept
         lift = _static_fit(linear, lift_rates, "CL")
         stall = fit_stall(probe, lift, lift_rates, slowest.V_fps, slowest.h_ft)
+    arm, arm_method = fit_lift_arm(probe, trims, (lift_rates, pitch_rates),
+                                   stall.alpha_stall_rad - stall.rounding_rad, lift["0"])
     probe.release()
     cl = np.array([s.CL for s in linear])
     drag = fit_linear(np.column_stack([np.ones(cl.size), cl**2]), [s.CD for s in linear], ("0", "CL2"))
-    return AeroFit(lift, lift_rates, _static_fit(linear, pitch_rates, "Cm"), pitch_rates, drag, stall, tuple(linear))
+    return AeroFit(lift, lift_rates, _static_fit(linear, pitch_rates, "Cm"), pitch_rates, drag, arm, arm_method,
+                   stall, tuple(linear))

@@ -241,6 +241,8 @@ def _entries(src: AircraftSource, aero, prop, mass, elevator, speeds, h0) -> dic
                                            f"{d}{rates}, {aero.pitch_rates.quality()}"),
         ("pitch", "Cm_q_per_rad"): (aero.pitch_rates["q_hat"], f"{d}{rates}, {aero.pitch_rates.quality()}"),
         ("pitch", "Cm_de_per_rad"): (aero.pitch_rates["de"], f"{d}{rates}, {aero.pitch_rates.quality()}"),
+        ("pitch", "lift_arm_mac"): (aero.lift_arm["arm"], f"{d}dCm/dCL of the static lift about the CG, "
+                                    f"{aero.lift_arm_method}, {aero.lift_arm.quality()}"),
         ("propulsion", "power_sl_hp"): (prop.power_sl_hp, f"{d}{tunnel}: shaft power at {speeds[1]:.0f} ft/s, "
                                         f"P = a sigma + b, P_SL = a + b, {prop.lapse.quality()}{prop.lapse_note}"),
         ("propulsion", "rated_rpm"): (prop.rated_rpm, f"{d}{tunnel}: engine rpm at {h0:.0f} ft, {speeds[-1]:.0f} ft/s "

@@ -20,7 +20,7 @@ SECTIONS = {
     "lift": ("CL0", "CL_alpha_per_rad", "CL_alphadot_per_rad", "CL_q_per_rad", "CL_de_per_rad", "alpha_stall_deg",
              "stall_rounding_deg", "post_stall_slope_ratio"),
     "drag": ("CD0", "CDk"),
-    "pitch": ("Cm0", "Cm_alpha_per_rad", "Cm_alphadot_per_rad", "Cm_q_per_rad", "Cm_de_per_rad"),
+    "pitch": ("Cm0", "Cm_alpha_per_rad", "Cm_alphadot_per_rad", "Cm_q_per_rad", "Cm_de_per_rad", "lift_arm_mac"),
     "propulsion": ("power_sl_hp", "rated_rpm", "lapse_offset", "prop_efficiency", "static_thrust_lbf",
                    "prop_diameter_ft"),
     "controls": ("elevator_min_deg", "elevator_max_deg", "elevator_rate_dps"),

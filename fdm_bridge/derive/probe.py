@@ -24,6 +24,7 @@ from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.jsbsim_aircraft import TERRAIN_FT
 from fdm_bridge.plants.jsbsim_linearize import ALPHADOT_PASSES
 _STUCK, _STUCK_RAD = jp.FAULT_ELEVATOR_STUCK.name, jp.FAULT_ELEVATOR_STUCK_RAD.name
+_LIFT_SCALE = jp.FAULT_MULTIPLIERS["cl_alpha_scale"].name
 
 
 @dataclass(frozen=True)
@@ -52,12 +53,17 @@ class AeroProbe:
     def __init__(self, plant, elevator_cmd_per_rad: tuple[float, float]):
         self.plant = plant
         self._stuck = plant.has_property(_STUCK)
+        #: Whether the plant has the lift-slope failure (``fault/cl-alpha-scale``: an acfc plant).
+        self.lift_failure = plant.has_property(_LIFT_SCALE)
         self._cmd_per_rad = elevator_cmd_per_rad  # (TEU side, TED side): command norm per rad
 
     def sample(self, V_fps: float, h_ft: float, alpha_rad: float, q_radps: float, elevator_rad: float,
-               gamma_rad: float = 0.0) -> AeroSample:
-        """Coefficients at ``(V, h, alpha, q, elevator)`` and pitch attitude ``gamma + alpha``."""
+               gamma_rad: float = 0.0, lift_scale: float = 1.0) -> AeroSample:
+        """Coefficients at ``(V, h, alpha, q, elevator)`` and pitch attitude ``gamma + alpha``,
+        with the lift-slope failure at ``lift_scale`` (only where :attr:`lift_failure`)."""
         s, g = self.plant.set_property, self.plant.get_property
+        if self.lift_failure:
+            s(_LIFT_SCALE, lift_scale)
         for name, value in (
             (jp.IC_TERRAIN.name, TERRAIN_FT), (jp.IC_ALTITUDE.name, h_ft), (jp.IC_AIRSPEED.name, V_fps),
             (jp.IC_ALPHA.name, alpha_rad), (jp.IC_BETA.name, 0.0), (jp.IC_PHI.name, 0.0),
@@ -68,6 +74,8 @@ class AeroProbe:
         self._set_elevator(elevator_rad)
         for _ in range(ALPHADOT_PASSES):
             self.plant.reinitialize()
+        if self.lift_failure:
+            s(_LIFT_SCALE, 1.0)  # the forces read below are those of the evaluation above
         alpha = g(jp.ANGLE_OF_ATTACK.name)
         qbar_S = g("aero/qbar-psf") * g("metrics/Sw-sqft")
         if qbar_S <= 0:
@@ -82,6 +90,15 @@ class AeroProbe:
             CD=(-X * math.cos(alpha) - Z * math.sin(alpha)) / qbar_S,
             Cm=g("moments/m-aero-lbsft") / (qbar_S * g("metrics/cbarw-ft")),
         )
+
+    def lift_arm_mac(self, alpha_rad: float) -> float:
+        """``dCm / dCL`` of a lift force at JSBSim's aerodynamic reference point, by geometry:
+        the arm of ``metrics/aero-rp-*-in`` about ``inertia/cg-*-in`` (structural frame, x aft,
+        z up) along the normal to the airflow at ``alpha_rad``, in mean chords."""
+        g = self.plant.get_property
+        dx = g("inertia/cg-x-in") - g("metrics/aero-rp-x-in")
+        dz = g("inertia/cg-z-in") - g("metrics/aero-rp-z-in")
+        return (dx * math.cos(alpha_rad) + dz * math.sin(alpha_rad)) / (12.0 * g("metrics/cbarw-ft"))
 
     def release(self) -> None:
         """Give the elevator back to its command (the stuck switch off)."""
