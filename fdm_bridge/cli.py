@@ -18,7 +18,7 @@ from pathlib import Path
 
 from controller.assumed.params import DEFAULT_AIRCRAFT
 from controller.errors import ParameterError
-from fdm_bridge.derive.command import add_derive_parser
+from fdm_bridge.derive.command import add_derive_parser, joined_number_lists
 
 EXIT_OK, EXIT_INTERNAL, EXIT_BAD_INPUT = 0, 1, 2
 EXIT_INTERRUPTED = 130  # the shell's code for a process stopped by Ctrl-C (128 + SIGINT)
@@ -275,7 +275,7 @@ def _quiet_stdout() -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``acfc`` console script (exit codes: module docstring)."""
     try:
-        args = build_parser().parse_args(argv)
+        args = build_parser().parse_args(joined_number_lists(sys.argv[1:] if argv is None else list(argv)))
         if getattr(args, "out", None) == "":  # Path("") is the current folder: never written by accident
             raise ParameterError("--out: an empty path; allowed: a folder (or file, derive-model) name")
         return args.func(args)

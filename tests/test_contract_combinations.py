@@ -212,11 +212,22 @@ def test_an_unknown_aircraft_of_design_or_plant_vs_model_names_the_option(tmp_pa
     ("--altitudes", "-1000", "--altitudes '-1000': allowed: altitudes >= 0 ft"),
     ("--gammas", "45", "--gammas '45': allowed: within +-30 deg"),
 ])
-def test_derive_model_names_the_grid_option_out_of_its_range(tmp_path, capsys, option, value, words):
-    # the three shared one message that named all three options
+@pytest.mark.parametrize("joined", [True, False])
+def test_derive_model_names_the_grid_option_out_of_its_range(tmp_path, capsys, option, value, words, joined):
+    # the three shared one message that named all three options; "--speeds -5,10" was "expected one argument"
     out = tmp_path / "d" / "m.toml"
-    code, err = cli(["derive-model", "--aircraft", "c172p", f"{option}={value}", "--out", out], capsys)
+    given = [f"{option}={value}"] if joined else [option, value]
+    code, err = cli(["derive-model", "--aircraft", "c172p", *given, "--out", out], capsys)
     assert_bad_input(code, err, tmp_path / "d", words)
+
+
+@pytest.mark.jsbsim
+def test_derive_model_reads_a_list_of_flight_path_angles_that_starts_below_zero(tmp_path, capsys):
+    # its own default, -3,0,3, typed after the option was "argument --gammas: expected one argument"
+    out = tmp_path / "m.toml"
+    assert cli(["derive-model", "--aircraft", "j3cub", "--speeds", "70,90", "--altitudes", "0", "--gammas", "-3,0",
+                "--out", out], capsys)[0] == 0
+    assert "flight-path angles\n# [-3.0, 0.0] deg" in out.read_text()
 
 
 @pytest.mark.jsbsim

@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from pathlib import Path
 
 from controller.assumed.params import DEFAULT_AIRCRAFT
 from controller.errors import ParameterError
 
 _QUALITY = "least squares, "
+#: derive-model's options whose value is a list of numbers, which may start with a minus sign.
+NUMBER_LIST_OPTIONS = ("--altitudes", "--speeds", "--gammas")
+_NEGATIVE_FIRST = re.compile(r"-\.?\d")
 
 
 def add_derive_parser(sub, func) -> None:
@@ -25,6 +29,19 @@ def add_derive_parser(sub, func) -> None:
                                     "fewer than 4 of them the range it trims at)")
     p.add_argument("--gammas", help="trim flight-path angles, deg (default -3,0,3)")
     p.set_defaults(func=func)
+
+
+def joined_number_lists(argv: list[str]) -> list[str]:
+    """``argv`` with each value of :data:`NUMBER_LIST_OPTIONS` that starts with a minus sign
+    joined to its option (``--gammas -3,0,3`` -> ``--gammas=-3,0,3``): argparse takes a separate
+    ``-3,0,3`` for an option, not a negative number, and says the option has no value."""
+    out: list[str] = []
+    for arg in argv:
+        if out and out[-1] in NUMBER_LIST_OPTIONS and _NEGATIVE_FIRST.match(arg):
+            out[-1] = f"{out[-1]}={arg}"
+        else:
+            out.append(arg)
+    return out
 
 
 def number_list(option: str, text: str | None, default: tuple[float, ...] | None) -> tuple[float, ...] | None:
