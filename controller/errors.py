@@ -11,3 +11,8 @@ class TrimError(RuntimeError):
 
 class DesignError(RuntimeError):
     """The linear design phase could not produce a valid controller."""
+
+
+class EnvelopeError(ValueError):
+    """The assumed model has no flight envelope: it cannot climb, or has no ceiling below the
+    atmosphere model's top (a ValueError, as scipy's root finders raise on such numbers)."""

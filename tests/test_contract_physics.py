@@ -44,6 +44,15 @@ def test_an_assumed_model_no_aircraft_on_earth_has_is_bad_input(tmp_path, capsys
     assert_bad_input(code, err, out, str(mine / "assumed_model.toml"), *words)
 
 
+def test_a_model_that_climbs_past_the_atmospheres_top_has_no_envelope(tmp_path, capsys, mine):
+    # a weight of 1 lbf: "no flight envelope can be built (ValueError: f(a) and f(b) must have different signs)"
+    _set_model_value(mine, "weight_lbf", "1")
+    out = tmp_path / "design"
+    code, err = cli(["design", "--aircraft", MINE, "--out", out], capsys)
+    assert_bad_input(code, err, out, f"{mine}: no flight envelope can be built", "climb is still",
+                     "at 36000 ft, the top of the atmosphere model: no service ceiling")
+
+
 def test_a_positive_cm_alphadot_smaller_than_the_pitch_damping_is_a_model(tmp_path, mine):
     # either sign is an aircraft's (a canard's downwash on the wing; the shipped pa28's fit, +0.029)
     assert load_params(aircraft="pa28").Cm_alphadot > 0

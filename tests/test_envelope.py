@@ -63,3 +63,15 @@ def test_regions(design):
     assert regions.classify(209.0, 4000.0) == "IR"  # thesis interpolation point
     assert regions.classify(150.0, 0.0) == "ER"  # below the minimum-thrust speed
     assert regions.classify(230.0, 18000.0) == "ER"  # above the grid
+
+
+def test_a_model_that_cannot_climb_or_never_stops_climbing_has_no_service_ceiling(params):
+    # scipy's "f(a) and f(b) must have different signs" before
+    from dataclasses import replace
+
+    from controller.errors import EnvelopeError
+
+    with pytest.raises(EnvelopeError, match="at sea level is .* it cannot climb"):
+        service_ceiling_ft(replace(params, power_sl_ftlbfps=0.01 * params.power_sl_ftlbfps))
+    with pytest.raises(EnvelopeError, match="still .* at 36000 ft"):
+        service_ceiling_ft(replace(params, W_lbf=1.0))

@@ -22,9 +22,11 @@ from controller.assumed.model import cl_max
 from controller.assumed.params import ModelParams
 from controller.assumed.propulsion import power_available_ftlbfps, thrust_lbf
 from controller.assumed.trim import solve_level_trim
-from controller.errors import DesignError
+from controller.errors import DesignError, EnvelopeError
 
 SERVICE_CEILING_ROC_FPS = 100.0 / 60.0  # 100 ft/min, the service-ceiling definition
+#: The service ceiling is searched up to here (the tropopause, the atmosphere model's top, rounded down).
+CEILING_SEARCH_TOP_FT = 36000.0
 _V_SEARCH_MAX_FPS = 600.0
 #: The maximum-level-speed search starts at the minimum-thrust speed, or this multiple of the
 #: stall speed where that is in the stall (a flat polar: the stock dr1's, Camel's).
@@ -103,8 +105,28 @@ def max_rate_of_climb_fps(h_ft: float, p: ModelParams) -> float:
 
 
 def service_ceiling_ft(p: ModelParams) -> float:
-    """Altitude at which the best rate of climb falls to 100 ft/min."""
-    return float(brentq(lambda h: max_rate_of_climb_fps(h, p) - SERVICE_CEILING_ROC_FPS, 0.0, 36000.0, xtol=1.0))
+    """Altitude at which the best rate of climb falls to 100 ft/min.
+
+    Raises
+    ------
+    EnvelopeError
+        When the best rate of climb is below 100 ft/min at sea level already, or still above
+        it at :data:`CEILING_SEARCH_TOP_FT` (a model no aircraft of this class is: the c182's
+        at a weight of 1 lbf climbed at 4.9e4 ft/min there).
+    """
+    def excess(h_ft: float) -> float:
+        return max_rate_of_climb_fps(h_ft, p) - SERVICE_CEILING_ROC_FPS
+
+    low, high = excess(0.0), excess(CEILING_SEARCH_TOP_FT)
+    if not low > 0.0:
+        raise EnvelopeError(f"its best rate of climb at sea level is {60.0 * (low + SERVICE_CEILING_ROC_FPS):.4g} "
+                            f"ft/min, under the 100 ft/min of a service ceiling: it cannot climb (check its weight, "
+                            f"power and drag)")
+    if not high < 0.0:
+        raise EnvelopeError(f"its best rate of climb is still {60.0 * (high + SERVICE_CEILING_ROC_FPS):.4g} ft/min "
+                            f"at {CEILING_SEARCH_TOP_FT:.0f} ft, the top of the atmosphere model: no service ceiling "
+                            f"(check its weight, power and drag)")
+    return float(brentq(excess, 0.0, CEILING_SEARCH_TOP_FT, xtol=1.0))
 
 
 @dataclass(frozen=True)
