@@ -10,6 +10,7 @@ the aircraft's files (``assumed_model.toml``, ``design.toml``, ``plant.toml``).
 from __future__ import annotations
 
 import os
+import re
 import tomllib
 from pathlib import Path
 from typing import get_args
@@ -23,6 +24,20 @@ except ImportError:  # Windows: no named pipes of this kind
 
 MAX_FILE_BYTES = 1_000_000  # an input file is a few hundred bytes to a few kilobytes
 MAX_NESTING = 32  # arrays and tables nested deeper than any input file needs
+_AT_LINE = re.compile(r"\(at line (\d+), column \d+\)")
+_SHOWN_CHARS = 60  # of the line a parse error is at
+
+
+def _parse_error(text: str, exc: tomllib.TOMLDecodeError) -> str:
+    """tomllib's message and the line it is at (tomllib names only the line's number: a key
+    given twice was "Cannot overwrite a value (at line 3, column 16)")."""
+    found = _AT_LINE.search(str(exc))
+    lines = text.splitlines()
+    if found is None or not 1 <= int(found.group(1)) <= len(lines):
+        return str(exc)
+    line = lines[int(found.group(1)) - 1].strip()
+    shown = line if len(line) <= _SHOWN_CHARS else f"{line[:_SHOWN_CHARS - 3]}..."
+    return f"{exc}: {shown!r}"
 
 
 def _depth(text: str) -> int:
@@ -72,7 +87,7 @@ def read_toml(path: Path, error: type[Exception], what: str) -> dict:
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise error(f"{path}: not valid TOML ({exc})") from None
+        raise error(f"{path}: not valid TOML ({_parse_error(text, exc)})") from None
     except RecursionError:
         raise error(f"{path}: arrays or tables nested too deep") from None
 

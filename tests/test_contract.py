@@ -55,6 +55,10 @@ def test_a_symlink_loop_and_an_over_long_name(tmp_path, capsys):
     (b"name = \"\xff\xfe\"\n", ("UTF-8",)),
     ("x = 1\n" * 200_000, ("larger than",)),
     ("name = \n", ("not valid TOML",)),
+    # a key given twice was "Cannot overwrite a value (at line 3, column 16)", the key unnamed
+    ("[plant]\nkind = \"model\"\nkind = \"jsbsim\"\n", ("not valid TOML", "line 3", "'kind = \"jsbsim\"'")),
+    ("[plant]\n[plant]\n", ("not valid TOML", "twice", "'[plant]'")),
+    ("name = \"" + "x" * 200 + "\n", ("not valid TOML", "line 1", "'name = \"xxx", "...'")),
 ])
 def test_malformed_files(tmp_path, capsys, text, words):
     code, err, out, path = _run(tmp_path, capsys, text)
