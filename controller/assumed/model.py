@@ -105,7 +105,8 @@ def failed_terms(p: ModelParams) -> dict[str, float]:
     return {
         "CL_alpha": m.cl_alpha_scale * p.CL_alpha,
         "CL_de": m.elevator_effectiveness * p.CL_de,
-        "Cm_alpha": m.cm_alpha_scale * (p.Cm_alpha - lift_moment) + m.cl_alpha_scale * lift_moment,
+        # s_cm (Cm_alpha - L) + s_cl L, written so that it is exactly Cm_alpha unfailed and s_cm Cm_alpha for L = 0
+        "Cm_alpha": m.cm_alpha_scale * p.Cm_alpha + (m.cl_alpha_scale - m.cm_alpha_scale) * lift_moment,
         "Cm_q": m.cm_q_scale * p.Cm_q,
         "Cm_de": m.elevator_effectiveness * p.Cm_de,
         "CDk": m.cdk_scale * p.CDk,
