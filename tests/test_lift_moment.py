@@ -22,6 +22,7 @@ from controller.assumed.params import load_params
 from fdm_bridge.derive.aero_fit import _rate_fit, fit_lift_arm, perturbation_samples
 from fdm_bridge.derive.probe import AeroProbe
 from fdm_bridge.plants import properties as jp
+from fdm_bridge.cli import main
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 
 pytestmark = pytest.mark.jsbsim
@@ -79,3 +80,12 @@ def test_the_derived_lift_arm_is_the_reference_points_geometry():
     assert measured["arm"] == pytest.approx(-0.224, abs=0.005)  # pa28.xml: AERORP 14.2 in aft of the CG, 63 in chord
     assert geometric["arm"] == pytest.approx(measured["arm"], abs=0.005)
     assert plant.get_property(jp.FAULT_MULTIPLIERS["cl_alpha_scale"].name) == 1.0  # the probe leaves it clean
+
+
+def test_a_stock_aircraft_without_a_plant_file_gets_the_geometric_arm(tmp_path):
+    # no acfc folder, so no failures to measure with (fdm_bridge.derive.stock)
+    out = tmp_path / "m.toml"
+    assert main(["derive-model", "--aircraft", "c172r", "--speeds", "150,170", "--altitudes", "2000",
+                 "--gammas", "0,3", "--out", str(out)]) == 0
+    assert "aerodynamic reference point about the CG (metrics/aero-rp-*-in" in out.read_text()
+    assert abs(load_params(out).lift_arm_mac) < 0.05  # c172r.xml: AERORP 2.0 in ahead of and 22.2 in above the CG

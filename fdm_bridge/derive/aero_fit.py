@@ -173,9 +173,9 @@ def fit_lift_arm(probe: AeroProbe, trims: list[TrimInfo], rates: tuple[Fit, Fit]
     states = [(t, t.alpha_rad + _PERTURBATIONS[i][0]) for t in trims for i in _STATIC]
     states = [(t, a) for t, a in states if a <= alpha_max_rad]
     if not probe.lift_failure:
-        rows = [probe.sample(t.V_fps, t.h_ft, a, 0.0, t.elevator_rad, t.gamma_rad) for t, a in states]
-        lift = [without_rates(r, rates[0], "CL") - cl0 for r in rows]
-        fit = fit_linear([[c] for c in lift], [probe.lift_arm_mac(r.alpha_rad) * c for r, c in zip(rows, lift)],
+        samples = [probe.sample(t.V_fps, t.h_ft, a, 0.0, t.elevator_rad, t.gamma_rad) for t, a in states]
+        lift = [without_rates(r, rates[0], "CL") - cl0 for r in samples]
+        fit = fit_linear([[c] for c in lift], [probe.lift_arm_mac(r.alpha_rad) * c for r, c in zip(samples, lift)],
                          ("arm",))
         return fit, ("the arm of a lift force at JSBSim's aerodynamic reference point about the CG "
                      "(metrics/aero-rp-*-in, inertia/cg-*-in) normal to the airflow at each static sample's alpha, "
