@@ -19,10 +19,10 @@ import pytest
 
 from controller.assumed.model import failed_terms
 from controller.assumed.params import load_params
+from fdm_bridge.cli import main
 from fdm_bridge.derive.aero_fit import _rate_fit, fit_lift_arm, perturbation_samples
 from fdm_bridge.derive.probe import AeroProbe
 from fdm_bridge.plants import properties as jp
-from fdm_bridge.cli import main
 from fdm_bridge.plants.jsbsim_plant import JSBSimPlant
 
 pytestmark = pytest.mark.jsbsim
