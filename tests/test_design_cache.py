@@ -4,7 +4,9 @@ entry is built again (controller.design.design_cache)."""
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import json
+import os
 
 import numpy as np
 import pytest
@@ -53,6 +55,20 @@ def entries():
     return sorted(cache_dir().glob("design-copy-*.json"))
 
 
+def read_entry(entry):
+    """The entry's header and design (two JSON lines)."""
+    first, body = entry.read_text().split("\n", 1)
+    return json.loads(first), json.loads(body)
+
+
+def write_entry(entry, header, data, sign=True):
+    """Write an entry; ``sign``: its header's digest made to match the design written."""
+    body = json.dumps(data)
+    if sign:
+        header = {**header, "sha256": hashlib.sha256(body.encode()).hexdigest()}
+    entry.write_text(f"{json.dumps(header)}\n{body}")
+
+
 def load_again():
     """The design as a new process sees it: the in-process memo cleared."""
     aircraft._design.cache_clear()
@@ -70,7 +86,7 @@ def test_the_cache_folder_is_the_environment_variables(tmp_path, monkeypatch):
 def test_a_second_load_reads_the_entry_and_equals_the_first(cache, design):
     first = aircraft_design("copy")
     (entry,) = entries()
-    assert json.loads(entry.read_text())["points"]
+    assert read_entry(entry)[1]["points"]
     second = load_again()
     assert second is not first
     assert_same_design(second, first)
@@ -89,30 +105,40 @@ def test_a_changed_file_is_designed_again_into_a_new_entry(cache):
     assert_same_design(load_again(), second)
 
 
-@pytest.mark.parametrize("damage", ["garbage", "truncated", "foreign class", "other key", "wrong grid"])
+@pytest.mark.parametrize("damage", ["garbage", "truncated", "foreign class", "other key", "wrong grid", "edited",
+                                    "named pipe", "device"])
 def test_a_corrupt_entry_is_built_again_and_rewritten(cache, damage):
+    # an edited number was used (a flight's cost changed silently); a named pipe or /dev/zero hung the read
     first = aircraft_design("copy")
     (entry,) = entries()
     text = entry.read_text()
-    data = json.loads(text)
+    header, data = read_entry(entry)
     if damage == "garbage":
         entry.write_bytes(b"\x00\xffnot json")
     elif damage == "truncated":
         entry.write_text(text[: len(text) // 2])
     elif damage == "foreign class":
         data["points"][0]["class"] = "Popen"
-        entry.write_text(json.dumps(data))
+        write_entry(entry, header, data)
     elif damage == "other key":
-        data["key"] = "0" * 64
         data["Fm"]["array"][0][0] += 1.0  # a stale entry's numbers are never used
-        entry.write_text(json.dumps(data))
-    else:
+        write_entry(entry, {**header, "key": "0" * 64}, data)
+    elif damage == "wrong grid":
         data["grid"]["shape"] = [1, 2]
         data["grid"]["array"] = data["grid"]["array"][:1]
-        entry.write_text(json.dumps(data))
+        write_entry(entry, header, data)
+    elif damage == "edited":
+        data["Fm"]["array"][0][0] += 1.0
+        write_entry(entry, header, data, sign=False)
+    elif damage == "named pipe":
+        entry.unlink()
+        os.mkfifo(entry)
+    else:
+        entry.unlink()
+        entry.symlink_to("/dev/zero")
     rebuilt = load_again()
     assert_same_design(rebuilt, first)
-    assert json.loads(entry.read_text()) == json.loads(text)  # rewritten whole
+    assert entry.read_text() == text  # rewritten whole (the pipe and the link replaced by the file)
     assert_same_design(load_again(), first)
 
 

@@ -9,8 +9,8 @@ round-trips every float64 exactly, so a loaded design equals the built one to th
 The points, the ideal model and the schedule's grid are stored; the model parameters and
 the design configuration are the loaded files themselves and the regions are rebuilt from
 the grid (``controller.assumed.envelope.Regions``). An entry is written atomically (a
-temporary file renamed); one that is missing, unreadable, corrupt or of another key is
-rebuilt by the caller and written again; a folder that cannot be written is no error (the
+temporary file renamed), with the SHA-256 of its design; one that is missing, unreadable, no
+regular file, corrupt, edited or of another key is rebuilt by the caller and written again; a folder that cannot be written is no error (the
 design is then built at every start).
 """
 
@@ -20,6 +20,7 @@ import dataclasses
 import hashlib
 import json
 import os
+import stat
 import tempfile
 from pathlib import Path
 
@@ -42,7 +43,9 @@ CACHE_DIR_ENV = "ACFC_CACHE_DIR"
 _DESIGN_CODE = ("assumed", "design")
 #: The dataclasses an entry may hold, by name (nothing else is ever constructed from a file).
 _CLASSES = {cls.__name__: cls for cls in (PointDesign, LinearModel, OperatingPoint, Mode)}
-_FORMAT = 1
+_FORMAT = 2  # 1: one JSON object without its digest
+#: An entry is ~0.2 MB for the shipped aircraft's 36 design points (a design grid holds at most 2,550).
+_MAX_ENTRY_BYTES = 64_000_000
 
 
 class CacheEntryError(ValueError):
@@ -112,11 +115,12 @@ def _decode(tree):
 
 def save_design(path: Path, key: str, design: Design) -> None:
     """Write ``design`` as the entry ``path`` of ``key`` atomically; an unwritable folder is
-    skipped silently."""
-    text = json.dumps({
-        "format": _FORMAT, "key": key, "Fm": _encode(design.Fm), "grid": _encode(design.regions.points),
-        "points": [_encode(p) for p in design.points],
-    })
+    skipped silently. The entry is two lines: a header (format, key, SHA-256 of the second
+    line) and the design."""
+    body = json.dumps({"Fm": _encode(design.Fm), "grid": _encode(design.regions.points),
+                       "points": [_encode(p) for p in design.points]})
+    header = json.dumps({"format": _FORMAT, "key": key, "sha256": hashlib.sha256(body.encode()).hexdigest()})
+    text = f"{header}\n{body}"
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
@@ -131,13 +135,29 @@ def save_design(path: Path, key: str, design: Design) -> None:
         return
 
 
+def _entry_text(path: Path) -> str | None:
+    """The entry's text, or None when it is no regular file (a named pipe would block the read,
+    a device such as /dev/zero never end it) or is larger than :data:`_MAX_ENTRY_BYTES`."""
+    status = path.stat()
+    if not stat.S_ISREG(status.st_mode) or status.st_size > _MAX_ENTRY_BYTES:
+        return None
+    return path.read_text()
+
+
 def load_design(path: Path, key: str, params: ModelParams, config: DesignConfig) -> Design | None:
     """The design of the entry ``path`` of ``key`` for ``params`` and ``config``, or None when
-    the entry is missing, unreadable, corrupt or of another key or format."""
+    the entry is missing, unreadable, no regular file, corrupt or edited (its design no longer
+    the SHA-256 its header holds), or of another key or format."""
     try:
-        data = json.loads(path.read_text())
-        if data.get("format") != _FORMAT or data.get("key") != key:
+        text = _entry_text(path)
+        if text is None:
             return None
+        first, _, body = text.partition("\n")
+        header = json.loads(first)
+        if (header.get("format") != _FORMAT or header.get("key") != key
+                or header.get("sha256") != hashlib.sha256(body.encode()).hexdigest()):
+            return None
+        data = json.loads(body)
         points = [_decode(p) for p in data["points"]]
         grid = _decode(data["grid"])
         if not points or not all(isinstance(p, PointDesign) for p in points) or grid.shape != (len(points), 2):
