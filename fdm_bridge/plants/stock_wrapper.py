@@ -25,6 +25,7 @@ and the lateral SAS can route the pilot's commands of a system's channels, which
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
 import shutil
@@ -153,31 +154,71 @@ def wrapped_definition(cfg: PlantConfig) -> DefinitionPaths:
     """
     stock_xml = stock_definition(cfg)
     definition_files.thruster_file(stock_xml, stock_root() / "engine")
-    folder = cache_dir() / "jsbsim-wrappers" / f"{cfg.model}-{wrapper_key(cfg, stock_xml)[:24]}"
-    paths = DefinitionPaths(folder, stock_root() / "engine", stock_root() / "systems", cfg.model)
-    if not paths.xml.is_file():
-        tree = ET.ElementTree(definition_files.parse_xml(stock_xml))
-        inline_systems(tree.getroot(), stock_xml)
-        for output in tree.getroot().findall("output"):  # its data logging and sockets are no part of the plant
-            tree.getroot().remove(output)
-        pitch_trim.add_pitch_trim(tree.getroot(), cfg.elevator.command_property)
-        fault_system.add_failure_system(tree.getroot(), cfg)
-        if cfg.lateral is not None:
-            lateral_sas.add_lateral_sas(tree.getroot(), cfg.lateral, str(cfg.path))
-        ET.indent(tree, space="  ")  # readable (whitespace between elements only)
-        folder.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
-        try:
-            (tmp / cfg.model).mkdir()
-            if _own_engine_files(stock_xml):
-                shutil.copytree(stock_xml.parent / OWN_ENGINES, tmp / cfg.model / OWN_ENGINES)
-            for own in _own_files(tree.getroot(), stock_xml):
-                shutil.copyfile(own, tmp / cfg.model / own.name)
-            tree.write(tmp / cfg.model / f"{cfg.model}.xml", encoding="utf-8", xml_declaration=True)
-            os.replace(tmp, folder)
-        except OSError:
-            if not paths.xml.is_file():  # not another process's wrapper landing first
-                raise
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
+    name = f"{cfg.model}-{wrapper_key(cfg, stock_xml)[:24]}"
+    cached = _paths(cache_dir() / WRAPPERS / name, cfg)
+    if _complete(cached):
+        return cached
+    tree = ET.ElementTree(definition_files.parse_xml(stock_xml))
+    inline_systems(tree.getroot(), stock_xml)
+    for output in tree.getroot().findall("output"):  # its data logging and sockets are no part of the plant
+        tree.getroot().remove(output)
+    pitch_trim.add_pitch_trim(tree.getroot(), cfg.elevator.command_property)
+    fault_system.add_failure_system(tree.getroot(), cfg)
+    if cfg.lateral is not None:
+        lateral_sas.add_lateral_sas(tree.getroot(), cfg.lateral, str(cfg.path))
+    ET.indent(tree, space="  ")  # readable (whitespace between elements only)
+    try:
+        return _written(cached, tree, stock_xml)
+    except OSError:  # a cache folder that cannot hold it (a file, read-only): this process's own folder
+        return _written(_paths(_private_root() / name, cfg), tree, stock_xml)
+
+
+WRAPPERS = "jsbsim-wrappers"
+_PRIVATE: list[Path] = []  # this process's folder of wrappers, made on first use
+
+
+def _paths(folder: Path, cfg: PlantConfig) -> DefinitionPaths:
+    return DefinitionPaths(folder, stock_root() / "engine", stock_root() / "systems", cfg.model)
+
+
+def _complete(paths: DefinitionPaths) -> bool:
+    """Whether the wrapper at ``paths`` is whole: its definition a well-formed XML file (a cache
+    cleaner may have removed files but not folders, a full disk cut a file short)."""
+    try:
+        ET.parse(paths.xml)
+    except (OSError, ET.ParseError):
+        return False
+    return True
+
+
+def _private_root() -> Path:
+    """A temporary folder of this process, removed at its exit."""
+    if not _PRIVATE:
+        _PRIVATE.append(Path(tempfile.mkdtemp(prefix="acfc-wrappers-")))
+        atexit.register(shutil.rmtree, _PRIVATE[0], True)
+    return _PRIVATE[0]
+
+
+def _written(paths: DefinitionPaths, tree: ET.ElementTree, stock_xml: Path) -> DefinitionPaths:
+    """Write the wrapper ``tree`` and the stock folder's own files at ``paths``, in a temporary
+    sibling renamed into place (a damaged one there is removed first); ``paths`` once another
+    process's complete wrapper lands first."""
+    folder = paths.root_dir
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    if folder.exists() and not _complete(paths):
+        shutil.rmtree(folder, ignore_errors=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}-", dir=folder.parent))
+    try:
+        (tmp / paths.model).mkdir()
+        if _own_engine_files(stock_xml):
+            shutil.copytree(stock_xml.parent / OWN_ENGINES, tmp / paths.model / OWN_ENGINES)
+        for own in _own_files(tree.getroot(), stock_xml):
+            shutil.copyfile(own, tmp / paths.model / own.name)
+        tree.write(tmp / paths.model / f"{paths.model}.xml", encoding="utf-8", xml_declaration=True)
+        os.replace(tmp, folder)
+    except OSError:
+        if not _complete(paths):  # not another process's wrapper landing first
+            raise
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     return paths
