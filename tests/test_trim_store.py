@@ -119,17 +119,25 @@ def test_concurrent_writers_keep_every_trim(tmp_path):
         assert store.get("plant", 99.0, 0.0, 1000.0) == (False, None)
 
 
-def test_a_store_locked_at_opening_is_a_miss_and_keeps_trims_once_the_lock_is_gone(tmp_path, monkeypatch):
+@pytest.mark.parametrize("held", ["at opening", "after opening"])
+def test_a_store_held_locked_beyond_the_timeout_is_switched_off_for_the_process(tmp_path, monkeypatch, held):
+    # each trim used to wait the timeout again: 10 s a trim for as long as another program held the lock
     monkeypatch.setattr(trim_store, "BUSY_TIMEOUT_S", 0.2)
     path = tmp_path / "trims.sqlite3"
-    holder = sqlite3.connect(path, isolation_level=None)
-    holder.execute("BEGIN EXCLUSIVE")  # another process in the middle of a write
     store = TrimStore(path)
+    if held == "after opening":
+        store.put("plant", 99.0, 0.0, 1000.0, _equilibrium(0))
+    holder = sqlite3.connect(path, isolation_level=None)
+    holder.execute("BEGIN EXCLUSIVE")  # another program in the middle of a long write
     store.put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
     assert store.get("plant", 100.0, 0.0, 1000.0) == (False, None)
+    assert store._connection() is None  # off: no later call waits
     holder.execute("ROLLBACK")
     holder.close()
-    store.put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
+    store.put("plant", 101.0, 0.0, 1000.0, _equilibrium(2))
+    assert TrimStore(path).get("plant", 101.0, 0.0, 1000.0) == (False, None)  # kept nothing more
+    fresh = TrimStore(path)  # the next process uses it again
+    fresh.put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
     found, value = TrimStore(path).get("plant", 100.0, 0.0, 1000.0)
     assert found and _same(value, _equilibrium(1))
 

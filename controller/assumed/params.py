@@ -164,19 +164,37 @@ def aircraft_roots() -> list[Path]:
     return [*extra, aircraft_root()]
 
 
+def _is_folder(path: Path) -> bool:
+    """``path.is_dir()``, False also where the system refuses the path (a name too long)."""
+    try:
+        return path.is_dir()
+    except OSError:
+        return False
+
+
 def _is_aircraft(folder: Path) -> bool:
-    return folder.is_dir() and not folder.name.startswith("_") and (folder / "assumed_model.toml").is_file()
+    return (_AIRCRAFT_NAME.fullmatch(folder.name) is not None and _is_folder(folder)
+            and (folder / "assumed_model.toml").is_file())
 
 
 def shipped_aircraft() -> list[str]:
-    """Names of the aircraft known: the folders of :func:`aircraft_roots` that hold an assumed model."""
-    return sorted({p.name for root in aircraft_roots() if root.is_dir() for p in root.iterdir() if _is_aircraft(p)})
+    """Names of the aircraft known: the folders of :func:`aircraft_roots` that hold an assumed
+    model, named as an aircraft may be (a folder ``my c182`` is none)."""
+    return sorted({p.name for root in aircraft_roots() for p in _folder_entries(root) if _is_aircraft(p)})
+
+
+def _folder_entries(root: Path) -> list[Path]:
+    """What ``root`` holds; nothing where it is no folder or cannot be read."""
+    try:
+        return list(root.iterdir()) if _is_folder(root) else []
+    except OSError:
+        return []
 
 
 def missing_model_note(name: str) -> str:
     """Why ``name`` is no aircraft yet where its folder exists without an assumed model, else ``""``."""
     folders = [root / name for root in aircraft_roots()] if _AIRCRAFT_NAME.fullmatch(name) else []
-    folder = next((f for f in folders if f.is_dir() and not _is_aircraft(f)), None)
+    folder = next((f for f in folders if _is_folder(f) and not _is_aircraft(f)), None)
     return "" if folder is None else (f" (its folder {folder} has no assumed_model.toml yet: acfc derive-model "
                                       f"--aircraft {name} writes it)")
 
@@ -187,7 +205,7 @@ def aircraft_dir(name: str = DEFAULT_AIRCRAFT) -> Path:
     never a path)."""
     if _AIRCRAFT_NAME.fullmatch(name):
         for root in aircraft_roots():
-            if (root / name).is_dir():
+            if _is_folder(root / name):
                 return root / name
     where = ", ".join(str(r) for r in aircraft_roots())
     raise ParameterError(f"aircraft '{name}' not found in {where}; known: {shipped_aircraft()}")

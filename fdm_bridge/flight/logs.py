@@ -29,9 +29,20 @@ def _umask() -> int:
     return mask
 
 
+#: What :func:`atomic_write`'s temporary name adds to a file's (``.`` + name + ``.XXXXXXXX.tmp``).
+_TEMPORARY_EXTRA_CHARS = 14
+_NAME_MAX = 255  # the file systems acfc writes to (ext4, XFS, APFS, NTFS) allow 255 characters a name
+
+
 def check_file_name(path: Path) -> None:
     """Refuse to write ``path`` where something other than a file has its name (a folder, which
-    the rename cannot replace, or a device or pipe, which it would): OutputError, one line."""
+    the rename cannot replace, or a device or pipe, which it would), or whose name, with the
+    temporary name's extra characters, is longer than a file name may be (two aircraft names
+    of 100 characters in a figure's name): OutputError, one line."""
+    if len(path.name.encode()) + _TEMPORARY_EXTRA_CHARS > _NAME_MAX:
+        raise OutputError(f"--out {path.parent}: the file name {path.name[:40]}... is {len(path.name)} characters, "
+                          f"over the {_NAME_MAX - _TEMPORARY_EXTRA_CHARS} a file acfc writes may have; allowed: "
+                          f"shorter aircraft or scenario names")
     if path.exists() and not path.is_file():
         kind = "a folder" if path.is_dir() else "not a regular file"
         raise OutputError(f"--out {path}: is {kind}, where acfc writes a file; allowed: remove or rename it")

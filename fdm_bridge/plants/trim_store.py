@@ -14,10 +14,11 @@ The store is one SQLite database, ``jsbsim-trims.sqlite3`` in the acfc cache fol
 (``controller.design.design_cache.cache_dir``), a row per plant fingerprint and condition
 holding ``[x0, u0]`` as float64 bytes (a stored trim equals the computed one to the bit; a
 read runs no code) or NULL where the plant has no trim (``PlantTrimError``). SQLite's locking
-serialises the writers of concurrent processes; an opening or a write that would wait more
-than ``BUSY_TIMEOUT_S`` is skipped (a miss; the next call tries again), and a folder that
-cannot be written or a database that cannot be read switches the store off for the process:
-it is a cache, so trims are then computed as without it. Remove the file to empty it; keep the cache folder on a local disk (SQLite's
+serialises the writers of concurrent processes (each holds its lock for a row's write); an
+opening, a read or a write that would wait more than ``BUSY_TIMEOUT_S`` (another program holding
+the database), a folder that cannot be written or a database that cannot be read switches the
+store off for the process: it is a cache, so trims are then computed as without it (a store
+held locked used to cost each of a run's trims the 10 s wait, found by fuzzing the cache folder). Remove the file to empty it; keep the cache folder on a local disk (SQLite's
 locks are unreliable on network file systems).
 """
 
@@ -130,11 +131,7 @@ class TrimStore:
                 self.path.parent.mkdir(parents=True, exist_ok=True)
                 db = sqlite3.connect(self.path, timeout=BUSY_TIMEOUT_S, isolation_level=None)
                 _prepare(db)
-            except sqlite3.OperationalError as error:
-                if not _busy(error):
-                    self._off = True
-                return None  # busy beyond the timeout: the next call opens again
-            except (OSError, sqlite3.Error):
+            except (OSError, sqlite3.Error):  # busy beyond the timeout too
                 self._off = True
                 return None
             self._db, self._pid = db, os.getpid()
@@ -148,9 +145,7 @@ class TrimStore:
         try:
             row = db.execute("SELECT value FROM trims WHERE plant = ? AND V_fps = ? AND gamma_rad = ? AND h_ft = ?",
                              (plant, V_fps, gamma_rad, h_ft)).fetchone()
-        except sqlite3.OperationalError:  # busy beyond the timeout: a miss, the store stays on
-            return False, None
-        except sqlite3.Error:
+        except sqlite3.Error:  # busy beyond the timeout too
             self._off = True
             return False, None
         if row is None:
@@ -170,9 +165,7 @@ class TrimStore:
         blob = None if equilibrium is None else np.concatenate(equilibrium).astype(_VALUE).tobytes()
         try:
             db.execute("INSERT OR IGNORE INTO trims VALUES (?, ?, ?, ?, ?)", (plant, V_fps, gamma_rad, h_ft, blob))
-        except sqlite3.OperationalError:  # locked beyond the timeout: the trim is simply not kept
-            return
-        except sqlite3.Error:
+        except sqlite3.Error:  # busy beyond the timeout too: the trim is not kept
             self._off = True
 
 
