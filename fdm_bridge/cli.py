@@ -100,26 +100,13 @@ def _print_table(table, folder: Path) -> None:
     print(f"wrote {folder}")
 
 
-def _flightgear_stream(args: argparse.Namespace, plant: str):
-    """The FlightGear stream of ``--flightgear`` and ``--flightgear-rate`` (None without them)."""
-    if args.flightgear is None:
-        if args.flightgear_rate is not None:
-            raise ParameterError("--flightgear-rate needs --flightgear [HOST:]PORT")
-        return None
-    if plant != "jsbsim":
-        raise ParameterError(f"--flightgear: streams JSBSim's own FlightGear output; the '{plant}' plant has none; "
-                             f"allowed: --plant jsbsim")
-    from fdm_bridge.plants.flightgear import DEFAULT_RATE_HZ, parse_stream
-
-    return parse_stream(args.flightgear, DEFAULT_RATE_HZ if args.flightgear_rate is None else args.flightgear_rate)
-
-
 def _cmd_run(args: argparse.Namespace) -> int:
     from controller.laws.registry import LAW_NAMES
     from fdm_bridge.flight.flights import run_one
+    from fdm_bridge.plants.flightgear import stream_of_options
 
     scenario, plant, design = _load_flight_inputs(args, [] if args.law is None else [args.law])
-    stream = _flightgear_stream(args, plant)
+    stream = stream_of_options(args.flightgear, args.flightgear_rate, plant)
     law = args.law or (scenario.law.kind if scenario.law is not None else None) or LAW_NAMES[0]
     summary = run_one(scenario, law, plant, design, Path(args.out), args.scenario, stream)
     _print_table([summary], Path(args.out) / scenario.name)
@@ -278,7 +265,12 @@ def main(argv: list[str] | None = None) -> int:
         args = build_parser().parse_args(joined_number_lists(sys.argv[1:] if argv is None else list(argv)))
         if getattr(args, "out", None) == "":  # Path("") is the current folder: never written by accident
             raise ParameterError("--out: an empty path; allowed: a folder (or file, derive-model) name")
-        return args.func(args)
+        try:
+            return args.func(args)
+        except SystemError as exc:  # Ctrl-C inside a compiled (numba) kernel arrives as the kernel's SystemError
+            if isinstance(exc.__context__, KeyboardInterrupt):
+                raise KeyboardInterrupt from None
+            raise
     except ParameterError as exc:
         print(f"acfc: error: {exc}".replace("\n", " "), file=sys.stderr)
         return EXIT_BAD_INPUT

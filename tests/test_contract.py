@@ -357,3 +357,20 @@ def test_output_cut_short_by_its_reader_is_not_an_error(tmp_path):
     os.close(writer)
     assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
     assert json.loads((tmp_path / "out" / "short" / "lqr-model.json").read_text())["completed"] is True
+
+
+def test_ctrl_c_inside_a_compiled_kernel_is_an_interruption(tmp_path, capsys, monkeypatch):
+    # numba's dispatcher turns a KeyboardInterrupt raised inside a kernel into a SystemError whose
+    # context it is: exit 1, "internal error: SystemError: CPUDispatcher(<function dhp_step ...>)
+    # returned a result with an exception set" in 1 of 6 Ctrl-C's during an adaptive flight
+    def interrupted_kernel(*_):
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise SystemError("CPUDispatcher(<function dhp_step>) returned a result with an exception set") from None
+
+    from fdm_bridge.flight import flights
+
+    monkeypatch.setattr(flights, "run_one", interrupted_kernel)
+    code, err, _, _ = _run(tmp_path, capsys, SHORT, "--law", "lqr")
+    assert code == 130 and err.count("\n") == 1 and "interrupted" in err, err

@@ -118,3 +118,16 @@ def parse_stream(text: str, rate_hz: float = DEFAULT_RATE_HZ) -> FlightGearStrea
         raise ParameterError(f"--flightgear-rate {rate_hz}: not allowed; allowed: 0 < HZ <= {MAX_RATE_HZ:.0f} "
                              f"(packets a second)")
     return FlightGearStream(address, int(port_text), float(rate_hz))
+
+
+def stream_of_options(address: str | None, rate_hz: float | None, plant: str) -> FlightGearStream | None:
+    """The stream of ``--flightgear ADDRESS`` and ``--flightgear-rate rate_hz`` for a flight on
+    ``plant`` (None without them); ParameterError where they do not go together."""
+    if address is None:
+        if rate_hz is not None:
+            raise ParameterError("--flightgear-rate needs --flightgear [HOST:]PORT")
+        return None
+    if plant != "jsbsim":
+        raise ParameterError(f"--flightgear: streams JSBSim's own FlightGear output; the '{plant}' plant has none; "
+                             f"allowed: --plant jsbsim")
+    return parse_stream(address, DEFAULT_RATE_HZ if rate_hz is None else rate_hz)
