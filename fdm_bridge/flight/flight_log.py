@@ -63,11 +63,10 @@ class FlightLog:
             self._diagnostic_names = tuple(diagnostics)
             self._diagnostics = np.empty((len(self._table), len(self._diagnostic_names)))
         k = self.rows
-        line = self._table[k]
-        line[: len(row)] = row
-        line[len(row):] = fault_values
-        get = diagnostics.get
-        self._diagnostics[k] = [get(name, math.nan) for name in self._diagnostic_names]
+        self._table[k] = (*row, *fault_values)
+        if self._diagnostic_names:
+            get = diagnostics.get
+            self._diagnostics[k] = [get(name, math.nan) for name in self._diagnostic_names]
         self.rows += 1
 
     def frame(self) -> pd.DataFrame:

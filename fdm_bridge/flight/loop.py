@@ -70,21 +70,22 @@ def _step(s: FlightSetup, k: int, t: float, observe) -> str | None:
     if observe is not None:  # a law that learns from the deflection applied, the air and inertial data (adaptive-id)
         observe(s.plant.elevator_rad, m.alpha_rad, s.plant.inertial_speed_fps, s.plant.air_path_angle_rad)
     u = np.asarray(s.law.step(t, m.x, m.h_ft, yc), dtype=float)
-    if not all(map(math.isfinite, u.tolist())):
+    controls = u.tolist()  # the values as floats: read below several times each
+    if not all(map(math.isfinite, controls)):
         return f"law '{s.law.name}' gave a non-finite control at t = {t:.2f} s"
     cost = s.meter.step(t, m.x, m.h_ft, yc, u)
-    x = m.x
+    x, command, xi = m.x.tolist(), yc.tolist(), cost.xi.tolist()
     s.log.record(LogRow(
         time_s=t, V_fps=x[IV], gamma_deg=math.degrees(x[IGAMMA]), q_dps=math.degrees(x[IQ]),
         theta_deg=math.degrees(x[ITHETA]), alpha_deg=math.degrees(m.alpha_rad), h_ft=m.h_ft,
-        throttle_norm=u[ITHROTTLE], elevator_deg=math.degrees(u[IELEVATOR]), V_cmd_fps=yc[IY_V],
-        gamma_cmd_deg=math.degrees(yc[IY_GAMMA]), cost=cost.J,
-        elevator_actual_deg=math.degrees(s.plant.elevator_rad), xi_V_ft=cost.xi[IY_V],
-        xi_gamma_deg_s=math.degrees(cost.xi[IY_GAMMA]), alpha_stall_deg=math.degrees(s.faults.alpha_stall_rad),
+        throttle_norm=controls[ITHROTTLE], elevator_deg=math.degrees(controls[IELEVATOR]), V_cmd_fps=command[IY_V],
+        gamma_cmd_deg=math.degrees(command[IY_GAMMA]), cost=cost.J,
+        elevator_actual_deg=math.degrees(s.plant.elevator_rad), xi_V_ft=xi[IY_V],
+        xi_gamma_deg_s=math.degrees(xi[IY_GAMMA]), alpha_stall_deg=math.degrees(s.faults.alpha_stall_rad),
     ), s.faults.values_in_force, s.law.diagnostics())
     reason = s.stops.check(t, m, s.faults)
     if reason is None and k < s.n_steps:
-        s.plant.step(float(u[ITHROTTLE]), float(u[IELEVATOR]))
+        s.plant.step(controls[ITHROTTLE], controls[IELEVATOR])
     return reason
 
 

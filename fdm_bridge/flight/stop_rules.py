@@ -37,8 +37,13 @@ class Measured(NamedTuple):
 
     @classmethod
     def read(cls, plant: Plant) -> Measured:
-        """The plant's state, altitude and angle of attack now."""
-        return cls(plant.state().to_array(), plant.h_ft, plant.alpha_rad)
+        """The plant's state, altitude and angle of attack now: in one call where the plant
+        has a ``measure()`` (the JSBSim plant's, ``fdm_bridge.plants.jsbsim_state``)."""
+        measure = getattr(plant, "measure", None)
+        if measure is None:
+            return cls(plant.state().to_array(), plant.h_ft, plant.alpha_rad)
+        V, gamma, q, theta, h_ft, alpha = measure()
+        return cls(np.array((V, gamma, q, theta)), h_ft, alpha)
 
     @property
     def finite(self) -> bool:

@@ -33,14 +33,13 @@ from __future__ import annotations
 import math
 
 from controller.assumed.params import DEFAULT_AIRCRAFT
-from controller.assumed.vectors import State
-from controller.online.air_data import air_path_angle_rad
 from fdm_bridge.errors import PlantError, PlantTrimError
 from fdm_bridge.plants import properties as jp
 from fdm_bridge.plants.engines import set_each
 from fdm_bridge.plants.faults import ElevatorTravel, jsbsim_writes, validate, value_in_force
 from fdm_bridge.plants.flightgear import FlightGearStream, RealTimePacer
 from fdm_bridge.plants.jsbsim_aircraft import FRAME_DT_S, JSBSimAircraft
+from fdm_bridge.plants.jsbsim_state import JSBSimStateReads
 from fdm_bridge.plants.jsbsim_trim import trim_aircraft
 from fdm_bridge.plants.plant import CONTROL_DT_S, TrimInfo, frames_per_step
 from fdm_bridge.plants.trim_store import plant_fingerprint
@@ -49,7 +48,7 @@ from fdm_bridge.plants.turbulence import LEVELS, turbulence_setting
 TURB_TYPE_MILSPEC = 3  # FGWinds::ttMilspec
 
 
-class JSBSimPlant:
+class JSBSimPlant(JSBSimStateReads):
     """A JSBSim aircraft behind the ``Plant`` interface.
 
     Parameters
@@ -188,14 +187,15 @@ class JSBSimPlant:
             raise PlantError("step() before trim(): trim the plant first")
         if not (math.isfinite(throttle_norm) and math.isfinite(elevator_rad)):
             raise PlantError(f"non-finite command throttle={throttle_norm}, elevator={elevator_rad}")
-        self._aircraft.node(self._config.throttle.property).set_double_value(min(max(throttle_norm, 0.0), 1.0))
-        norm = min(max(self._elevator_norm(elevator_rad), -1.0), 1.0)
-        self._aircraft.node(self._config.elevator.command_property).set_double_value(norm)
+        nodes = self._nodes()
+        nodes.set_throttle(min(max(throttle_norm, 0.0), 1.0))
+        nodes.set_elevator(min(max(self._elevator_norm(elevator_rad), -1.0), 1.0))
+        run, pacer = nodes.fdm.run, self._pacer
         for _ in range(self._frames):
-            if not self._aircraft.fdm.run():
+            if not run():
                 raise PlantError(f"JSBSim run() failed at t = {self.time_s:.3f} s")
-            if self._pacer is not None:
-                self._pacer.wait(self.time_s)
+            if pacer is not None:
+                pacer.wait(self.time_s)
 
     def set_turbulence(self, level: str, seed: int) -> None:
         """Fly in JSBSim's Milspec turbulence of ``level`` (``light``, ``moderate``, ``severe``)
@@ -243,58 +243,3 @@ class JSBSimPlant:
     def _alpha_stall_rad(self) -> float:
         """The stall angle in force (``plant.toml``'s, moved by an ``alpha_stall`` fault)."""
         return math.radians(self._in_force.get("alpha_stall", self._config.alpha.stall_deg))
-
-    # --- state ------------------------------------------------------------------------------
-    @property
-    def V_fps(self) -> float:
-        """True airspeed (ft/s)."""
-        return self._get(jp.TRUE_AIRSPEED)
-
-    @property
-    def gamma_rad(self) -> float:
-        """Flight-path angle (rad)."""
-        return self._get(jp.FLIGHT_PATH_ANGLE)
-
-    @property
-    def q_radps(self) -> float:
-        """Pitch rate (rad/s)."""
-        return self._get(jp.PITCH_RATE)
-
-    @property
-    def theta_rad(self) -> float:
-        """Pitch attitude (rad)."""
-        return self._get(jp.PITCH_ANGLE)
-
-    @property
-    def alpha_rad(self) -> float:
-        """Angle of attack (rad)."""
-        return self._get(jp.ANGLE_OF_ATTACK)
-
-    @property
-    def inertial_speed_fps(self) -> float:
-        """Speed over the ground (ft/s): the airspeed less the gusts (the inertial sensors')."""
-        return math.hypot(self._get(jp.GROUND_SPEED), self._get(jp.DOWN_VELOCITY))
-
-    @property
-    def air_path_angle_rad(self) -> float:
-        """Flight path relative to the air (rad), from the air data and the attitude."""
-        return air_path_angle_rad(self.alpha_rad, self._get(jp.SIDESLIP), self._get(jp.ROLL_ANGLE), self.theta_rad)
-
-    @property
-    def h_ft(self) -> float:
-        """Altitude above sea level (ft)."""
-        return self._get(jp.ALTITUDE)
-
-    @property
-    def time_s(self) -> float:
-        """Simulation time since the trim (s)."""
-        return self._get(jp.SIM_TIME)
-
-    @property
-    def elevator_rad(self) -> float:
-        """Actual elevator deflection after the actuator (rad, TED +)."""
-        return self._get(jp.ELEVATOR_POS)
-
-    def state(self) -> State:
-        """The controller's state ``[V, gamma, q, theta]``."""
-        return State(self.V_fps, self.gamma_rad, self.q_radps, self.theta_rad)
