@@ -9,8 +9,11 @@ import numpy as np
 import pytest
 
 from controller.assumed import atmosphere
+from controller.assumed.envelope import stall_speed_fps
+from controller.assumed.model import cl_max
+from controller.assumed.params import load_params
 from controller.design.schedule import _blend
-from controller.laws.pi import saturated
+from controller.laws.pi import feedback, saturated
 from controller.laws.shaping import rate_limited
 from controller.online.incremental_model import weighted_step
 
@@ -30,11 +33,20 @@ def test_saturation_and_integration_equal_the_numpy_statement():
             u_tilde[0] = u_max[0] - uc[0]
         xi, x, yc = rng.normal(size=2), rng.normal(size=4), rng.normal(size=2)
         u_raw = uc + u_tilde
-        u_raw_c, u, xi_next, beyond = saturated(uc, u_tilde, u_min, u_max, xi, 0.05, x, outputs, yc)
-        assert _same(u_raw_c, u_raw)
+        u, xi_next, beyond = saturated(uc, u_tilde, u_min, u_max, xi, 0.05, x, outputs, yc)
         assert _same(u, np.minimum(np.maximum(u_raw, u_min), u_max))
         assert _same(xi_next, xi + 0.05 * (x[outputs] - yc))
         assert beyond == bool(((u_raw > u_max) | (u_raw < u_min)).any())
+
+
+def test_fixed_gain_feedback_equals_the_numpy_products():
+    rng = np.random.default_rng(13)
+    for _ in range(500):
+        K = rng.normal(size=(2, 6)) * rng.choice([1e-3, 1.0, 1e3], size=(2, 6))
+        CB, CI = K[:, :4], K[:, 4:]  # the design's gains are such views of one matrix
+        x_tilde, xi = rng.normal(size=4), rng.normal(size=2)
+        expected = -CB @ x_tilde - CI @ xi
+        assert _same(feedback(np.ascontiguousarray(-CB), np.ascontiguousarray(CI), x_tilde, xi), expected)
 
 
 def test_rate_limit_equals_the_numpy_statement():
@@ -97,3 +109,15 @@ def test_the_atmosphere_of_a_float_equals_that_of_a_0d_array():
         assert all(_same(f(h), f(np.asarray(h))) for h in heights)
     with np.errstate(all="raise"), pytest.raises(FloatingPointError):  # as the array's, past the troposphere's use
         atmosphere.density_ratio(2.0e5)
+
+
+def test_float_atmosphere_and_stall_speed_equal_the_numpy_scalars():
+    rng = np.random.default_rng(17)
+    p = load_params()
+    CL_max = cl_max(p)
+    lo, hi = atmosphere.FLOAT_RANGE_FT
+    heights = [lo, hi, 1e-300, *map(float, rng.uniform(lo, hi, 3000)), *map(float, rng.uniform(0, 50, 200))]
+    with np.errstate(all="raise"):
+        for h in heights:
+            assert _same(atmosphere.density_float(h), atmosphere.density_slugft3(h))
+            assert _same(atmosphere.stall_speed_float(h, p.W_lbf, p.S_ft2, CL_max), stall_speed_fps(h, p, CL_max))

@@ -7,6 +7,8 @@ geopotential altitude ``H = r h / (r + h)``, converted here.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 T0_R = 518.67  # sea-level temperature, 288.15 K in Rankine
@@ -18,6 +20,9 @@ G0_FPS2 = 32.174  # 9.80665 m/s^2
 TROPOPAUSE_FT = 36089.24  # 11 km
 EARTH_RADIUS_FT = 20855531.5  # 6,356.766 km, the 1976 standard's radius for geopotential
 _EXPONENT = G0_FPS2 / (GAS_CONSTANT_FTLBF_PER_SLUG_R * LAPSE_R_PER_FT)  # 5.2559
+#: Altitudes (ft) where :func:`density_float` is :func:`density_slugft3` in float arithmetic:
+#: no floating-point error can occur there in either.
+FLOAT_RANGE_FT = (0.0, 100_000.0)
 
 
 def geopotential_ft(h_ft):
@@ -51,3 +56,17 @@ def pressure_psf(h_ft):
     """ISA static pressure (lbf/ft^2) at ``h_ft`` (troposphere)."""
     theta = temperature_R(h_ft) / T0_R
     return P0_PSF * theta**_EXPONENT
+
+
+def density_float(h_ft: float) -> float:
+    """:func:`density_slugft3` of one altitude in ``FLOAT_RANGE_FT``, in Python's float
+    arithmetic: the same operations in the same order (``**`` is C's ``pow`` in both), so the
+    same value to the bit, at a fraction of the cost (the stop rules ask it every step)."""
+    theta = (T0_R - LAPSE_R_PER_FT * (EARTH_RADIUS_FT * h_ft / (EARTH_RADIUS_FT + h_ft))) / T0_R
+    return RHO0_SLUGFT3 * theta ** (_EXPONENT - 1.0)
+
+
+def stall_speed_float(h_ft: float, W_lbf: float, S_ft2: float, CL_max: float) -> float:
+    """``sqrt(2 W / (rho S CL_max))`` at one altitude in ``FLOAT_RANGE_FT`` (eq 72; the value of
+    ``controller.assumed.envelope.stall_speed_fps``, to the bit, as :func:`density_float`)."""
+    return math.sqrt(2.0 * W_lbf / (density_float(h_ft) * S_ft2 * CL_max))

@@ -87,8 +87,9 @@ class PILaw:
     def _apply(self, x, x_tilde, yc, uc, a, u_tilde) -> np.ndarray:
         """Saturate ``uc + u~`` and integrate, unless that would push a saturated control
         further into its limit (conditional integration)."""
-        u_raw, u, xi_next, beyond = saturated(uc, u_tilde, self.u_min, self.u_max, self.xi, self.dt_s, x, _OUTPUTS, yc)
+        u, xi_next, beyond = saturated(uc, u_tilde, self.u_min, self.u_max, self.xi, self.dt_s, x, _OUTPUTS, yc)
         if beyond:
+            u_raw = uc + u_tilde
             above, below = u_raw > self.u_max, u_raw < self.u_min
             push = self.action(x_tilde, xi_next, a) - u_tilde
             if ((above & (push > 0)) | (below & (push < 0))).any():
@@ -99,14 +100,22 @@ class PILaw:
 
 @compiled
 def saturated(uc, u_tilde, u_min, u_max, xi, dt, x, outputs, yc):
-    """``(u_raw, u, xi_next, beyond)`` of :meth:`PILaw._apply` in one call: ``u_raw = uc + u~``,
-    ``u`` it saturated (``np.minimum(np.maximum(u_raw, u_min), u_max)``, np.clip's values),
-    the next integrals ``xi + dt (x[outputs] - yc)`` and whether a control is beyond a limit
-    (numba's elementwise operations are numpy's, to the bit)."""
+    """``(u, xi_next, beyond)`` of :meth:`PILaw._apply` in one call: ``u_raw = uc + u~``
+    saturated (``np.minimum(np.maximum(u_raw, u_min), u_max)``, np.clip's values), the next
+    integrals ``xi + dt (x[outputs] - yc)`` and whether a control is beyond a limit (numba's
+    elementwise operations are numpy's, to the bit; ``u_raw`` is not returned: each array a
+    compiled call returns costs more than ``uc + u~`` where it is needed)."""
     u_raw = uc + u_tilde
     xi_next = xi + dt * (x[outputs] - yc)
     beyond = np.any(u_raw > u_max) or np.any(u_raw < u_min)
-    return u_raw, np.minimum(np.maximum(u_raw, u_min), u_max), xi_next, beyond
+    return np.minimum(np.maximum(u_raw, u_min), u_max), xi_next, beyond
+
+
+@compiled
+def feedback(minus_CB, CI, x_tilde, xi):
+    """The fixed-gain action ``-CB x~ - CI xi`` as ``minus_CB @ x~ - CI @ xi`` (numba's
+    matrix-vector products call the BLAS routine numpy's ``@`` calls: the same sums) in one call."""
+    return np.dot(minus_CB, x_tilde) - np.dot(CI, xi)
 
 
 def control_limits(design: Design, dt_s: float):
@@ -132,13 +141,14 @@ def lqr_law(
     p = design.params if params is None else params
     point = design_at(design, V_fps, h_ft, p)
     generators = {"linear": lambda: LinearSetPoint(point.linear), "trim": lambda: TrimMapSetPoint(p)}
-    minus_CB = -point.CB  # negated once: the same products as -CB @ x~ per step
+    minus_CB = np.ascontiguousarray(-point.CB)  # negated once: the same products as -CB @ x~ per step
+    CI = np.ascontiguousarray(point.CI, dtype=float)
     if set_point not in generators:
         raise ValueError(f"unknown set point '{set_point}'; allowed: {', '.join(generators)}")
     law = PILaw(
         "lqr",
         generators[set_point](),
-        lambda xt, xi, a: minus_CB @ xt - point.CI @ xi,
+        lambda xt, xi, a: feedback(minus_CB, CI, xt, xi),
         *control_limits(design, dt_s),
     )
     return law, point

@@ -8,6 +8,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from controller.assumed.atmosphere import FLOAT_RANGE_FT, stall_speed_float
 from controller.assumed.envelope import max_level_speed_fps, stall_speed_fps
 from controller.assumed.model import cl_max
 from controller.assumed.params import ModelParams
@@ -100,13 +101,19 @@ class StopRules:
             self._stall_model = (params, cl_max(params))
         return self._stall_model[1]
 
+    def _stall_speed(self, h_ft: float, params: ModelParams) -> float:
+        """``stall_speed_fps`` at ``h_ft`` (>= 0), in float arithmetic where that is the same value."""
+        if h_ft <= FLOAT_RANGE_FT[1]:
+            return stall_speed_float(h_ft, params.W_lbf, params.S_ft2, self._cl_max(params))
+        return float(stall_speed_fps(h_ft, params, self._cl_max(params)))
+
     def check(self, t_s: float, measured: Measured, faults: FaultSchedule) -> str | None:
         """The first rule that the step at ``t_s`` breaks, or None; the stall angle and
         stall speed are those in force (``faults``)."""
         x, h_ft = measured.x, measured.h_ft
         alpha_s = faults.alpha_stall_rad
         past_alpha = self.alpha_watch.update(measured.alpha_rad > alpha_s, t_s)
-        V_stall = float(stall_speed_fps(max(h_ft, 0.0), faults.params, self._cl_max(faults.params)))
+        V_stall = self._stall_speed(max(h_ft, 0.0), faults.params)
         past_speed = self.speed_watch.update(x[IV] < V_stall, t_s)
         if h_ft < limits.GROUND_FT:
             return f"hit the ground at t = {t_s:.2f} s"
