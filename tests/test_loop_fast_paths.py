@@ -13,7 +13,7 @@ from controller.assumed.envelope import stall_speed_fps
 from controller.assumed.model import cl_max
 from controller.assumed.params import load_params
 from controller.design.schedule import _blend
-from controller.laws.pi import feedback, saturated
+from controller.laws.pi_kernels import feedback, saturated
 from controller.laws.shaping import rate_limited
 from controller.online.incremental_model import weighted_step
 

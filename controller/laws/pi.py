@@ -15,14 +15,15 @@ so they do not wind up.
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 
 from controller.assumed.params import ModelParams
 from controller.assumed.vectors import IELEVATOR, ITHROTTLE, IV, N_CONTROL, N_OUTPUT, OUTPUT_STATE_INDEX
-from controller.compiled import compiled
 from controller.design.phase import Design, PointDesign, design_at
 from controller.design.schedule import GainSchedule
+from controller.laws.pi_kernels import feedback, fixed_gain_control, network_control, saturated
 from controller.laws.setpoint import LinearSetPoint
 from controller.laws.shaping import CommandShaper
 from controller.laws.trim_map import TrimMapSetPoint
@@ -98,24 +99,32 @@ class PILaw:
         return u
 
 
-@compiled
-def saturated(uc, u_tilde, u_min, u_max, xi, dt, x, outputs, yc):
-    """``(u, xi_next, beyond)`` of :meth:`PILaw._apply` in one call: ``u_raw = uc + u~``
-    saturated (``np.minimum(np.maximum(u_raw, u_min), u_max)``, np.clip's values), the next
-    integrals ``xi + dt (x[outputs] - yc)`` and whether a control is beyond a limit (numba's
-    elementwise operations are numpy's, to the bit; ``u_raw`` is not returned: each array a
-    compiled call returns costs more than ``uc + u~`` where it is needed)."""
-    u_raw = uc + u_tilde
-    xi_next = xi + dt * (x[outputs] - yc)
-    beyond = np.any(u_raw > u_max) or np.any(u_raw < u_min)
-    return np.minimum(np.maximum(u_raw, u_min), u_max), xi_next, beyond
+class KernelPILaw(PILaw):
+    """:class:`PILaw` whose control from the set point on is one compiled call
+    (``controller.laws.pi_kernels``; the same values as :meth:`PILaw._control`).
 
+    Parameters
+    ----------
+    name, set_point, action, u_min, u_max, dt_s, shaper
+        As for :class:`PILaw` (``action`` is kept for what calls it directly).
+    kernel : callable
+        ``(x, h_ft, xc, uc, xi, yc) -> (u, xi_next, integrate)``: a kernel of ``pi_kernels``
+        with its leading arguments (gains or network, limits, step, outputs) bound.
+    """
 
-@compiled
-def feedback(minus_CB, CI, x_tilde, xi):
-    """The fixed-gain action ``-CB x~ - CI xi`` as ``minus_CB @ x~ - CI @ xi`` (numba's
-    matrix-vector products call the BLAS routine numpy's ``@`` calls: the same sums) in one call."""
-    return np.dot(minus_CB, x_tilde) - np.dot(CI, xi)
+    def __init__(self, name: str, set_point, action: Callable, u_min, u_max, dt_s: float, shaper: CommandShaper,
+                 kernel: Callable):
+        super().__init__(name, set_point, action, u_min, u_max, dt_s, shaper)
+        self._kernel = kernel
+
+    def step(self, t_s: float, x, h_ft: float, yc) -> np.ndarray:
+        x = np.asarray(x, float)
+        yc = self.shaper(yc, x[_OUTPUTS])
+        xc, uc = self.set_point(yc, h_ft)
+        u, xi_next, integrate = self._kernel(x, h_ft, xc, uc, self.xi, yc)
+        if integrate:
+            self.xi = xi_next
+        return u
 
 
 def control_limits(design: Design, dt_s: float):
@@ -145,12 +154,9 @@ def lqr_law(
     CI = np.ascontiguousarray(point.CI, dtype=float)
     if set_point not in generators:
         raise ValueError(f"unknown set point '{set_point}'; allowed: {', '.join(generators)}")
-    law = PILaw(
-        "lqr",
-        generators[set_point](),
-        lambda xt, xi, a: feedback(minus_CB, CI, xt, xi),
-        *control_limits(design, dt_s),
-    )
+    u_min, u_max, dt, shaper = control_limits(design, dt_s)
+    law = KernelPILaw("lqr", generators[set_point](), lambda xt, xi, a: feedback(minus_CB, CI, xt, xi),
+                      u_min, u_max, dt, shaper, partial(fixed_gain_control, minus_CB, CI, u_min, u_max, dt, _OUTPUTS))
     return law, point
 
 
@@ -168,4 +174,6 @@ def scheduled_law(design: Design, dt_s: float) -> PILaw:
 def pinn_law(design: Design, dt_s: float, networks: PinnNetworks | None = None) -> PILaw:
     """PINN (Fig. 11): command state generator, feedback and integral networks, no adaptation."""
     nets = networks if networks is not None else initialise_networks(design)
-    return PILaw("pinn", TrimMapSetPoint(design.params), nets.action_parts, *control_limits(design, dt_s))
+    u_min, u_max, dt, shaper = control_limits(design, dt_s)
+    kernel = partial(network_control, *nets.action.arrays(), u_min, u_max, dt, _OUTPUTS)  # arrays adapted in place
+    return KernelPILaw("pinn", TrimMapSetPoint(design.params), nets.action_parts, u_min, u_max, dt, shaper, kernel)
