@@ -14,7 +14,7 @@ from controller.assumed.model import cl_max
 from controller.assumed.params import load_params
 from controller.design.schedule import _blend
 from controller.laws.pi_kernels import feedback, saturated
-from controller.laws.shaping import rate_limited
+from controller.laws.shaping import rate_limited_floats
 from controller.online.incremental_model import weighted_step
 
 
@@ -54,8 +54,11 @@ def test_rate_limit_equals_the_numpy_statement():
     max_step = np.array([0.2, 0.003])
     for _ in range(500):
         value, target = rng.normal(size=2), rng.normal(size=2) * rng.choice([1e-3, 1.0])
+        if rng.random() < 0.2:  # the command reached: no step
+            target = value.copy()
         expected = value + np.minimum(np.maximum(target - value, -max_step), max_step)
-        assert _same(rate_limited(value, target, -max_step, max_step), expected)
+        steps = tuple(zip((-max_step).tolist(), max_step.tolist()))
+        assert _same(rate_limited_floats(value.tolist(), target.tolist(), steps), expected)
 
 
 def test_schedule_blend_equals_the_numpy_expression():

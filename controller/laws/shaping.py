@@ -13,31 +13,32 @@ from __future__ import annotations
 
 import numpy as np
 
-from controller.compiled import compiled
-
 
 class CommandShaper:
     """Rate-limited copy of a command ``[V_fps, gamma_rad]``."""
 
     def __init__(self, V_rate_fps2: float, gamma_rate_radps: float, dt_s: float):
         self.max_step = np.array([V_rate_fps2, gamma_rate_radps]) * dt_s
-        self._min_step = -self.max_step
+        self._steps = tuple(zip((-self.max_step).tolist(), self.max_step.tolist()))  # (lowest, highest) per channel
         self.value = None
 
     def reset(self) -> None:
         self.value = None
 
     def __call__(self, yc, y) -> np.ndarray:
-        """Next shaped command toward ``yc``; starts from the flown outputs ``y``."""
+        """Next shaped command toward ``yc`` (a new array: the shaper never changes one it
+        returned); starts from the flown outputs ``y``."""
         if self.value is None:
             self.value = np.asarray(y, float).copy()
-        self.value = rate_limited(self.value, np.asarray(yc, float), self._min_step, self.max_step)
-        return self.value.copy()
+        self.value = np.array(rate_limited_floats(self.value.tolist(), np.asarray(yc, float).tolist(), self._steps))
+        return self.value
 
 
-@compiled
-def rate_limited(value, target, min_step, max_step):
-    """``value`` moved toward ``target`` by at most the steps: ``value + np.minimum(np.maximum(
-    target - value, min_step), max_step)`` (np.clip's values; numba's elementwise operations
-    are numpy's, to the bit) in one call."""
-    return value + np.minimum(np.maximum(target - value, min_step), max_step)
+def rate_limited_floats(value, target, steps) -> list[float]:
+    """``value`` moved toward ``target`` by at most the steps, ``steps`` the ``(min_step,
+    max_step)`` pairs per channel: ``value + np.minimum(np.maximum(target - value, min_step),
+    max_step)`` (np.clip's values) in float arithmetic, channel by channel (``min`` and ``max``
+    keep their first argument on a tie, as ``np.minimum`` and ``np.maximum`` do; for two
+    channels cheaper than a compiled call)."""
+    return [v + min(max(t - v, lo), hi) for v, t, (lo, hi) in zip(value, target, steps)]
+
