@@ -153,3 +153,19 @@ def test_a_store_that_cannot_be_used_keeps_nothing_and_is_no_error(tmp_path, mak
     store = TrimStore(path)
     store.put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
     assert store.get("plant", 100.0, 0.0, 1000.0) == (False, None)
+
+
+@pytest.mark.parametrize("damage", ["text", "integer", "nan", "short"])
+def test_a_damaged_row_is_a_miss_and_is_mended_by_the_next_trim(tmp_path, damage):
+    # a text or integer value was exit 1 (TypeError in np.frombuffer); a NaN row ended the flight at t = 0
+    path = tmp_path / "trims.sqlite3"
+    store = TrimStore(path)
+    store.put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
+    bad = {"text": "abc", "integer": 42, "nan": np.full(N_STATE + N_CONTROL, np.nan).tobytes(),
+           "short": b"\x00" * 8}[damage]
+    with sqlite3.connect(path) as db:
+        db.execute("UPDATE trims SET value = ?", (bad,))
+    assert TrimStore(path).get("plant", 100.0, 0.0, 1000.0) == (False, None)
+    TrimStore(path).put("plant", 100.0, 0.0, 1000.0, _equilibrium(1))
+    found, value = TrimStore(path).get("plant", 100.0, 0.0, 1000.0)
+    assert found and _same(value, _equilibrium(1))

@@ -152,8 +152,10 @@ class TrimStore:
             return False, None
         if row[0] is None:
             return True, None
+        if not isinstance(row[0], bytes) or len(row[0]) != (N_STATE + N_CONTROL) * _VALUE.itemsize:
+            return False, None  # another layout of the state, or a value not written here: computed again
         value = np.frombuffer(row[0], dtype=_VALUE)
-        if value.size != N_STATE + N_CONTROL:  # written by another layout of the state: recompute
+        if not np.isfinite(value).all():  # damaged: no trim JSBSim returns holds a NaN
             return False, None
         return True, (value[:N_STATE].astype(float), value[N_STATE:].astype(float))
 
@@ -164,7 +166,8 @@ class TrimStore:
             return
         blob = None if equilibrium is None else np.concatenate(equilibrium).astype(_VALUE).tobytes()
         try:
-            db.execute("INSERT OR IGNORE INTO trims VALUES (?, ?, ?, ?, ?)", (plant, V_fps, gamma_rad, h_ft, blob))
+            # a trim is a deterministic function of the key, so replacing a row only mends a damaged one
+            db.execute("INSERT OR REPLACE INTO trims VALUES (?, ?, ?, ?, ?)", (plant, V_fps, gamma_rad, h_ft, blob))
         except sqlite3.Error:  # busy beyond the timeout too: the trim is not kept
             self._off = True
 
