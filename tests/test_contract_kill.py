@@ -4,6 +4,7 @@ are identical to an uninterrupted run's."""
 
 from __future__ import annotations
 
+import contextlib
 import io
 import json
 import os
@@ -147,3 +148,25 @@ def _cmdline(pid: int) -> str:
         return Path(f"/proc/{pid}/cmdline").read_bytes().decode(errors="replace")
     except OSError:
         return ""
+
+
+def test_ctrl_c_to_a_campaigns_process_group_ends_it_in_one_line(tmp_path):
+    # a terminal's Ctrl-C reaches the workers and the fork server too: each printed its own
+    # traceback (one interrupted while importing), and once in 9 the campaign's process waited
+    # forever at its exit on a worker interrupted inside one of the pool's locks
+    folder = tmp_path / "in"
+    write(folder, "short.toml", SHORT.replace("duration_s = 0.5", "duration_s = 3600.0"))
+    path = write(folder, "c.toml", CAMPAIGN.replace('laws = ["lqr"]', 'laws = ["adaptive"]'))
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.Popen([sys.executable, "-m", "fdm_bridge.cli", "campaign", str(path), "--out",
+                             str(tmp_path / "out"), "--workers", "2"], env=env, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    time.sleep(3.0 + MOMENTS.uniform(0.0, 3.0))  # the pool starting or its workers flying
+    os.killpg(proc.pid, signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=60)
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and err.rstrip().splitlines()[-1].startswith("acfc: interrupted"), err

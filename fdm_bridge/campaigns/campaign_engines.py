@@ -10,6 +10,7 @@ import contextlib
 import multiprocessing
 import os
 import re
+import signal
 import socket
 import threading
 import time
@@ -118,12 +119,39 @@ def local_results(work: list[tuple[Task, object]], plant: str, workers: int):
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_exit_with_parent,
                                initargs=(os.getpid(),))
     try:
-        with _single_threaded_math():  # the fork server and the workers start during the submissions
+        with _single_threaded_math(), _ctrl_c_for_this_process_only():  # the fork server and workers start here
             futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
         for future in as_completed(futures):
             yield futures[future], future.result()  # a lost worker (BrokenProcessPool) stops the campaign
+    except BaseException:  # Ctrl-C (which the workers got too), or the campaign stopped: nothing more to fly
+        _end_workers(pool)
+        raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+
+
+@contextlib.contextmanager
+def _ctrl_c_for_this_process_only():
+    """SIGINT ignored while the pool's fork server and workers start, so that they inherit it
+    ignored: a terminal's Ctrl-C reaches the whole process group, and each of them printed its
+    own traceback (a worker interrupted while importing); the campaign's process, interrupted,
+    ends them (:func:`_end_workers`)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _end_workers(pool: ProcessPoolExecutor) -> None:
+    """Terminate ``pool``'s worker processes: a stopped campaign waits neither for their tasks
+    (flown again on resuming) nor for a worker that Ctrl-C interrupted inside one of the pool's
+    locks (once in 9 Ctrl-C's the campaign's process waited on one forever at its exit)."""
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()
 
 
 def dask_results(work: list[tuple[Task, object]], plant: str, address: str):
