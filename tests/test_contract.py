@@ -374,3 +374,10 @@ def test_ctrl_c_inside_a_compiled_kernel_is_an_interruption(tmp_path, capsys, mo
     monkeypatch.setattr(flights, "run_one", interrupted_kernel)
     code, err, _, _ = _run(tmp_path, capsys, SHORT, "--law", "lqr")
     assert code == 130 and err.count("\n") == 1 and "interrupted" in err, err
+
+
+def test_an_unknown_key_of_any_length_is_named_in_a_short_line(tmp_path, capsys):
+    # a key of 900,000 characters was echoed whole: a 900 KB line
+    code, err, out, path = _run(tmp_path, capsys, "k" * 900_000 + " = 1\n" + SHORT)
+    assert_bad_input(code, err, out, str(path), "'kkkk", "...': unknown key; allowed keys here: ")
+    assert len(err) < 1000

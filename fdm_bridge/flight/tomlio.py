@@ -10,13 +10,19 @@ from __future__ import annotations
 _UNION_MEMBERS = frozenset({"float", "int", "str"})
 
 
+#: The longest key path an error shows (a file's keys are a few words; an unknown key of 900,000
+#: characters was echoed whole).
+_MAX_SHOWN_KEY = 100
+
+
 def key_path(loc) -> str:
-    """``('fault', 1, 'scale') -> 'fault[1].scale'``; a union's member types left out."""
+    """``('fault', 1, 'scale') -> 'fault[1].scale'``; a union's member types left out, a path
+    longer than ``_MAX_SHOWN_KEY`` characters cut short."""
     out = ""
     for part in loc:
         if part not in _UNION_MEMBERS:
             out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
+    return out if len(out) <= _MAX_SHOWN_KEY else out[:_MAX_SHOWN_KEY - 3] + "..."
 
 
 def _shown(value) -> str:
