@@ -152,8 +152,9 @@ def _cmdline(pid: int) -> str:
 
 def test_ctrl_c_to_a_campaigns_process_group_ends_it_in_one_line(tmp_path):
     # a terminal's Ctrl-C reaches the workers and the fork server too: each printed its own
-    # traceback (one interrupted while importing), and once in 9 the campaign's process waited
-    # forever at its exit on a worker interrupted inside one of the pool's locks
+    # traceback, and once in 9 the campaign's process waited forever at its exit on a worker
+    # interrupted inside one of the pool's locks (within the pool's first second, while it starts
+    # its workers, a worker being started can still print one: README "Errors")
     folder = tmp_path / "in"
     write(folder, "short.toml", SHORT.replace("duration_s = 0.5", "duration_s = 3600.0"))
     path = write(folder, "c.toml", CAMPAIGN.replace('laws = ["lqr"]', 'laws = ["adaptive"]'))
@@ -161,7 +162,14 @@ def test_ctrl_c_to_a_campaigns_process_group_ends_it_in_one_line(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "fdm_bridge.cli", "campaign", str(path), "--out",
                              str(tmp_path / "out"), "--workers", "2"], env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
-    time.sleep(3.0 + MOMENTS.uniform(0.0, 3.0))  # the pool starting or its workers flying
+    deadline = time.monotonic() + 120
+    workers: set[int] = set()
+    while time.monotonic() < deadline and proc.poll() is None and len(workers) < 2:
+        servers = {pid for pid in _children(proc.pid) if "forkserver" in _cmdline(pid)}
+        workers = {pid for server in servers for pid in _children(server)}
+        time.sleep(0.1)
+    assert len(workers) == 2, "the pool must be up for this test to mean anything"
+    time.sleep(MOMENTS.uniform(0.5, 3.0))  # its workers building the design or flying
     os.killpg(proc.pid, signal.SIGINT)
     try:
         _, err = proc.communicate(timeout=60)

@@ -114,12 +114,13 @@ def local_results(work: list[tuple[Task, object]], plant: str, workers: int):
     if "forkserver" in multiprocessing.get_all_start_methods():
         context = multiprocessing.get_context("forkserver")  # no state inherited from the campaign's process
         context.set_forkserver_preload(WORKER_PRELOAD)
+        _start_fork_server_deaf_to_ctrl_c()
     else:  # Windows
         context = multiprocessing.get_context("spawn")
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_exit_with_parent,
                                initargs=(os.getpid(),))
     try:
-        with _single_threaded_math(), _ctrl_c_for_this_process_only():  # the fork server and workers start here
+        with _single_threaded_math():  # the fork server's workers start during the submissions
             futures = {pool.submit(fly_task, scenario, task.law, plant): task for task, scenario in work}
         for future in as_completed(futures):
             yield futures[future], future.result()  # a lost worker (BrokenProcessPool) stops the campaign
@@ -130,27 +131,31 @@ def local_results(work: list[tuple[Task, object]], plant: str, workers: int):
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-@contextlib.contextmanager
-def _ctrl_c_for_this_process_only():
-    """SIGINT ignored while the pool's fork server and workers start, so that they inherit it
-    ignored: a terminal's Ctrl-C reaches the whole process group, and each of them printed its
-    own traceback (a worker interrupted while importing); the campaign's process, interrupted,
-    ends them (:func:`_end_workers`)."""
+def _start_fork_server_deaf_to_ctrl_c() -> None:
+    """Start the fork server (if it is not running) with SIGINT ignored, which it and the
+    workers it forks inherit: a terminal's Ctrl-C reaches the whole process group, and each of
+    them printed its own traceback (a worker interrupted while importing). The campaign's
+    process ignores it only while it spawns the server; interrupted, it ends the workers
+    (:func:`_end_workers`)."""
+    import multiprocessing.forkserver  # POSIX only
+
     if threading.current_thread() is not threading.main_thread():
-        yield
+        multiprocessing.forkserver.ensure_running()
         return
     previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        yield
+        multiprocessing.forkserver.ensure_running()
     finally:
         signal.signal(signal.SIGINT, previous)
 
 
 def _end_workers(pool: ProcessPoolExecutor) -> None:
-    """Terminate ``pool``'s worker processes: a stopped campaign waits neither for their tasks
-    (flown again on resuming) nor for a worker that Ctrl-C interrupted inside one of the pool's
-    locks (once in 9 Ctrl-C's the campaign's process waited on one forever at its exit)."""
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
+    """Terminate ``pool``'s worker processes, and any this process is still starting: a stopped
+    campaign waits neither for their tasks (flown again on resuming) nor for a worker that
+    Ctrl-C interrupted inside one of the pool's locks (once in 9 Ctrl-C's the campaign's process
+    waited on one forever at its exit); a worker still starting printed a traceback once the
+    campaign's semaphores were gone."""
+    for process in {*(getattr(pool, "_processes", None) or {}).values(), *multiprocessing.active_children()}:
         process.terminate()
 
 
