@@ -47,3 +47,15 @@ def test_names_too_long_together_for_a_file_are_refused_before_the_flight(tmp_pa
     code, err = cli(["run", path, "--aircraft", plant, "--design-aircraft", design, "--law", "adaptive-id",
                      "--plant", "model", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", "the file name adaptive-id-model-aaa", "allowed: shorter aircraft")
+
+
+def test_a_half_made_folder_named_as_a_shipped_aircraft_says_how_to_finish_it(tmp_path, capsys, monkeypatch):
+    # it shadows the shipped c182 (the path is searched first); the line said only "file not found"
+    folder = tmp_path / "ap" / "c182"
+    folder.mkdir(parents=True)
+    shutil.copy(aircraft_dir("c182") / "plant.toml", folder / "plant.toml")
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    path = write(tmp_path, "short.toml", SHORT)
+    code, err = cli(["run", path, "--aircraft", "c182", "--plant", "model", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", f"its folder {folder} has no assumed_model.toml yet",
+                     "acfc derive-model --aircraft c182 writes it")

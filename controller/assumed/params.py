@@ -226,6 +226,8 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
     ParameterError
         One line naming the file, the key and what is allowed.
     """
+    if path is None and not (aircraft_dir(aircraft) / "assumed_model.toml").is_file():  # a folder not finished
+        raise ParameterError(f"aircraft '{aircraft}': no assumed model{missing_model_note(aircraft)}")
     path = Path(path) if path is not None else aircraft_dir(aircraft) / "assumed_model.toml"
     data = read_toml(path, ParameterError, "aircraft model")
 
