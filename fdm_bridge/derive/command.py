@@ -21,7 +21,8 @@ def add_derive_parser(sub, func) -> None:
     import until the command runs)."""
     p = sub.add_parser("derive-model", help="identify the assumed model of a JSBSim aircraft from the aircraft")
     p.add_argument("--aircraft", default=DEFAULT_AIRCRAFT,
-                   help="an aircraft folder with NAME.xml, or a stock aircraft of the jsbsim package")
+                   help="an aircraft folder with its plant.toml (and its NAME.xml, or a stock model named there), "
+                        "or a stock aircraft of the jsbsim package")
     p.add_argument("--out", help="file to write (default ./NAME_assumed_model.toml)")
     p.add_argument("--altitudes",
                    help="trim altitudes, ft (default: the aircraft's design.toml grid, else 0,4000,8000)")
