@@ -59,3 +59,13 @@ def test_a_half_made_folder_named_as_a_shipped_aircraft_says_how_to_finish_it(tm
     code, err = cli(["run", path, "--aircraft", "c182", "--plant", "model", "--out", tmp_path / "out"], capsys)
     assert_bad_input(code, err, tmp_path / "out", f"its folder {folder} has no assumed_model.toml yet",
                      "acfc derive-model --aircraft c182 writes it")
+
+
+def test_a_plant_file_that_is_a_folder_is_named_as_one(tmp_path, capsys, monkeypatch):
+    # it was "no plant.toml in FOLDER", as if the file were missing
+    folder = _aircraft(tmp_path / "ap", "mine")
+    (folder / "plant.toml").mkdir()
+    monkeypatch.setenv("ACFC_AIRCRAFT_PATH", str(folder.parent))
+    path = write(tmp_path, "short.toml", SHORT)
+    code, err = cli(["run", path, "--aircraft", "mine", "--plant", "jsbsim", "--out", tmp_path / "out"], capsys)
+    assert_bad_input(code, err, tmp_path / "out", f"{folder / 'plant.toml'}: is a folder")

@@ -229,7 +229,7 @@ def load_plant_config(name: str) -> PlantConfig:
     except ParameterError as exc:
         raise UnknownAircraftError(str(exc)) from None
     path = folder / PLANT_FILE
-    if not path.is_file():
+    if not path.exists():  # a folder or device of that name is read, and refused, as a file (one line naming it)
         raise PlantConfigError(f"aircraft '{name}': no {PLANT_FILE} in {folder} (the plant adapter the JSBSim "
                                "bridge needs: docs/architecture.md, 'a new aircraft')")
     raw = read_toml(path, PlantConfigError, "plant")
