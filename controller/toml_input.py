@@ -105,3 +105,15 @@ def section_model(model: type[BaseModel], loc) -> type[BaseModel] | None:
         if model is None:
             return None
     return model
+
+
+def allowed_keys(model: type[BaseModel], table_loc, hidden=()) -> str | None:
+    """What an unknown key's message says is allowed in the table at pydantic location
+    ``table_loc`` of a file whose schema is ``model``: ``"allowed sections: ..."`` for the
+    file's own table, ``"allowed keys here: ..."`` for a section; None where ``table_loc`` is
+    no table or allows no key (``hidden``: fields the loader sets, never the file)."""
+    section = section_model(model, table_loc)
+    keys = [k for k in section.model_fields if k not in hidden] if section is not None else []
+    if not keys:
+        return None
+    return f"allowed {'sections' if len(table_loc) == 0 else 'keys here'}: {', '.join(keys)}"

@@ -123,13 +123,7 @@ def test_a_killed_campaign_leaves_no_orphaned_workers(tmp_path):
     write(folder, "short.toml", SHORT.replace("duration_s = 0.5", "duration_s = 3600.0"))
     path = write(folder, "c.toml", CAMPAIGN.replace('laws = ["lqr"]', 'laws = ["adaptive"]'))
     proc = _spawn(["campaign", path, "--out", tmp_path / "out", "--workers", "2"])
-    deadline = time.monotonic() + 120
-    workers: set[int] = set()
-    while time.monotonic() < deadline and proc.poll() is None and len(workers) < 2:
-        servers = {pid for pid in _children(proc.pid) if "forkserver" in _cmdline(pid)}
-        workers = {pid for server in servers for pid in _children(server)}
-        time.sleep(0.1)
-    assert len(workers) == 2, "the pool must be up for this test to mean anything"
+    workers = _pool_workers(proc, 2)
     time.sleep(4.0 + MOMENTS.uniform(0.0, 2.0))  # the workers have built the design and are flying
     proc.send_signal(signal.SIGKILL)  # the campaign's process only: its workers must notice and end
     proc.wait(timeout=30)
@@ -141,6 +135,19 @@ def test_a_killed_campaign_leaves_no_orphaned_workers(tmp_path):
         os.kill(pid, signal.SIGKILL)
     assert not orphans, "orphaned workers"
     assert not list((tmp_path / "out" / "camp" / "runs").glob("*.json"))  # killed before any flight ended
+
+
+def _pool_workers(proc: subprocess.Popen, count: int) -> set[int]:
+    """The ``count`` worker processes of the campaign ``proc``'s pool (children of its fork
+    server), waited for up to 120 s."""
+    deadline = time.monotonic() + 120
+    workers: set[int] = set()
+    while time.monotonic() < deadline and proc.poll() is None and len(workers) < count:
+        servers = {pid for pid in _children(proc.pid) if "forkserver" in _cmdline(pid)}
+        workers = {pid for server in servers for pid in _children(server)}
+        time.sleep(0.1)
+    assert len(workers) == count, "the pool must be up for this test to mean anything"
+    return workers
 
 
 def _cmdline(pid: int) -> str:
@@ -162,13 +169,7 @@ def test_ctrl_c_to_a_campaigns_process_group_ends_it_in_one_line(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "fdm_bridge.cli", "campaign", str(path), "--out",
                              str(tmp_path / "out"), "--workers", "2"], env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
-    deadline = time.monotonic() + 120
-    workers: set[int] = set()
-    while time.monotonic() < deadline and proc.poll() is None and len(workers) < 2:
-        servers = {pid for pid in _children(proc.pid) if "forkserver" in _cmdline(pid)}
-        workers = {pid for server in servers for pid in _children(server)}
-        time.sleep(0.1)
-    assert len(workers) == 2, "the pool must be up for this test to mean anything"
+    _pool_workers(proc, 2)
     time.sleep(MOMENTS.uniform(0.5, 3.0))  # its workers building the design or flying
     os.killpg(proc.pid, signal.SIGINT)
     try:

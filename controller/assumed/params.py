@@ -226,9 +226,11 @@ def load_params(path: str | Path | None = None, aircraft: str = DEFAULT_AIRCRAFT
     ParameterError
         One line naming the file, the key and what is allowed.
     """
-    if path is None and not (aircraft_dir(aircraft) / "assumed_model.toml").is_file():  # a folder not finished
-        raise ParameterError(f"aircraft '{aircraft}': no assumed model{missing_model_note(aircraft)}")
-    path = Path(path) if path is not None else aircraft_dir(aircraft) / "assumed_model.toml"
+    if path is None:
+        path = aircraft_dir(aircraft) / "assumed_model.toml"
+        if not path.is_file():  # a folder not finished
+            raise ParameterError(f"aircraft '{aircraft}': no assumed model{missing_model_note(aircraft)}")
+    path = Path(path)
     data = read_toml(path, ParameterError, "aircraft model")
 
     known = {(sec, key) for sec, key, _, _ in _SCHEMA}

@@ -10,7 +10,7 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, ValidationEr
 from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.params import DEFAULT_AIRCRAFT, aircraft_dir
 from controller.errors import ParameterError
-from controller.toml_input import read_toml, section_model
+from controller.toml_input import allowed_keys, read_toml
 
 
 class _Strict(BaseModel):
@@ -141,8 +141,5 @@ def load_design_config(path: str | Path | None = None, aircraft: str = DEFAULT_A
 
 def _message(err: dict) -> str:
     """A pydantic error's message; an unknown key's names the keys allowed in its table."""
-    section = section_model(DesignConfig, err["loc"][:-1])
-    if err["type"] != "extra_forbidden" or section is None:
-        return err["msg"]
-    where = "sections" if len(err["loc"]) == 1 else "keys here"
-    return f"unknown key; allowed {where}: {', '.join(section.model_fields)}"
+    allowed = allowed_keys(DesignConfig, err["loc"][:-1]) if err["type"] == "extra_forbidden" else None
+    return err["msg"] if allowed is None else f"unknown key; {allowed}"

@@ -125,7 +125,7 @@ def local_results(work: list[tuple[Task, object]], plant: str, workers: int):
         for future in as_completed(futures):
             yield futures[future], future.result()  # a lost worker (BrokenProcessPool) stops the campaign
     except BaseException:  # Ctrl-C (which the workers got too), or the campaign stopped: nothing more to fly
-        _end_workers(pool)
+        _end_workers()
         raise
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
@@ -149,13 +149,13 @@ def _start_fork_server_deaf_to_ctrl_c() -> None:
         signal.signal(signal.SIGINT, previous)
 
 
-def _end_workers(pool: ProcessPoolExecutor) -> None:
-    """Terminate ``pool``'s worker processes, and any this process is still starting: a stopped
+def _end_workers() -> None:
+    """Terminate this process's children, the pool's workers (started and starting): a stopped
     campaign waits neither for their tasks (flown again on resuming) nor for a worker that
     Ctrl-C interrupted inside one of the pool's locks (once in 9 Ctrl-C's the campaign's process
     waited on one forever at its exit); a worker still starting printed a traceback once the
     campaign's semaphores were gone."""
-    for process in {*(getattr(pool, "_processes", None) or {}).values(), *multiprocessing.active_children()}:
+    for process in multiprocessing.active_children():
         process.terminate()
 
 

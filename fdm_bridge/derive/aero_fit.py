@@ -181,7 +181,7 @@ def fit_lift_arm(probe: AeroProbe, trims: list[TrimInfo], rates: tuple[Fit, Fit]
                      "(metrics/aero-rp-*-in, inertia/cg-*-in) normal to the airflow at each static sample's alpha, "
                      "least squares weighted by the lift above CL0")
     rows, rhs = [], []
-    for t, a in states:
+    for t, a in states:  # each pair flown back to back: alpha-dot settles from the evaluation before it
         clean, failed = (probe.sample(t.V_fps, t.h_ft, a, 0.0, t.elevator_rad, t.gamma_rad, scale)
                          for scale in (1.0, ARM_LIFT_SCALE))
         rows.append([without_rates(failed, rates[0], "CL") - without_rates(clean, rates[0], "CL")])

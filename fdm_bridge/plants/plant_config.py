@@ -36,7 +36,7 @@ from controller.assumed.atmosphere import TROPOPAUSE_FT
 from controller.assumed.failures import MULTIPLIERS
 from controller.assumed.params import aircraft_dir
 from controller.errors import ParameterError
-from controller.toml_input import read_toml, section_model
+from controller.toml_input import allowed_keys, read_toml
 from fdm_bridge.errors import PlantConfigError, UnknownAircraftError
 from fdm_bridge.plants.lateral_sas import LateralConfig
 from fdm_bridge.plants.plant_sections import (
@@ -263,10 +263,8 @@ def _first_error(exc: ValidationError) -> str:
     if err["type"] == "missing":
         return f"{where}: missing (the bridge needs it)"
     if err["type"] == "extra_forbidden":
-        section = section_model(PlantConfig, err["loc"][:-1])
-        keys = [k for k in section.model_fields if k not in _SET_BY_LOADER] if section is not None else []
-        known = f"; allowed {'sections' if len(loc) == 1 else 'keys here'}: {', '.join(keys)}" if keys else ""
-        return f"{where}: unknown key{known}"
+        allowed = allowed_keys(PlantConfig, err["loc"][:-1], _SET_BY_LOADER)
+        return f"{where}: unknown key" + (f"; {allowed}" if allowed else "")
     if err["type"] in ("model_type", "model_attributes_type", "dict_type"):
         return f"{where}: must be a table (a [section] of keys), got {repr(err.get('input'))[:60]}"
     if err["type"] == "literal_error":
